@@ -1,0 +1,34 @@
+"""Every error and warning that touchdown raises, in one place.
+
+Wrong units are astropy's own ``UnitConversionError``/``UnitsError``; everything else derives from
+:class:`TouchdownError` so that a caller (and the CLI) can catch the project's errors in one clause.
+"""
+
+from __future__ import annotations
+
+
+class TouchdownError(Exception):
+    """Base class of touchdown's errors."""
+
+
+class InputError(TouchdownError, ValueError):
+    """An unphysical or malformed input; the message names the parameter."""
+
+
+class CatalogError(TouchdownError):
+    """A catalogue that cannot be read, or is malformed; the message names file, row and column."""
+
+
+class UnknownNameError(CatalogError, KeyError):
+    """A catalogue name that does not exist; the message lists the closest names."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0]) if self.args else ""
+
+
+class ConvergenceError(TouchdownError, RuntimeError):
+    """An iterative method that did not meet its tolerance."""
+
+
+class DomainWarning(UserWarning):
+    """A scene outside the domain in which the model was calibrated; the result may be unreliable."""

@@ -1,0 +1,5 @@
+"""Numerical kernels on plain floats and numpy arrays in SI. Nothing here imports astropy."""
+
+from .stopping import Penetration, penetration, stop_depth_dimensionless, stop_time_dimensionless
+
+__all__ = ["Penetration", "penetration", "stop_depth_dimensionless", "stop_time_dimensionless"]

@@ -1,0 +1,417 @@
+r"""Closed-form penetration kernel for the drag law :math:`m\ddot z = mg - m\dot z^2/d_1 - kz`.
+
+Plain floats and numpy arrays in SI; this module never imports astropy.
+
+Dimensionless form
+------------------
+With :math:`x = 2z/d_1`, :math:`b = k d_1^2/(2m)`, :math:`\beta = v_0^2/b = 2 m v_0^2/(k d_1^2)` and
+:math:`\gamma = g d_1/b = 2 m g/(k d_1)`, the seed's Eq. 2 (Okubo & Katsuragi 2022; Katsuragi & Durian 2013) reads
+
+.. math:: v^2 = b\,H(x), \qquad H(x) = \beta e^{-x} + (1+\gamma)(1-e^{-x}) - x .
+
+The stop :math:`H(x_*) = 0` is, after multiplying by :math:`e^{x}`,
+
+.. math:: \psi(x) - \gamma\,\mathrm{expm1}(x) = \beta, \qquad \psi(x) = 1 + (x-1)e^{x},
+
+whose positive root is :math:`x_* = 1 + \gamma + W_0\big((\beta - 1 - \gamma) e^{-1-\gamma}\big)`
+(Lambert W, principal branch). Written as :math:`x_* = \gamma + \omega` with :math:`\omega = 1 + W_0`, the sum has
+no cancellation; :math:`\omega` is taken from the branch-point series where the argument nears :math:`-1/e`
+(shallow penetration, :math:`z_* \ll d_1`) and from :func:`scipy.special.lambertw` elsewhere, then polished by
+Newton steps on a cancellation-free residual. The stopping time is
+:math:`t_* = (2k/m)^{-1/2}\int_0^{x_*} H^{-1/2}\,dx`, integrated after :math:`x = x_*\sin^2\varphi`, which removes
+the inverse-square-root singularity at the stop (and at the start when :math:`v_0 = 0`), by adaptive Gauss-Kronrod
+panels. The deceleration :math:`D(z) = \dot z^2/d_1 + kz/m - g` obeys :math:`dD/dz = k/m - 2D/d_1`, so it is
+monotonic in depth and its peak is at contact or at the stop.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from scipy.special import lambertw
+
+from ..exceptions import ConvergenceError
+
+#: Relative tolerance of the Newton polish of the stopping depth.
+ROOT_RTOL = 4.0 * np.finfo(float).eps
+#: Most Newton steps allowed after the closed-form start.
+ROOT_MAX_STEPS = 12
+#: Relative tolerance (QUADPACK error estimate) of the stopping-time quadrature.
+TIME_RTOL = 1e-12
+#: Most bisection levels allowed in the stopping-time quadrature.
+TIME_MAX_LEVELS = 60
+
+_SERIES_SMALL = 0.5  # below this |x|, chi (and phi, psi) come from their Taylor series
+_BRANCH_P = 0.05  # below this branch-point distance p, omega = 1 + W0 comes from its series
+
+
+class Penetration(NamedTuple):
+    """Stopping depth, stopping time and peak deceleration of one or many scenes (SI)."""
+
+    z_max: np.ndarray
+    """Depth of the stop below the contact point [m]; ``inf`` where the probe never stops."""
+    t_stop: np.ndarray
+    """Time from contact to the stop [s]; ``inf`` where the probe never stops."""
+    peak_deceleration: np.ndarray
+    """Largest deceleration :math:`\\dot z^2/d_1 + kz/m - g` over the penetration [m/s2]."""
+    peak_at_contact: np.ndarray
+    """True where the peak is at contact, False where it is at the stop."""
+    stops: np.ndarray
+    """False where the probe never stops (k = 0 with motion)."""
+
+
+_CHI_COEFFS = tuple(1.0 / np.prod(np.arange(1.0, n + 1.0)) for n in range(2, 19))  # 1/n!, n = 2..18
+
+
+def _chi(x):
+    r""":math:`\chi(x) = \mathrm{expm1}(x) - x = \sum_{n\ge2} x^n/n!`, to full precision at any x.
+
+    Below :math:`|x| < 1/2` the Taylor series (17 terms, truncation below :math:`10^{-19}` relative) replaces the
+    direct difference, whose relative rounding error grows like :math:`\epsilon/x^2`.
+    """
+    x = np.asarray(x, float)
+    small = np.abs(x) < _SERIES_SMALL
+    xs = np.where(small, x, 0.0)
+    series = np.zeros_like(xs)
+    for c in reversed(_CHI_COEFFS):
+        series = c + xs * series
+    with np.errstate(over="ignore"):
+        direct = np.expm1(x) - x
+    return np.where(small, xs * xs * series, direct)
+
+
+def _phi(x):
+    r""":math:`\varphi(x) = x + \mathrm{expm1}(-x) = \chi(-x) \ge 0`."""
+    return _chi(-np.asarray(x, float))
+
+
+def _psi(x):
+    r""":math:`\psi(x) = 1 + (x-1)e^x = e^x\chi(-x)`."""
+    x = np.asarray(x, float)
+    with np.errstate(over="ignore"):
+        return np.exp(x) * _chi(-x)
+
+
+def _omega_guess(beta, gamma):
+    r"""Closed-form :math:`\omega = 1 + W_0(q)`, :math:`q = (\beta - 1 - \gamma)e^{-1-\gamma}`.
+
+    Near the branch point :math:`q \to -1/e` the distance
+    :math:`p^2 = 2(1 + eq) = 2e^{-\gamma}(\chi(\gamma) + \beta)` is formed without cancellation and
+    :math:`\omega = p - p^2/3 + 11p^3/72 - 43p^4/540 + 769p^5/17280` (Corless et al. 1996).
+    """
+    r = 1.0 + gamma
+    with np.errstate(under="ignore", over="ignore"):
+        small_gamma = np.where(gamma < 1.0, gamma, 0.0)
+        p = np.where(gamma < 1.0, np.sqrt(2.0 * np.exp(-small_gamma) * (_chi(small_gamma) + beta)), np.inf)
+        q = (beta - r) * np.exp(-r)
+    near = p < _BRANCH_P
+    pn = np.where(near, p, 0.0)
+    series = pn * (1 - pn * (1 / 3 - pn * (11 / 72 - pn * (43 / 540 - pn * (769 / 17280)))))
+    qf = np.where(near, 0.0, np.maximum(q, -np.exp(-1.0)))
+    principal = 1.0 + lambertw(qf, 0).real
+    return np.where(near, series, principal)
+
+
+def stop_depth_dimensionless(beta, gamma):
+    r"""Dimensionless stopping depth :math:`x_* = 2 z_{max}/d_1` of the drag law.
+
+    Solves :math:`\psi(x) - \gamma\,\mathrm{expm1}(x) = \beta` for its positive root,
+    :math:`x_* = \gamma + 1 + W_0\big((\beta-1-\gamma)e^{-1-\gamma}\big)`.
+
+    Parameters
+    ----------
+    beta : array_like
+        :math:`\beta = 2 m v_0^2/(k d_1^2) \ge 0` (dimensionless): impact energy over depth-drag scale.
+    gamma : array_like
+        :math:`\gamma = 2 m g/(k d_1) \ge 0` (dimensionless): gravity over depth drag.
+
+    Returns
+    -------
+    ndarray
+        :math:`x_*`, with relative error below ``ROOT_RTOL`` after the Newton polish.
+
+    Raises
+    ------
+    ConvergenceError
+        If the Newton polish has not met ``ROOT_RTOL`` within ``ROOT_MAX_STEPS`` steps.
+
+    Notes
+    -----
+    Valid for any finite :math:`\beta, \gamma \ge 0`; :math:`x_* = 0` when both vanish. The residual used for
+    :math:`x \le 1` is :math:`F = \psi(x) - \gamma\,\mathrm{expm1}(x) - \beta` (series-accurate at small x),
+    for :math:`x > 1` it is :math:`G = x - 1 - \gamma + (1 + \gamma - \beta)e^{-x}`, which cannot overflow.
+    """
+    beta, gamma = np.broadcast_arrays(np.asarray(beta, float), np.asarray(gamma, float))
+    omega = _omega_guess(beta, gamma)
+    x = gamma + omega
+    trivial = (beta == 0) & (gamma == 0)
+    for _ in range(ROOT_MAX_STEPS):
+        with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+            low = x <= 1.0
+            xl = np.where(low, x, 0.0)
+            ex = np.exp(xl)
+            f_low = _psi(xl) - gamma * np.expm1(xl) - beta
+            d_low = ex * (xl - gamma)
+            emx = np.exp(-x)
+            f_high = x - 1.0 - gamma + (1.0 + gamma - beta) * emx
+            d_high = 1.0 - (1.0 + gamma - beta) * emx
+            step = np.where(low, f_low / d_low, f_high / d_high)
+        step = np.where(trivial | ~np.isfinite(step), 0.0, step)
+        # Newton from the closed form approaches from either side; never step below the turning point gamma.
+        x_new = np.maximum(x - step, 0.5 * (x + gamma))
+        done = np.abs(x_new - x) <= ROOT_RTOL * np.abs(x_new)
+        x = x_new
+        if np.all(done | trivial):
+            return np.where(trivial, 0.0, x)
+    bad = int(np.count_nonzero(~(done | trivial)))
+    raise ConvergenceError(
+        f"stopping depth did not converge to rtol={ROOT_RTOL:.1e} in {ROOT_MAX_STEPS} Newton steps "
+        f"for {bad} scene(s)"
+    )
+
+
+def _h_start(x, beta, gamma):
+    r""":math:`H(x) = \beta e^{-x} + \gamma(1 - e^{-x}) - \varphi(x)`: accurate away from the stop."""
+    return beta * np.exp(-x) - gamma * np.expm1(-x) - _phi(x)
+
+
+def _h_end(s, x, x_star, beta, gamma):
+    r""":math:`H` as a function of the distance :math:`s = x_* - x` to the stop: accurate near it.
+
+    For :math:`x_* \le 1`, :math:`H = \omega\,\mathrm{expm1}(s) - \chi(s)` with :math:`\omega = x_* - \gamma`;
+    for :math:`x_* > 1`, :math:`H = s - (1+\gamma-\beta) e^{-x}(1 - e^{-s})`.
+    """
+    shallow = x_star <= 1.0
+    s_sh = np.where(shallow, s, 0.0)
+    h_shallow = (x_star - gamma) * np.expm1(s_sh) - _chi(s_sh)
+    h_deep = s + (1.0 + gamma - beta) * np.exp(-x) * np.expm1(-s)
+    return np.where(shallow, h_shallow, h_deep)
+
+
+# Gauss-Kronrod 7/15 nodes on [-1, 1] and their weights (Piessens et al. 1983, QUADPACK qk15).
+_GK_NODES = np.array([
+    -0.991455371120812639206854697526329, -0.949107912342758524526189684047851, -0.864864423359769072789712788640926,
+    -0.741531185599394439863864773280788, -0.586087235467691130294144838258730, -0.405845151377397166906606412076961,
+    -0.207784955007898467600689403773245, 0.0, 0.207784955007898467600689403773245, 0.405845151377397166906606412076961,
+    0.586087235467691130294144838258730, 0.741531185599394439863864773280788, 0.864864423359769072789712788640926,
+    0.949107912342758524526189684047851, 0.991455371120812639206854697526329])
+_GK_WEIGHTS = np.array([
+    0.022935322010529224963732008058970, 0.063092092629978553290700663189204, 0.104790010322250183839876322541518,
+    0.140653259715525918745189590510238, 0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+    0.204432940075298892414161999234649, 0.209482141084727828012999174891714, 0.204432940075298892414161999234649,
+    0.190350578064785409913256402421014, 0.169004726639267902826583426598550, 0.140653259715525918745189590510238,
+    0.104790010322250183839876322541518, 0.063092092629978553290700663189204, 0.022935322010529224963732008058970])
+_G_WEIGHTS = np.zeros(15)
+_G_WEIGHTS[1::2] = [0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+                    0.381830050505118944950369775488975, 0.417959183673469387755102040816327,
+                    0.381830050505118944950369775488975, 0.279705391489276667901467771423780,
+                    0.129484966168869693270611432679082]
+
+
+def time_integrand(phi, beta, gamma, x_star):
+    r"""Integrand :math:`2x_*\sin\varphi\cos\varphi / \sqrt{H(x_*\sin^2\varphi)}` of :math:`\tau_*` over :math:`[0, \pi/2]`.
+
+    :math:`H` is evaluated about the start for :math:`x < x_*/2` and about the stop beyond, each without cancellation.
+    """
+    sin, cos = np.sin(phi), np.cos(phi)
+    x, s = x_star * sin**2, x_star * cos**2
+    with np.errstate(under="ignore", over="ignore"):
+        h = np.where(x < s, _h_start(x, beta, gamma), _h_end(s, x, x_star, beta, gamma))
+    return 2.0 * x_star * sin * cos / np.sqrt(np.maximum(h, np.finfo(float).tiny))
+
+
+def _gauss_kronrod(lo, hi, beta, gamma, x_star):
+    """Kronrod estimate and QUADPACK error estimate of the time integral on panels [lo, hi] (1-d arrays)."""
+    half = 0.5 * (hi - lo)
+    phi = (0.5 * (hi + lo))[:, None] + half[:, None] * _GK_NODES
+    f = time_integrand(phi, beta[:, None], gamma[:, None], x_star[:, None])
+    kronrod = half * (f @ _GK_WEIGHTS)
+    gauss = half * (f @ _G_WEIGHTS)
+    mean = kronrod / (2.0 * half)
+    resasc = half * (np.abs(f - mean[:, None]) @ _GK_WEIGHTS)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.where(resasc > 0, np.minimum(1.0, (200.0 * np.abs(kronrod - gauss) / resasc) ** 1.5), 0.0)
+    error = np.maximum(resasc * scale, 50.0 * np.finfo(float).eps * np.abs(kronrod))
+    return kronrod, error
+
+
+_TRANSIENT_EFOLDS = 36.0  # e-folds after which an exp(-x) transient is below double precision
+_MAX_GRADED_EDGES = 40
+
+
+def _feature_scales(beta, gamma):
+    """Depths x where the slow-start, terminal-speed and inertial features begin (inf where absent)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slow = np.where(beta < gamma, beta / gamma, np.inf)
+        terminal = np.where(gamma > 1.0, 1.0, np.inf)
+        inertial = np.where(beta > gamma, 1.0 + np.log(beta / gamma), np.inf)
+    return slow, terminal, inertial
+
+
+def _graded_levels(beta, gamma, x_star):
+    """Number of geometric edges (ratio 4 in x) from x*/2 down to the smallest feature, 0 to ``_MAX_GRADED_EDGES``."""
+    smallest = np.minimum.reduce(_feature_scales(beta, gamma))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        levels = np.ceil(np.log(0.5 * x_star / smallest) / np.log(4.0))
+    return np.clip(np.nan_to_num(levels, nan=0.0), 0, _MAX_GRADED_EDGES).astype(int)
+
+
+def _feature_edges(beta, gamma, x_star):
+    r"""Panel edges in :math:`\varphi` (shape ``(n, L + 4)``, sorted, padded with :math:`\pi/2`) at the integrand's scales.
+
+    Near the start :math:`H` has up to three features, each beginning at a depth :math:`x = \ell`:
+    a slow start under gravity, :math:`H \approx \beta + \gamma x` (:math:`\beta < \gamma`, :math:`\ell = \beta/\gamma`);
+    the approach to the terminal speed :math:`\sqrt{g d_1}` (:math:`\gamma > 1`, :math:`\ell = 1`);
+    and the inertial transient :math:`H \approx \beta e^{-x} + \gamma` (:math:`\beta > \gamma`,
+    :math:`\ell = 1 + \ln(\beta/\gamma)`); the exponential ones last ``_TRANSIENT_EFOLDS`` more in x. A feature
+    narrower than the node spacing is invisible to any error estimate, so the edges are graded geometrically (ratio 4
+    in x, 2 in :math:`\varphi`) from :math:`x_*/2` down to the smallest :math:`\ell`, with edges added where the
+    transients end; :math:`\varphi = \arcsin\sqrt{x/x_*}`.
+    """
+    n = beta.size
+    slow, terminal, inertial = _feature_scales(beta, gamma)
+    levels = _graded_levels(beta, gamma, x_star)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        j = np.arange(1, max(int(levels.max(initial=0)), 1) + 1)
+        graded = np.where(j <= levels[:, None], 0.5 * 4.0 ** (-j.astype(float)), 0.5)
+        ends = np.stack([terminal + _TRANSIENT_EFOLDS, inertial + _TRANSIENT_EFOLDS], axis=-1) / x_star[:, None]
+        fractions = np.concatenate([graded, np.where(ends < 0.5, ends, 0.5)], axis=-1)
+    phi = np.arcsin(np.sqrt(fractions))
+    bounds = [np.zeros((n, 1)), phi, np.full((n, 1), 0.5 * np.pi)]
+    return np.sort(np.concatenate(bounds, axis=-1), axis=-1)
+
+
+def stop_time_dimensionless(beta, gamma, x_star):
+    r"""Dimensionless stopping time :math:`\tau_* = \int_0^{x_*} H(x)^{-1/2}\,dx`, so :math:`t_{stop} = \tau_*/\sqrt{2k/m}`.
+
+    Parameters
+    ----------
+    beta, gamma : array_like
+        As in :func:`stop_depth_dimensionless`.
+    x_star : array_like
+        The root returned by :func:`stop_depth_dimensionless`.
+
+    Returns
+    -------
+    ndarray
+        :math:`\tau_*` (dimensionless), with estimated relative error below ``TIME_RTOL``.
+
+    Raises
+    ------
+    ConvergenceError
+        If some integral has not met ``TIME_RTOL`` after ``TIME_MAX_LEVELS`` bisections.
+
+    Notes
+    -----
+    The substitution :math:`x = x_*\sin^2\varphi` turns the inverse-square-root singularities at the stop (and at
+    the start when :math:`\beta = 0`) into a smooth integrand on :math:`[0, \pi/2]`. The integral is then taken by
+    vectorized adaptive Gauss-Kronrod 7/15 quadrature: every scene starts on panels split at the scales of its start features (:func:`_feature_edges`), and only the
+    panels whose QUADPACK error estimate exceeds their share of the tolerance are bisected. Sharp features of the
+    integrand near the start (a slow start under gravity, the approach to terminal speed, the inertial transient of
+    a fast, soft impact) are thus resolved at no cost to the smooth majority.
+    """
+    beta, gamma, x_star = np.broadcast_arrays(*(np.asarray(a, float) for a in (beta, gamma, x_star)))
+    shape = beta.shape
+    beta, gamma, x_star = beta.ravel(), gamma.ravel(), x_star.ravel()
+    n = beta.size
+    total_width = 0.5 * np.pi
+    # Scenes are grouped by how many graded edges they need, so one extreme scene does not widen every other's.
+    lo_parts, hi_parts, sid_parts = [], [], []
+    depth = _graded_levels(beta, gamma, x_star)
+    for level in np.unique(depth):
+        members = np.flatnonzero(depth == level)
+        edges = _feature_edges(beta[members], gamma[members], x_star[members])
+        lo_parts.append(edges[:, :-1].ravel())
+        hi_parts.append(edges[:, 1:].ravel())
+        sid_parts.append(np.repeat(members, edges.shape[1] - 1))
+    lo, hi, sid = (np.concatenate(parts) for parts in (lo_parts, hi_parts, sid_parts))
+    real = hi > lo
+    lo, hi, sid = lo[real], hi[real], sid[real]
+    accepted = np.zeros(n)
+    accepted_error = np.zeros(n)
+    for _ in range(TIME_MAX_LEVELS):
+        value, error = _gauss_kronrod(lo, hi, beta[sid], gamma[sid], x_star[sid])
+        total = accepted + np.bincount(sid, value, n)
+        total_error = accepted_error + np.bincount(sid, error, n)
+        converged = total_error <= TIME_RTOL * np.abs(total)
+        allowed = TIME_RTOL * np.abs(total[sid]) * (hi - lo) / total_width
+        keep = ~converged[sid] & (error > allowed)
+        done = ~keep
+        accepted += np.bincount(sid[done], value[done], n)
+        accepted_error += np.bincount(sid[done], error[done], n)
+        if not np.any(keep):
+            return accepted.reshape(shape)
+        mid = 0.5 * (lo[keep] + hi[keep])
+        sid = np.repeat(sid[keep], 2)
+        lo = np.column_stack([lo[keep], mid]).ravel()
+        hi = np.column_stack([mid, hi[keep]]).ravel()
+    raise ConvergenceError(
+        f"stopping time did not converge to rtol={TIME_RTOL:.0e} after {TIME_MAX_LEVELS} bisections "
+        f"for {np.unique(sid).size} scene(s)"
+    )
+
+
+def penetration(mass, d1, k, gravity, contact_speed) -> Penetration:
+    r"""Stopping depth, stopping time and peak deceleration of :math:`m\ddot z = mg - m\dot z^2/d_1 - kz`.
+
+    Vectorized over broadcastable numpy arrays or floats, all in SI.
+
+    Parameters
+    ----------
+    mass : array_like
+        Probe mass :math:`m` [kg], > 0.
+    d1 : array_like
+        Inertial drag length :math:`d_1` [m], > 0; ``inf`` for no inertial drag.
+    k : array_like
+        Depth-drag coefficient :math:`k` [kg/s2], >= 0.
+    gravity : array_like
+        Surface gravity :math:`g` [m/s2], >= 0.
+    contact_speed : array_like
+        Speed at contact :math:`v_0` [m/s], >= 0, downward.
+
+    Returns
+    -------
+    Penetration
+        ``z_max`` [m] and ``t_stop`` [s] (``inf`` where the probe never stops, ``stops`` False there),
+        ``peak_deceleration`` [m/s2], ``peak_at_contact``.
+
+    Notes
+    -----
+    Special cases are evaluated in their simplest exact form: no motion (:math:`v_0 = g = 0`) gives zeros;
+    :math:`k = 0` never stops; :math:`d_1 = \infty` is the harmonic oscillator
+    :math:`z_{max} = (g + \sqrt{g^2 + \kappa v_0^2})/\kappa`,
+    :math:`t_{stop} = (\pi - \operatorname{atan2}(v_0\sqrt{\kappa}, g))/\sqrt{\kappa}`, :math:`\kappa = k/m`.
+    Inputs are not validated here; :mod:`touchdown.physics` does that.
+    """
+    m, d1, k, g, v0 = np.broadcast_arrays(*(np.asarray(a, float) for a in (mass, d1, k, gravity, contact_speed)))
+    kappa = k / m
+    still = (v0 == 0) & (g == 0)
+    never = (k == 0) & ~still
+    no_inertia = np.isinf(d1) & ~never & ~still
+    general = ~(still | never | no_inertia)
+
+    z_max = np.zeros(m.shape)
+    t_stop = np.zeros(m.shape)
+    if np.any(general):
+        mg, d1g, kg_, gg, vg = (a[general] for a in (m, d1, k, g, v0))
+        bscale = kg_ * d1g**2 / (2.0 * mg)
+        beta, gamma = vg**2 / bscale, gg * d1g / bscale
+        x_star = stop_depth_dimensionless(beta, gamma)
+        z_max[general] = 0.5 * d1g * x_star
+        t_stop[general] = stop_time_dimensionless(beta, gamma, x_star) / np.sqrt(2.0 * kg_ / mg)
+    if np.any(no_inertia):
+        kap, gg, vg = kappa[no_inertia], g[no_inertia], v0[no_inertia]
+        root = np.sqrt(kap)
+        z_max[no_inertia] = (gg + np.sqrt(gg**2 + kap * vg**2)) / kap
+        t_stop[no_inertia] = (np.pi - np.arctan2(vg * root, gg)) / root
+    z_max[never] = np.inf
+    t_stop[never] = np.inf
+
+    with np.errstate(invalid="ignore", divide="ignore"):
+        at_contact = np.where(np.isinf(d1), 0.0, v0**2 / d1) - g
+        at_stop = np.where(never, -np.inf, kappa * z_max - g)
+    at_stop = np.where(still, -g, at_stop)
+    peak_at_contact = at_contact >= at_stop
+    peak = np.where(peak_at_contact, at_contact, at_stop)
+    return Penetration(z_max, t_stop, peak, peak_at_contact, ~never)
