@@ -1,0 +1,86 @@
+"""Model constants of the hierarchical drag law, loaded from a TOML file with their spreads and provenance."""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+
+from .._resources import catalog_dir
+from ..exceptions import InputError
+
+DEFAULT_MODEL = "okubo2022.toml"
+
+
+@dataclass(frozen=True)
+class Constant:
+    """One model constant: value, one-sigma spread, and where it comes from."""
+
+    value: float
+    sigma: float = 0.0
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class ModelConstants:
+    r"""Constants of :math:`k/k_s = \max(R, C\,\Pi'^{-\alpha})` and :math:`d_1 = f\,d_{1s}` (see docs/model.md).
+
+    ``reference_pressure`` :math:`p_{ref}` defines :math:`\Pi' = (Y_g/p_{ref})/(\rho_p v_0^2/\mathrm{1\,Pa})`.
+    ``domain`` holds the ranges of the calibration experiments: ``strength_number``, ``density_ratio``
+    (:math:`\rho_p/\rho_g`), ``contact_speed`` [m/s], and ``outside_factor`` (how far outside before a warning).
+    """
+
+    strength_coefficient: Constant
+    strength_exponent: Constant
+    rigid_ratio: Constant
+    d1_factor: Constant
+    reference_pressure: Constant
+    domain: dict
+    name: str = ""
+    path: str = ""
+
+    def with_values(self, **values: float) -> "ModelConstants":
+        """A copy with some constants' values replaced (spreads and sources kept), e.g. for Monte Carlo draws."""
+        return replace(self, **{key: replace(getattr(self, key), value=float(v)) for key, v in values.items()})
+
+    def values(self) -> dict[str, float]:
+        """Constant name -> value."""
+        return {f.name: getattr(self, f.name).value for f in fields(self) if isinstance(getattr(self, f.name), Constant)}
+
+
+_REQUIRED = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor", "reference_pressure")
+
+
+def load_model(path: str | Path | None = None) -> ModelConstants:
+    """Read model constants from ``path`` (default: the shipped ``catalogs/models/okubo2022.toml``).
+
+    Raises
+    ------
+    InputError
+        If the file is missing, not TOML, or lacks a constant, or a constant is not a finite positive number.
+    """
+    source = Path(path) if path is not None else catalog_dir() / "models" / DEFAULT_MODEL
+    try:
+        data = tomllib.loads(source.read_text())
+    except FileNotFoundError:
+        raise InputError(f"model file {source} does not exist") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"model file {source} is not valid TOML: {exc}") from None
+    table = data.get("constants", {})
+    constants = {}
+    for key in _REQUIRED:
+        entry = table.get(key)
+        if not isinstance(entry, dict) or "value" not in entry:
+            raise InputError(f"model file {source}: constants.{key} is missing (needs a 'value')")
+        try:
+            value, sigma = float(entry["value"]), float(entry.get("sigma", 0.0))
+        except (TypeError, ValueError):
+            raise InputError(f"model file {source}: constants.{key} value and sigma must be numbers") from None
+        if not (value > 0 and value != float("inf")) or not sigma >= 0:
+            raise InputError(f"model file {source}: constants.{key} must be positive and finite, with sigma >= 0")
+        if key == "reference_pressure" and entry.get("unit", "Pa") != "Pa":
+            raise InputError(f"model file {source}: constants.reference_pressure must be given in Pa")
+        constants[key] = Constant(value, sigma, str(entry.get("source", "")))
+    domain = dict(data.get("domain", {}))
+    domain.setdefault("outside_factor", 10.0)
+    return ModelConstants(**constants, domain=domain, name=str(data.get("model", {}).get("name", source.stem)), path=str(source))

@@ -1,0 +1,41 @@
+"""Seeded Monte Carlo draws of uncertain inputs and model constants."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .scene import Spread
+
+#: A range wider than this ratio is sampled log-uniformly, a narrower one uniformly.
+LOG_UNIFORM_RATIO = 10.0
+
+
+def draw(rng: np.random.Generator, value: float, spread: Spread | None, size: int, positive: bool = True) -> np.ndarray:
+    """``size`` draws of one input: normal with its sigma, uniform (or log-uniform) over its range, else constant.
+
+    Normal draws are truncated to positive values by redrawing, so a wide error bar (such as the glass beads' Y_g)
+    stays physical.
+    """
+    if spread is None or (spread.sigma is None and spread.low is None and spread.high is None):
+        return np.full(size, value)
+    if spread.sigma is not None and spread.sigma > 0:
+        out = rng.normal(value, spread.sigma, size)
+        for _ in range(100):
+            bad = out <= 0 if positive else np.zeros(size, bool)
+            if not bad.any():
+                break
+            out[bad] = rng.normal(value, spread.sigma, int(bad.sum()))
+        return np.where(out > 0, out, value) if positive else out
+    low = value if spread.low is None else spread.low
+    high = value if spread.high is None else spread.high
+    if low > 0 and high / low > LOG_UNIFORM_RATIO:
+        return np.exp(rng.uniform(np.log(low), np.log(high), size))
+    return rng.uniform(low, high, size)
+
+
+def percentiles(samples: np.ndarray, levels=(5, 50, 95)) -> dict[str, float]:
+    """{'p5': ..., 'p50': ..., 'p95': ...} of the finite samples."""
+    finite = samples[np.isfinite(samples)]
+    if finite.size == 0:
+        return {f"p{q}": float("nan") for q in levels}
+    return {f"p{q}": float(v) for q, v in zip(levels, np.percentile(finite, levels))}

@@ -1,0 +1,147 @@
+"""A touchdown scene: probe, gravity, regolith and contact speed, from catalogue names or explicit values."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import astropy.units as u
+
+from ..catalogue import Catalog
+from ..catalogue.records import Value
+from ..exceptions import InputError
+from ..physics.validation import to_si
+
+DEFAULT_PROBE = "mascot"
+
+
+@dataclass(frozen=True)
+class Spread:
+    """Uncertainty of one input for Monte Carlo: one-sigma error, or a plausible range [low, high] (SI)."""
+
+    sigma: float | None = None
+    low: float | None = None
+    high: float | None = None
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Everything the forward model needs, in SI floats, with labels saying where each value came from."""
+
+    mass: float  # kg
+    diameter: float  # m
+    gravity: float  # m/s2
+    contact_speed: float  # m/s
+    friction: float | None = None
+    bulk_density: float | None = None  # kg/m3
+    grain_strength: float | None = None  # Pa
+    d1: float | None = None  # m, override
+    k: float | None = None  # kg/s2, override
+    grain_size: float | None = None  # m, smallest typical grain
+    layer_thickness: float | None = None  # m
+    spreads: dict[str, Spread] = field(default_factory=dict)
+    labels: dict[str, str] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
+
+    def inputs(self) -> dict[str, u.Quantity | str]:
+        """The scene's inputs as Quantities, for reports and JSON."""
+        units = {"mass": u.kg, "diameter": u.m, "gravity": u.m / u.s**2, "contact_speed": u.m / u.s,
+                 "friction": u.one, "bulk_density": u.kg / u.m**3, "grain_strength": u.Pa, "d1": u.m,
+                 "k": u.kg / u.s**2, "grain_size": u.m, "layer_thickness": u.m}
+        values = {name: getattr(self, name) * unit for name, unit in units.items() if getattr(self, name) is not None}
+        return {**values, **{f"{key}_from": text for key, text in self.labels.items()}}
+
+
+def _spread(value: Value) -> Spread:
+    def si(q):
+        return None if q is None else float(q.si.value)
+
+    return Spread(sigma=si(value.error), low=si(value.low), high=si(value.high))
+
+
+def build_scene(
+    catalog: Catalog,
+    *,
+    probe: str | None = None,
+    mass=None,
+    diameter=None,
+    body: str | None = None,
+    gravity=None,
+    regolith: str | None = None,
+    friction=None,
+    bulk_density=None,
+    grain_strength=None,
+    contact_speed=None,
+    d1=None,
+    k=None,
+) -> Scene:
+    """Assemble a scene; explicit values override catalogue entries, and the defaults fill the rest.
+
+    Defaults: probe MASCOT; the probe's home body; the regolith analogue named after the body; the probe's nominal
+    contact speed. Raises :class:`InputError` when a needed value can be found nowhere.
+    """
+    labels: dict[str, str] = {}
+    spreads: dict[str, Spread] = {}
+    notes: list[str] = []
+
+    probe_entry = None
+    if probe is not None or (mass is None and diameter is None):
+        probe_entry = catalog.get("probes", probe or DEFAULT_PROBE)
+        labels["probe"] = probe_entry.name
+        notes += [f"probe {probe_entry.name}: {n} is a placeholder" for n in probe_entry.placeholders]
+    if mass is None and probe_entry is None or diameter is None and probe_entry is None:
+        raise InputError("give --probe NAME, or both --mass and --diameter")
+    mass_si = to_si("mass", mass if mass is not None else probe_entry.mass.quantity, u.kg)
+    diameter_si = to_si("diameter", diameter if diameter is not None else probe_entry.contact_diameter.quantity, u.m)
+
+    body_entry = None
+    if gravity is None:
+        body_name = body or (probe_entry.body if probe_entry is not None else None)
+        if body_name is None:
+            raise InputError("give --body NAME or --gravity (no probe to take a home body from)")
+        body_entry = catalog.get("bodies", body_name)
+        labels["body"] = body_entry.name
+        gravity_si = to_si("gravity", body_entry.gravity.quantity, u.m / u.s**2)
+        if body_entry.gravity_min is not None and body_entry.gravity_max is not None:
+            spreads["gravity"] = Spread(low=float(body_entry.gravity_min.si.value), high=float(body_entry.gravity_max.si.value))
+    else:
+        gravity_si = to_si("gravity", gravity, u.m / u.s**2)
+
+    if contact_speed is None:
+        if probe_entry is None or probe_entry.contact_speed is None:
+            raise InputError("give --speed: " + ("the probe has no nominal contact speed" if probe_entry else "no probe given"))
+        contact_speed = probe_entry.contact_speed.quantity
+        labels["contact_speed"] = f"nominal speed of {probe_entry.name}"
+    speed_si = to_si("contact_speed", contact_speed, u.m / u.s, allow_zero=True)
+
+    d1_si = None if d1 is None else to_si("d1", d1, u.m, allow_inf=True)
+    k_si = None if k is None else to_si("k", k, u.kg / u.s**2, allow_zero=True)
+    regolith_values: dict[str, float | None] = {"friction": None, "bulk_density": None, "grain_strength": None}
+    grain_size = layer = None
+    explicit = {"friction": friction, "bulk_density": bulk_density, "grain_strength": grain_strength}
+    needs_regolith = d1_si is None or k_si is None
+    if needs_regolith:
+        entry = None
+        if regolith is not None or any(v is None for v in explicit.values()):
+            name = regolith or (body_entry.name if body_entry is not None else None)
+            if name is None:
+                raise InputError("give --regolith NAME, or --friction, --bulk-density and --grain-strength")
+            entry = catalog.get("regolith", name)
+            labels["regolith"] = entry.name
+            notes += [f"regolith {entry.name}: {n} is an assumption" for n in entry.assumed_inputs]
+            if entry.flags:
+                notes.append(f"regolith {entry.name}: {entry.flags}")
+            grain_size = None if entry.grain_size_min is None else float(entry.grain_size_min.si.value)
+            layer = None if entry.layer_thickness is None else float(entry.layer_thickness.si.value)
+        units = {"friction": u.one, "bulk_density": u.kg / u.m**3, "grain_strength": u.Pa}
+        for key, unit in units.items():
+            if explicit[key] is not None:
+                regolith_values[key] = to_si(key, explicit[key], unit)
+            else:
+                value = getattr(entry, key)
+                regolith_values[key] = to_si(key, value.quantity, unit)
+                spreads[key] = _spread(value)
+    return Scene(
+        mass=mass_si, diameter=diameter_si, gravity=gravity_si, contact_speed=speed_si,
+        d1=d1_si, k=k_si, grain_size=grain_size, layer_thickness=layer, spreads=spreads, labels=labels,
+        notes=tuple(notes), **regolith_values,
+    )
