@@ -20,10 +20,11 @@ def to_si(name: str, value, unit: u.UnitBase, *, positive: bool = True, allow_ze
     if not allow_inf and np.any(np.isinf(number)):
         raise InputError(f"{name} is infinite")
     if positive:
+        bound = f"0 {unit:s}".strip()
         if allow_zero and np.any(number < 0):
-            raise InputError(f"{name} must be >= 0 {unit:s}, got {_show(number, unit)}")
+            raise InputError(f"{name} must be >= {bound}, got {_show(number, unit)}")
         if not allow_zero and np.any(number <= 0):
-            raise InputError(f"{name} must be > 0 {unit:s}, got {_show(number, unit)}")
+            raise InputError(f"{name} must be > {bound}, got {_show(number, unit)}")
     return float(number) if np.ndim(number) == 0 else number
 
 

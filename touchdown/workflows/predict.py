@@ -113,7 +113,7 @@ class Prediction:
             lines.append(f"  Monte Carlo        {self.samples} draws (seed {self.seed}): 5 / 50 / 95 %")
             for name in ("z_max", "t_stop", "peak_deceleration"):
                 p = self.percentiles[name]
-                lines.append(f"    {name:17s}{p['p5']:.4g} / {p['p50']:.4g} / {p['p95']:.4g} {_UNITS[name]:s}")
+                lines.append(f"    {name:19s}{p['p5']:.4g} / {p['p50']:.4g} / {p['p95']:.4g} {_UNITS[name]:s}")
         for warning in self.warnings:
             lines.append(f"  warning: {warning}")
         return "\n".join(lines)

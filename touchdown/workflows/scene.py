@@ -94,8 +94,8 @@ def build_scene(
     diameter_si = to_si("diameter", diameter if diameter is not None else probe_entry.contact_diameter.quantity, u.m)
 
     body_entry = None
+    body_name = body or (probe_entry.body if probe_entry is not None else None)
     if gravity is None:
-        body_name = body or (probe_entry.body if probe_entry is not None else None)
         if body_name is None:
             raise InputError("give --body NAME or --gravity (no probe to take a home body from)")
         body_entry = catalog.get("bodies", body_name)
@@ -122,7 +122,7 @@ def build_scene(
     if needs_regolith:
         entry = None
         if regolith is not None or any(v is None for v in explicit.values()):
-            name = regolith or (body_entry.name if body_entry is not None else None)
+            name = regolith or (body_entry.name if body_entry is not None else body_name)
             if name is None:
                 raise InputError("give --regolith NAME, or --friction, --bulk-density and --grain-strength")
             entry = catalog.get("regolith", name)

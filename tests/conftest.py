@@ -1,0 +1,20 @@
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))  # the mpmath oracle module
+
+
+@pytest.fixture(scope="session")
+def catalog():
+    from touchdown.catalogue import load_catalog
+
+    return load_catalog()
+
+
+@pytest.fixture(scope="session")
+def model():
+    from touchdown.physics import load_model
+
+    return load_model()

@@ -1,0 +1,3 @@
+from touchdown.cli import run
+
+run()

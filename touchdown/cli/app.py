@@ -1,0 +1,78 @@
+"""The touchdown command line: each command parses, calls one library function, and formats."""
+
+from __future__ import annotations
+
+import sys
+import traceback
+import warnings
+
+import click
+import typer
+from astropy.units import UnitsError
+
+from .. import __version__
+from ..exceptions import TouchdownError
+from .quantities import QuantityFormatError
+
+app = typer.Typer(
+    name="touchdown",
+    help="Planetary touchdown mission support: predict probe penetration into regolith from the hierarchical "
+    "granular drag model (Okubo & Katsuragi 2022).",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+_state = {"debug": False}
+
+
+def _version(value: bool):
+    if value:
+        typer.echo(f"touchdown {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def root(
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Print the version and exit."),
+    debug: bool = typer.Option(False, "--debug", help="Show tracebacks of errors."),
+):
+    """touchdown: planetary touchdown mission support."""
+    _state["debug"] = debug
+
+
+def _register():
+    from . import catalog, predict  # noqa: F401  (commands attach themselves to `app`)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI; return the exit code (0 success, 2 usage error, 1 data or physics error)."""
+    _register()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    _state["debug"] = "--debug" in argv
+    command = typer.main.get_command(app)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # results carry their warnings; the commands print them
+            command.main(args=argv, prog_name="touchdown", standalone_mode=False)
+    except click.exceptions.Exit as exc:
+        return exc.exit_code
+    except click.exceptions.Abort:
+        typer.echo("aborted", err=True)
+        return 1
+    except (click.UsageError, QuantityFormatError, UnitsError) as exc:
+        if _state["debug"]:
+            traceback.print_exc()
+        message = exc.format_message() if isinstance(exc, click.UsageError) else str(exc)
+        typer.echo(f"touchdown: usage error: {message}", err=True)
+        return 2
+    except (TouchdownError, ValueError, OSError) as exc:
+        if _state["debug"]:
+            traceback.print_exc()
+        typer.echo(f"touchdown: error: {exc}", err=True)
+        return 1
+    return 0
+
+
+def run() -> None:  # console-script entry point
+    sys.exit(main())

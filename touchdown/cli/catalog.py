@@ -1,0 +1,100 @@
+"""`touchdown catalog list|show|validate`."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from pathlib import Path
+from typing import Annotated, Optional
+
+import astropy.units as u
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from ..catalogue import KINDS, load_catalog, read_table
+from ..catalogue.summary import jsonable, list_rows, show_fields
+from .app import app
+
+catalog_app = typer.Typer(help="List, show and validate the regolith, body and probe catalogues.", no_args_is_help=True)
+app.add_typer(catalog_app, name="catalog")
+
+CatalogOption = Annotated[
+    Optional[list[Path]], typer.Option("--catalog", help="Extra ECSV catalogue adding or overriding entries (repeatable).")
+]
+
+
+def _cell(value) -> str:
+    if isinstance(value, u.Quantity):
+        return "" if value.value != value.value else f"{value.value:.4g} {value.unit:s}".strip()
+    return "" if value is None else str(value)
+
+
+@catalog_app.command("list")
+def list_command(
+    kind: Annotated[Optional[str], typer.Argument(help="regolith, bodies or probes (default: all three).")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+    as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV.")] = False,
+    catalog: CatalogOption = None,
+):
+    """List catalogue entries with their key values; assumed and placeholder values are flagged."""
+    if kind is not None and kind not in KINDS:
+        raise typer.BadParameter(f"'{kind}' is not one of {', '.join(KINDS)}", param_hint="KIND")
+    cat = load_catalog(catalog or [])
+    kinds = [kind] if kind else list(KINDS)
+    rows = {k: list_rows(cat, k) for k in kinds}
+    if as_json:
+        typer.echo(json.dumps({k: [{c: jsonable(v) for c, v in r.items()} for r in rs] for k, rs in rows.items()}, indent=2))
+        return
+    if as_csv:
+        buffer = io.StringIO()
+        for k, rs in rows.items():
+            header = ["kind"] + [f"{c} [{v.unit:s}]" if isinstance(v, u.Quantity) else c for c, v in rs[0].items()]
+            writer = csv.writer(buffer)
+            writer.writerow(header)
+            for r in rs:
+                writer.writerow([k] + [v.value if isinstance(v, u.Quantity) else ("" if v is None else v) for v in r.values()])
+        typer.echo(buffer.getvalue().rstrip("\n"))
+        return
+    console = Console(width=160)
+    for k, rs in rows.items():
+        table = Table(title=f"{k} ({len(rs)})", show_lines=False)
+        for column in rs[0]:
+            table.add_column(column)
+        for r in rs:
+            table.add_row(*(_cell(v) for v in r.values()))
+        console.print(table)
+
+
+@catalog_app.command("show")
+def show_command(
+    name: Annotated[str, typer.Argument(help="Entry name in any catalogue (case-insensitive; aliases such as 'glass', '67P').")],
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+    catalog: CatalogOption = None,
+):
+    """Show every field of one entry with its unit, error or range, status and source."""
+    kind, entry = load_catalog(catalog or []).find(name)
+    rows = show_fields(entry)
+    if as_json:
+        typer.echo(json.dumps({"kind": kind, "fields": [{k: jsonable(v) for k, v in r.items()} for r in rows]}, indent=2))
+        return
+    table = Table(title=f"{kind}: {entry.display_name}")
+    for column in ("field", "value", "error / range", "status", "source"):
+        table.add_column(column, overflow="fold")
+    for r in rows:
+        spread = ""
+        if r["error"] is not None:
+            spread = f"+- {_cell(r['error'])}"
+        elif r["low"] is not None or r["high"] is not None:
+            spread = f"{_cell(r['low']) or '?'} to {_cell(r['high']) or '?'}"
+        status = r["status"] + (" [ASSUMED]" if r["assumed"] else " [PLACEHOLDER]" if r["placeholder"] else "")
+        table.add_row(r["field"], _cell(r["value"]), spread, status, r["source"])
+    Console(width=160).print(table)
+
+
+@catalog_app.command("validate")
+def validate_command(path: Annotated[Path, typer.Argument(help="ECSV catalogue to check.")]):
+    """Check a user catalogue: columns, units, numbers, signs and unique names. Exit 1 with the first problem."""
+    table = read_table(path)
+    typer.echo(f"{path}: valid {table.meta['_kind']} catalogue with {len(table)} entries")

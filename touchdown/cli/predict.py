@@ -1,0 +1,61 @@
+"""`touchdown predict`: one scene, or a batch of scenarios from a CSV file."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Optional
+
+import astropy.units as u
+import typer
+
+from ..catalogue import load_catalog
+from ..physics import load_model
+from ..workflows import build_scene, predict
+from .app import app
+from .quantities import parse_number, parse_quantity
+
+_ACCEL = u.m / u.s**2
+
+
+@app.command("predict")
+def predict_command(
+    body: Annotated[Optional[str], typer.Option(help="Body name (default: the probe's home body).")] = None,
+    gravity: Annotated[Optional[str], typer.Option(help="Surface gravity, e.g. '1.2e-4 m/s2' or '0.38 g0' (bare: m/s2).")] = None,
+    probe: Annotated[Optional[str], typer.Option(help="Probe name (default: mascot).")] = None,
+    mass: Annotated[Optional[str], typer.Option(help="Probe mass, e.g. '10 kg' (bare: kg).")] = None,
+    diameter: Annotated[Optional[str], typer.Option(help="Contact diameter, e.g. '32.5 cm' (bare: m).")] = None,
+    regolith: Annotated[Optional[str], typer.Option(help="Regolith name (default: the body's analogue).")] = None,
+    friction: Annotated[Optional[str], typer.Option(help="Friction coefficient mu (dimensionless).")] = None,
+    bulk_density: Annotated[Optional[str], typer.Option(help="Bulk density, e.g. '1.5 g/cm3' (bare: kg/m3).")] = None,
+    grain_strength: Annotated[Optional[str], typer.Option(help="Grain strength Y_g, e.g. '240 kPa' (bare: Pa).")] = None,
+    speed: Annotated[Optional[str], typer.Option(help="Contact speed, e.g. '0.11 m/s' (bare: m/s; default: the probe's nominal).")] = None,
+    d1: Annotated[Optional[str], typer.Option(help="Override the inertial drag length d1 (bare: m).")] = None,
+    k: Annotated[Optional[str], typer.Option(help="Override the depth-drag coefficient k (bare: kg/s2).")] = None,
+    samples: Annotated[int, typer.Option(min=0, help="Monte Carlo draws over the uncertainties (0: none).")] = 0,
+    seed: Annotated[Optional[int], typer.Option(help="Seed of the Monte Carlo draws.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON (SI values with units).")] = False,
+    plot: Annotated[Optional[Path], typer.Option(help="Write a figure of z(t), v(z), a(t) to this file (.png, .pdf, .svg).")] = None,
+    model: Annotated[Optional[Path], typer.Option(help="Model-constants TOML file (default: the shipped okubo2022.toml).")] = None,
+    catalog: Annotated[Optional[list[Path]], typer.Option("--catalog", help="Extra ECSV catalogue (repeatable).")] = None,
+):
+    """Predict how a probe penetrates a body's surface (with no options: MASCOT on Ryugu)."""
+    scene = build_scene(
+        load_catalog(catalog or []),
+        probe=probe, body=body, regolith=regolith,
+        gravity=parse_quantity(gravity, _ACCEL, "--gravity"),
+        mass=parse_quantity(mass, u.kg, "--mass"),
+        diameter=parse_quantity(diameter, u.m, "--diameter"),
+        friction=parse_number(friction, "--friction"),
+        bulk_density=parse_quantity(bulk_density, u.kg / u.m**3, "--bulk-density"),
+        grain_strength=parse_quantity(grain_strength, u.Pa, "--grain-strength"),
+        contact_speed=parse_quantity(speed, u.m / u.s, "--speed"),
+        d1=parse_quantity(d1, u.m, "--d1"),
+        k=parse_quantity(k, u.kg / u.s**2, "--k"),
+    )
+    result = predict(scene, load_model(model), samples=samples, seed=seed)
+    if plot is not None:
+        from ..plots import plot_prediction
+
+        plot_prediction(result, plot)
+    typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())

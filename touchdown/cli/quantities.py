@@ -1,0 +1,53 @@
+"""Reading quantities given on the command line as strings such as "0.11 m/s", "12 cm" or "1.2e-4 m/s2"."""
+
+from __future__ import annotations
+
+import re
+
+import astropy.units as u
+from astropy.constants import g0
+
+from ..exceptions import InputError
+
+#: Units astropy does not know by these names.
+_EXTRA_UNITS = {"g0": g0.value * u.m / u.s**2, "g_0": g0.value * u.m / u.s**2}
+
+
+_NUMBER = re.compile(r"^([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*)$")
+
+
+class QuantityFormatError(ValueError):
+    """A string that is not a number with a unit of the right dimension (a usage error)."""
+
+
+def parse_quantity(text: str | None, unit: u.UnitBase, name: str) -> u.Quantity | None:
+    """``text`` as a Quantity convertible to ``unit``; a bare number is read in ``unit`` (SI)."""
+    if text is None:
+        return None
+    raw = text.strip()
+    try:
+        return float(raw) * unit
+    except ValueError:
+        pass
+    match = _NUMBER.match(raw)
+    if match is None:
+        raise QuantityFormatError(f"{name}: '{text}' is not a number followed by a unit (e.g. '1.5 {unit:s}')")
+    value, unit_text = float(match.group(1)), match.group(2).strip()
+    try:
+        given = _EXTRA_UNITS[unit_text] if unit_text in _EXTRA_UNITS else u.Unit(unit_text)
+    except ValueError:
+        raise QuantityFormatError(f"{name}: unknown unit '{unit_text}'") from None
+    quantity = value * given
+    if not quantity.unit.is_equivalent(unit):
+        kind = unit.physical_type if unit != u.one else "dimensionless"
+        raise QuantityFormatError(f"{name}: '{text}' is not a {kind} (expected a value convertible to {unit:s})")
+    return quantity.to(unit)
+
+
+def parse_number(text: str | None, name: str) -> float | None:
+    """A dimensionless number (a bare number, or one with a dimensionless unit)."""
+    q = parse_quantity(text, u.one, name)
+    return None if q is None else float(q.value)
+
+
+__all__ = ["InputError", "QuantityFormatError", "parse_number", "parse_quantity"]

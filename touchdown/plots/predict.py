@@ -1,0 +1,39 @@
+"""Figures of a prediction: depth against time, speed against depth, deceleration against time."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import astropy.units as u
+
+
+def plot_prediction(prediction, path: str | Path) -> Path:
+    """Write a three-panel figure (z(t), v(z), a(t)) of ``prediction`` to ``path`` (format from the extension)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path_data = prediction.trajectory()
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), constrained_layout=True)
+    title = f"{prediction.regime}; z_max = {prediction.z_max.to(u.mm):.3g}, t_stop = {prediction.t_stop:.3g}"
+    if not path_data:
+        for ax in axes:
+            ax.text(0.5, 0.5, "no stop (k = 0)", ha="center", va="center", transform=ax.transAxes)
+    else:
+        t = path_data["time"].to_value(u.s)
+        z = path_data["depth"].to_value(u.mm)
+        v = path_data["velocity"].to_value(u.m / u.s)
+        a = path_data["acceleration"].to_value(u.m / u.s**2)
+        axes[0].plot(t, z)
+        axes[0].set(xlabel="time since contact [s]", ylabel="depth z [mm]", title="z(t)")
+        axes[0].invert_yaxis()
+        axes[1].plot(z, v)
+        axes[1].set(xlabel="depth z [mm]", ylabel="speed v [m/s]", title="v(z)")
+        axes[2].plot(t, -a)
+        axes[2].set(xlabel="time since contact [s]", ylabel="deceleration [m/s$^2$]", title="deceleration(t)")
+    fig.suptitle(title, fontsize=10)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
