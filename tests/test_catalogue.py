@@ -21,16 +21,22 @@ TABLE1 = {
 }
 # name: (GM m3/s2, g m/s2, g_min, g_max) from the body reference (nan: not given)
 BODIES = {
-    "ryugu": (30.0, 1.50e-4, 0.93e-4, 1.57e-4), "bennu": (4.892, 8.15e-5, 1.5e-5, 7.9e-5),
-    "comet_67p": (666.2, 2.4e-4, math.nan, math.nan), "phobos": (7.127e5, 5.8e-3, 1.9e-3, 8.4e-3),
-    "moon": (4.9028e12, 1.62, math.nan, math.nan), "mars": (4.282837e13, 3.73, 3.69, 3.73),
+    "ryugu": (30.0, 1.50e-4, 0.93e-4, 1.57e-4),
+    "bennu": (4.892, 8.15e-5, 1.5e-5, 7.9e-5),
+    "comet_67p": (666.2, 2.4e-4, math.nan, math.nan),
+    "phobos": (7.127e5, 5.8e-3, 1.9e-3, 8.4e-3),
+    "moon": (4.9028e12, 1.62, math.nan, math.nan),
+    "mars": (4.282837e13, 3.73, 3.69, 3.73),
     "earth_lab": (3.986004418e14, 9.80665, 9.78, 9.83),
 }
 # name: (mass kg, contact diameter m, nominal speed m/s or nan, home body)
 PROBES = {
-    "mascot": (10, 0.325, 0.11, "ryugu"), "philae": (100, 1.0, 1.0, "comet_67p"),
-    "osiris_rex_tagsam": (1300, 0.32, 0.10, "bennu"), "okubo2022_sphere": (1.126e-3, 0.0127, math.nan, "earth_lab"),
-    "huygens": (200, 1.3, 4.6, "titan"), "juventas": (12, 0.253, 0.05, "dimorphos"),
+    "mascot": (10, 0.325, 0.11, "ryugu"),
+    "philae": (100, 1.0, 1.0, "comet_67p"),
+    "osiris_rex_tagsam": (1300, 0.32, 0.10, "bennu"),
+    "okubo2022_sphere": (1.126e-3, 0.0127, math.nan, "earth_lab"),
+    "huygens": (200, 1.3, 4.6, "titan"),
+    "juventas": (12, 0.253, 0.05, "dimorphos"),
 }
 PRINTED = 1e-12  # values are transcribed digit for digit: only float rounding may differ
 
@@ -110,8 +116,9 @@ def test_table2_experiments_load_in_si():
     assert sum(~(table["d1"] == table["d1"])) == 6  # six rows with z_max < 2 mm were not fitted
 
 
-@pytest.mark.parametrize("name, key", [("Glass", "glass_beads"), ("67P", "comet_67p"), ("RYUGU", "ryugu"),
-                                        ("s850c01h", "S850C01h")])
+@pytest.mark.parametrize(
+    "name, key", [("Glass", "glass_beads"), ("67P", "comet_67p"), ("RYUGU", "ryugu"), ("s850c01h", "S850C01h")]
+)
 def test_names_are_case_insensitive_with_aliases(catalog, name, key):
     kind, entry = catalog.find(name)
     assert entry.name == key
@@ -152,10 +159,19 @@ def test_user_catalogue_adds_and_overrides(tmp_path):
 @pytest.mark.parametrize(
     "edit, message",
     [
-        (lambda t: t.replace("# - {name: grain_strength, unit: Pa, datatype: float64}\n", "").replace(" grain_strength", "").replace(" 1e6", ""),
-         "cannot tell which catalogue|missing column 'grain_strength'"),
+        (
+            lambda t: (
+                t.replace("# - {name: grain_strength, unit: Pa, datatype: float64}\n", "")
+                .replace(" grain_strength", "")
+                .replace(" 1e6", "")
+            ),
+            "cannot tell which catalogue|missing column 'grain_strength'",
+        ),
         (lambda t: t.replace("unit: Pa", "unit: m"), "column 'grain_strength' has unit 'm'"),
-        (lambda t: t.replace("{name: bulk_density, unit: kg / m3,", "{name: bulk_density,"), "column 'bulk_density' has no unit"),
+        (
+            lambda t: t.replace("{name: bulk_density, unit: kg / m3,", "{name: bulk_density,"),
+            "column 'bulk_density' has no unit",
+        ),
         (lambda t: t + "lab_sand 0.5 1500 1e6\n", "row 2, column 'name': duplicate name 'lab_sand'"),
         (lambda t: t.replace("1600 1e6", "dense 1e6"), "row 1, column 'bulk_density': 'dense' is not a number"),
         (lambda t: t.replace("1600 1e6", "-1600 1e6"), r"row 1 \('lab_sand'\), column 'bulk_density': must be > 0"),
@@ -181,8 +197,9 @@ name mass contact_diameter
 """
 
 
-@pytest.mark.parametrize("row, column", [("lander 0 0.3", "mass"), ("lander 5 0", "contact_diameter"),
-                                         ("lander -5 0.3", "mass")])
+@pytest.mark.parametrize(
+    "row, column", [("lander 0 0.3", "mass"), ("lander 5 0", "contact_diameter"), ("lander -5 0.3", "mass")]
+)
 def test_zero_or_negative_mass_and_diameter_rejected(tmp_path, row, column):
     with pytest.raises(CatalogError, match=f"row 1 .*column '{column}': must be > 0"):
         read_table(_write(tmp_path, PROBE + row + "\n"))
@@ -192,11 +209,13 @@ def test_catalogues_are_not_read_at_import():
     import subprocess
     import sys
 
-    code = ("import astropy.table as T\n"
-            "def refuse(*a, **k): raise RuntimeError('catalogue read at import')\n"
-            "T.Table.read = refuse\n"
-            "import touchdown, touchdown.catalogue, touchdown.workflows, touchdown.cli, touchdown.plots\n"
-            "print('ok')")
+    code = (
+        "import astropy.table as T\n"
+        "def refuse(*a, **k): raise RuntimeError('catalogue read at import')\n"
+        "T.Table.read = refuse\n"
+        "import touchdown, touchdown.catalogue, touchdown.workflows, touchdown.cli, touchdown.plots\n"
+        "print('ok')"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "ok"

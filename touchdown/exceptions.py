@@ -32,3 +32,7 @@ class ConvergenceError(TouchdownError, RuntimeError):
 
 class DomainWarning(UserWarning):
     """A scene outside the domain in which the model was calibrated; the result may be unreliable."""
+
+
+class AssumedValueWarning(UserWarning):
+    """A scene uses a catalogue value that is an assumption or a placeholder, not a measurement."""

@@ -34,20 +34,33 @@ _SCHEMA: dict[str, dict[str, tuple[u.UnitBase, str | None]]] = {
 }
 _OPTIONAL: dict[str, dict[str, tuple[u.UnitBase, str | None]]] = {
     "regolith": {
-        **{f"{q}_{s}": (unit, "nonnegative") for q, unit in
-           (("friction", u.one), ("bulk_density", _DENSITY), ("grain_strength", u.Pa), ("packing_fraction", u.one))
-           for s in ("err", "low", "high")},
+        **{
+            f"{q}_{s}": (unit, "nonnegative")
+            for q, unit in (
+                ("friction", u.one),
+                ("bulk_density", _DENSITY),
+                ("grain_strength", u.Pa),
+                ("packing_fraction", u.one),
+            )
+            for s in ("err", "low", "high")
+        },
         "packing_fraction": (u.one, "nonnegative"),
-        "grain_size_min": (u.m, "nonnegative"), "grain_size_max": (u.m, "nonnegative"),
+        "grain_size_min": (u.m, "nonnegative"),
+        "grain_size_max": (u.m, "nonnegative"),
         "layer_thickness": (u.m, "nonnegative"),
     },
     "bodies": {
-        "gravity_min": (u.m / u.s**2, "nonnegative"), "gravity_max": (u.m / u.s**2, "nonnegative"),
-        "gm": (u.m**3 / u.s**2, "positive"), "radius": (u.m, "positive"), "bulk_density": (_DENSITY, "positive"),
-        "escape_speed": (u.m / u.s, "nonnegative"), "rotation_period": (u.h, "positive"),
+        "gravity_min": (u.m / u.s**2, "nonnegative"),
+        "gravity_max": (u.m / u.s**2, "nonnegative"),
+        "gm": (u.m**3 / u.s**2, "positive"),
+        "radius": (u.m, "positive"),
+        "bulk_density": (_DENSITY, "positive"),
+        "escape_speed": (u.m / u.s, "nonnegative"),
+        "rotation_period": (u.h, "positive"),
     },
     "probes": {
-        "contact_speed": (u.m / u.s, "nonnegative"), "contact_speed_min": (u.m / u.s, "nonnegative"),
+        "contact_speed": (u.m / u.s, "nonnegative"),
+        "contact_speed_min": (u.m / u.s, "nonnegative"),
         "contact_speed_max": (u.m / u.s, "nonnegative"),
     },
 }
@@ -55,10 +68,21 @@ _SHIPPED = {"regolith": "regolith.ecsv", "bodies": "bodies.ecsv", "probes": "pro
 
 #: Short names people use, mapped to catalogue keys (lookups are case-insensitive besides).
 ALIASES = {
-    "glass": "glass_beads", "beads": "glass_beads", "67p": "comet_67p", "churyumov-gerasimenko": "comet_67p",
-    "67p/c-g": "comet_67p", "earth": "earth_lab", "lab": "earth_lab", "luna": "moon", "tagsam": "osiris_rex_tagsam",
-    "osiris-rex": "osiris_rex_tagsam", "minerva": "minerva_ii_1", "hayabusa2": "hayabusa2_horn",
-    "hayabusa": "hayabusa_horn", "okubo": "okubo2022_sphere", "sphere": "okubo2022_sphere",
+    "glass": "glass_beads",
+    "beads": "glass_beads",
+    "67p": "comet_67p",
+    "churyumov-gerasimenko": "comet_67p",
+    "67p/c-g": "comet_67p",
+    "earth": "earth_lab",
+    "lab": "earth_lab",
+    "luna": "moon",
+    "tagsam": "osiris_rex_tagsam",
+    "osiris-rex": "osiris_rex_tagsam",
+    "minerva": "minerva_ii_1",
+    "hayabusa2": "hayabusa2_horn",
+    "hayabusa": "hayabusa_horn",
+    "okubo": "okubo2022_sphere",
+    "sphere": "okubo2022_sphere",
 }
 
 
@@ -139,7 +163,9 @@ def read_table(path: Path, kind: str | None = None) -> Table:
         raise CatalogError(f"{path}: missing column 'name'")
     for column, (unit, rule) in _SCHEMA[kind].items():
         if column not in table.colnames:
-            raise CatalogError(f"{path}: missing column '{column}' (a {kind} catalogue needs it, in {unit or 'no unit'})")
+            raise CatalogError(
+                f"{path}: missing column '{column}' (a {kind} catalogue needs it, in {unit or 'no unit'})"
+            )
         _check_column(path, table, column, unit, rule, required=True)
     for column, (unit, rule) in _OPTIONAL[kind].items():
         if column in table.colnames:
@@ -245,25 +271,38 @@ def _records(kind: str, table: Table, origin: str) -> dict:
 def _regolith(t, i, origin) -> Regolith:
     packing = _value(t, i, "packing_fraction") if _q(t, i, "packing_fraction") is not None else None
     return Regolith(
-        name=_s(t, i, "name"), display_name=_s(t, i, "display_name") or _s(t, i, "name"), kind=_s(t, i, "kind"),
-        friction=_value(t, i, "friction"), bulk_density=_value(t, i, "bulk_density"),
-        grain_strength=_value(t, i, "grain_strength"), packing_fraction=packing,
-        grain_size_min=_q(t, i, "grain_size_min"), grain_size_max=_q(t, i, "grain_size_max"),
-        grain_size_status=_s(t, i, "grain_size_status"), layer_thickness=_q(t, i, "layer_thickness"),
-        layer_thickness_status=_s(t, i, "layer_thickness_status"), flags=_s(t, i, "flags"), notes=_s(t, i, "notes"),
+        name=_s(t, i, "name"),
+        display_name=_s(t, i, "display_name") or _s(t, i, "name"),
+        kind=_s(t, i, "kind"),
+        friction=_value(t, i, "friction"),
+        bulk_density=_value(t, i, "bulk_density"),
+        grain_strength=_value(t, i, "grain_strength"),
+        packing_fraction=packing,
+        grain_size_min=_q(t, i, "grain_size_min"),
+        grain_size_max=_q(t, i, "grain_size_max"),
+        grain_size_status=_s(t, i, "grain_size_status"),
+        layer_thickness=_q(t, i, "layer_thickness"),
+        layer_thickness_status=_s(t, i, "layer_thickness_status"),
+        flags=_s(t, i, "flags"),
+        notes=_s(t, i, "notes"),
         origin=origin,
     )
 
 
 def _body(t, i, origin) -> Body:
     return Body(
-        name=_s(t, i, "name"), display_name=_s(t, i, "display_name") or _s(t, i, "name"),
+        name=_s(t, i, "name"),
+        display_name=_s(t, i, "display_name") or _s(t, i, "name"),
         gravity=_value(t, i, "gravity", source_column="sources"),
-        gravity_min=_q(t, i, "gravity_min"), gravity_max=_q(t, i, "gravity_max"),
+        gravity_min=_q(t, i, "gravity_min"),
+        gravity_max=_q(t, i, "gravity_max"),
         gm=_value(t, i, "gm", source_column="sources") if _q(t, i, "gm") is not None else None,
         radius=_value(t, i, "radius", source_column="sources") if _q(t, i, "radius") is not None else None,
-        bulk_density=_q(t, i, "bulk_density"), escape_speed=_q(t, i, "escape_speed"),
-        rotation_period=_q(t, i, "rotation_period"), notes=_s(t, i, "notes"), sources=_s(t, i, "sources"),
+        bulk_density=_q(t, i, "bulk_density"),
+        escape_speed=_q(t, i, "escape_speed"),
+        rotation_period=_q(t, i, "rotation_period"),
+        notes=_s(t, i, "notes"),
+        sources=_s(t, i, "sources"),
         origin=origin,
     )
 
@@ -271,11 +310,18 @@ def _body(t, i, origin) -> Body:
 def _probe(t, i, origin) -> Probe:
     speed = _q(t, i, "contact_speed")
     return Probe(
-        name=_s(t, i, "name"), display_name=_s(t, i, "display_name") or _s(t, i, "name"), body=_s(t, i, "body"),
+        name=_s(t, i, "name"),
+        display_name=_s(t, i, "display_name") or _s(t, i, "name"),
+        body=_s(t, i, "body"),
         mass=_value(t, i, "mass", source_column="sources"),
         contact_diameter=_value(t, i, "contact_diameter", status_column="diameter_status", source_column="sources"),
         shape=_s(t, i, "shape"),
-        contact_speed=None if speed is None else _value(t, i, "contact_speed", status_column="speed_status", source_column="sources"),
-        contact_speed_min=_q(t, i, "contact_speed_min"), contact_speed_max=_q(t, i, "contact_speed_max"),
-        notes=_s(t, i, "notes"), sources=_s(t, i, "sources"), origin=origin,
+        contact_speed=None
+        if speed is None
+        else _value(t, i, "contact_speed", status_column="speed_status", source_column="sources"),
+        contact_speed_min=_q(t, i, "contact_speed_min"),
+        contact_speed_max=_q(t, i, "contact_speed_max"),
+        notes=_s(t, i, "notes"),
+        sources=_s(t, i, "sources"),
+        origin=origin,
     )

@@ -55,12 +55,33 @@ def show_fields(entry) -> list[dict]:
     for f in fields(entry):
         value = getattr(entry, f.name)
         if isinstance(value, Value):
-            rows.append({"field": f.name, "value": value.quantity, "error": value.error, "low": value.low,
-                         "high": value.high, "status": value.status, "source": value.source,
-                         "assumed": value.assumed, "placeholder": value.placeholder})
+            rows.append(
+                {
+                    "field": f.name,
+                    "value": value.quantity,
+                    "error": value.error,
+                    "low": value.low,
+                    "high": value.high,
+                    "status": value.status,
+                    "source": value.source,
+                    "assumed": value.assumed,
+                    "placeholder": value.placeholder,
+                }
+            )
         elif value not in (None, ""):
-            rows.append({"field": f.name, "value": value, "error": None, "low": None, "high": None,
-                         "status": "", "source": "", "assumed": False, "placeholder": False})
+            rows.append(
+                {
+                    "field": f.name,
+                    "value": value,
+                    "error": None,
+                    "low": None,
+                    "high": None,
+                    "status": "",
+                    "source": "",
+                    "assumed": False,
+                    "placeholder": False,
+                }
+            )
     return rows
 
 

@@ -6,9 +6,9 @@ import sys
 import traceback
 import warnings
 
-import click
 import typer
 from astropy.units import UnitsError
+from typer.exceptions import TyperException
 
 from .. import __version__
 from ..exceptions import TouchdownError
@@ -34,7 +34,9 @@ def _version(value: bool):
 
 @app.callback()
 def root(
-    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Print the version and exit."),
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
     debug: bool = typer.Option(False, "--debug", help="Show tracebacks of errors."),
 ):
     """touchdown: planetary touchdown mission support."""
@@ -54,16 +56,16 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # results carry their warnings; the commands print them
-            command.main(args=argv, prog_name="touchdown", standalone_mode=False)
-    except click.exceptions.Exit as exc:
+            code = command.main(args=argv, prog_name="touchdown", standalone_mode=False)
+    except typer.Exit as exc:
         return exc.exit_code
-    except click.exceptions.Abort:
+    except typer.Abort:
         typer.echo("aborted", err=True)
         return 1
-    except (click.UsageError, QuantityFormatError, UnitsError) as exc:
+    except (TyperException, QuantityFormatError, UnitsError) as exc:  # typer's usage errors derive from TyperException
         if _state["debug"]:
             traceback.print_exc()
-        message = exc.format_message() if isinstance(exc, click.UsageError) else str(exc)
+        message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
         typer.echo(f"touchdown: usage error: {message}", err=True)
         return 2
     except (TouchdownError, ValueError, OSError) as exc:
@@ -71,7 +73,7 @@ def main(argv: list[str] | None = None) -> int:
             traceback.print_exc()
         typer.echo(f"touchdown: error: {exc}", err=True)
         return 1
-    return 0
+    return code if isinstance(code, int) else 0
 
 
 def run() -> None:  # console-script entry point

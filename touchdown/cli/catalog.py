@@ -6,7 +6,7 @@ import csv
 import io
 import json
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import astropy.units as u
 import typer
@@ -21,7 +21,7 @@ catalog_app = typer.Typer(help="List, show and validate the regolith, body and p
 app.add_typer(catalog_app, name="catalog")
 
 CatalogOption = Annotated[
-    Optional[list[Path]], typer.Option("--catalog", help="Extra ECSV catalogue adding or overriding entries (repeatable).")
+    list[Path] | None, typer.Option("--catalog", help="Extra ECSV catalogue adding or overriding entries (repeatable).")
 ]
 
 
@@ -33,7 +33,7 @@ def _cell(value) -> str:
 
 @catalog_app.command("list")
 def list_command(
-    kind: Annotated[Optional[str], typer.Argument(help="regolith, bodies or probes (default: all three).")] = None,
+    kind: Annotated[str | None, typer.Argument(help="regolith, bodies or probes (default: all three).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV.")] = False,
     catalog: CatalogOption = None,
@@ -45,7 +45,9 @@ def list_command(
     kinds = [kind] if kind else list(KINDS)
     rows = {k: list_rows(cat, k) for k in kinds}
     if as_json:
-        typer.echo(json.dumps({k: [{c: jsonable(v) for c, v in r.items()} for r in rs] for k, rs in rows.items()}, indent=2))
+        typer.echo(
+            json.dumps({k: [{c: jsonable(v) for c, v in r.items()} for r in rs] for k, rs in rows.items()}, indent=2)
+        )
         return
     if as_csv:
         buffer = io.StringIO()
@@ -54,7 +56,9 @@ def list_command(
             writer = csv.writer(buffer)
             writer.writerow(header)
             for r in rs:
-                writer.writerow([k] + [v.value if isinstance(v, u.Quantity) else ("" if v is None else v) for v in r.values()])
+                writer.writerow(
+                    [k] + [v.value if isinstance(v, u.Quantity) else ("" if v is None else v) for v in r.values()]
+                )
         typer.echo(buffer.getvalue().rstrip("\n"))
         return
     console = Console(width=160)
@@ -69,7 +73,9 @@ def list_command(
 
 @catalog_app.command("show")
 def show_command(
-    name: Annotated[str, typer.Argument(help="Entry name in any catalogue (case-insensitive; aliases such as 'glass', '67P').")],
+    name: Annotated[
+        str, typer.Argument(help="Entry name in any catalogue (case-insensitive; aliases such as 'glass', '67P').")
+    ],
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
     catalog: CatalogOption = None,
 ):
@@ -77,7 +83,9 @@ def show_command(
     kind, entry = load_catalog(catalog or []).find(name)
     rows = show_fields(entry)
     if as_json:
-        typer.echo(json.dumps({"kind": kind, "fields": [{k: jsonable(v) for k, v in r.items()} for r in rows]}, indent=2))
+        typer.echo(
+            json.dumps({"kind": kind, "fields": [{k: jsonable(v) for k, v in r.items()} for r in rows]}, indent=2)
+        )
         return
     table = Table(title=f"{kind}: {entry.display_name}")
     for column in ("field", "value", "error / range", "status", "source"):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import astropy.units as u
 import typer
@@ -20,29 +20,39 @@ _ACCEL = u.m / u.s**2
 
 @app.command("predict")
 def predict_command(
-    body: Annotated[Optional[str], typer.Option(help="Body name (default: the probe's home body).")] = None,
-    gravity: Annotated[Optional[str], typer.Option(help="Surface gravity, e.g. '1.2e-4 m/s2' or '0.38 g0' (bare: m/s2).")] = None,
-    probe: Annotated[Optional[str], typer.Option(help="Probe name (default: mascot).")] = None,
-    mass: Annotated[Optional[str], typer.Option(help="Probe mass, e.g. '10 kg' (bare: kg).")] = None,
-    diameter: Annotated[Optional[str], typer.Option(help="Contact diameter, e.g. '32.5 cm' (bare: m).")] = None,
-    regolith: Annotated[Optional[str], typer.Option(help="Regolith name (default: the body's analogue).")] = None,
-    friction: Annotated[Optional[str], typer.Option(help="Friction coefficient mu (dimensionless).")] = None,
-    bulk_density: Annotated[Optional[str], typer.Option(help="Bulk density, e.g. '1.5 g/cm3' (bare: kg/m3).")] = None,
-    grain_strength: Annotated[Optional[str], typer.Option(help="Grain strength Y_g, e.g. '240 kPa' (bare: Pa).")] = None,
-    speed: Annotated[Optional[str], typer.Option(help="Contact speed, e.g. '0.11 m/s' (bare: m/s; default: the probe's nominal).")] = None,
-    d1: Annotated[Optional[str], typer.Option(help="Override the inertial drag length d1 (bare: m).")] = None,
-    k: Annotated[Optional[str], typer.Option(help="Override the depth-drag coefficient k (bare: kg/s2).")] = None,
+    body: Annotated[str | None, typer.Option(help="Body name (default: the probe's home body).")] = None,
+    gravity: Annotated[
+        str | None, typer.Option(help="Surface gravity, e.g. '1.2e-4 m/s2' or '0.38 g0' (bare: m/s2).")
+    ] = None,
+    probe: Annotated[str | None, typer.Option(help="Probe name (default: mascot).")] = None,
+    mass: Annotated[str | None, typer.Option(help="Probe mass, e.g. '10 kg' (bare: kg).")] = None,
+    diameter: Annotated[str | None, typer.Option(help="Contact diameter, e.g. '32.5 cm' (bare: m).")] = None,
+    regolith: Annotated[str | None, typer.Option(help="Regolith name (default: the body's analogue).")] = None,
+    friction: Annotated[str | None, typer.Option(help="Friction coefficient mu (dimensionless).")] = None,
+    bulk_density: Annotated[str | None, typer.Option(help="Bulk density, e.g. '1.5 g/cm3' (bare: kg/m3).")] = None,
+    grain_strength: Annotated[str | None, typer.Option(help="Grain strength Y_g, e.g. '240 kPa' (bare: Pa).")] = None,
+    speed: Annotated[
+        str | None, typer.Option(help="Contact speed, e.g. '0.11 m/s' (bare: m/s; default: the probe's nominal).")
+    ] = None,
+    d1: Annotated[str | None, typer.Option(help="Override the inertial drag length d1 (bare: m).")] = None,
+    k: Annotated[str | None, typer.Option(help="Override the depth-drag coefficient k (bare: kg/s2).")] = None,
     samples: Annotated[int, typer.Option(min=0, help="Monte Carlo draws over the uncertainties (0: none).")] = 0,
-    seed: Annotated[Optional[int], typer.Option(help="Seed of the Monte Carlo draws.")] = None,
+    seed: Annotated[int | None, typer.Option(help="Seed of the Monte Carlo draws.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON (SI values with units).")] = False,
-    plot: Annotated[Optional[Path], typer.Option(help="Write a figure of z(t), v(z), a(t) to this file (.png, .pdf, .svg).")] = None,
-    model: Annotated[Optional[Path], typer.Option(help="Model-constants TOML file (default: the shipped okubo2022.toml).")] = None,
-    catalog: Annotated[Optional[list[Path]], typer.Option("--catalog", help="Extra ECSV catalogue (repeatable).")] = None,
+    plot: Annotated[
+        Path | None, typer.Option(help="Write a figure of z(t), v(z), a(t) to this file (.png, .pdf, .svg).")
+    ] = None,
+    model: Annotated[
+        Path | None, typer.Option(help="Model-constants TOML file (default: the shipped okubo2022.toml).")
+    ] = None,
+    catalog: Annotated[list[Path] | None, typer.Option("--catalog", help="Extra ECSV catalogue (repeatable).")] = None,
 ):
     """Predict how a probe penetrates a body's surface (with no options: MASCOT on Ryugu)."""
     scene = build_scene(
         load_catalog(catalog or []),
-        probe=probe, body=body, regolith=regolith,
+        probe=probe,
+        body=body,
+        regolith=regolith,
         gravity=parse_quantity(gravity, _ACCEL, "--gravity"),
         mass=parse_quantity(mass, u.kg, "--mass"),
         diameter=parse_quantity(diameter, u.m, "--diameter"),

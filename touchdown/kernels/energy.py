@@ -42,7 +42,9 @@ def energy_budget(mass, d1, k, gravity, contact_speed, z_max) -> EnergyBudget:
 
     Inputs as in :func:`touchdown.kernels.penetration` (k > 0) plus ``z_max`` [m] from it; energies in J.
     """
-    m, d1, k, g, v0, z = np.broadcast_arrays(*(np.asarray(a, float) for a in (mass, d1, k, gravity, contact_speed, z_max)))
+    m, d1, k, g, v0, z = np.broadcast_arrays(
+        *(np.asarray(a, float) for a in (mass, d1, k, gravity, contact_speed, z_max))
+    )
     kinetic = 0.5 * m * v0**2
     gravity_work = m * g * z
     depth = 0.5 * k * z**2

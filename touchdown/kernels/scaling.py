@@ -12,7 +12,13 @@ def equivalent_density(mass, diameter):
 
 def inertial_length_rigid(friction, bulk_density, probe_density, diameter):
     """d1s = (0.25/mu) (rho_p/rho_g) D_p [m]."""
-    return 0.25 / np.asarray(friction, float) * np.asarray(probe_density, float) / np.asarray(bulk_density, float) * diameter
+    return (
+        0.25
+        / np.asarray(friction, float)
+        * np.asarray(probe_density, float)
+        / np.asarray(bulk_density, float)
+        * diameter
+    )
 
 
 def depth_drag_rigid(friction, bulk_density, probe_density, mass, gravity, diameter):
@@ -41,8 +47,20 @@ def froude_number(contact_speed, gravity, diameter):
         return np.asarray(contact_speed, float) ** 2 / (np.asarray(gravity, float) * diameter)
 
 
-def drag_parameters(mass, diameter, gravity, contact_speed, friction, bulk_density, grain_strength,
-                    coefficient, exponent, rigid_ratio, d1_factor, reference_pressure):
+def drag_parameters(
+    mass,
+    diameter,
+    gravity,
+    contact_speed,
+    friction,
+    bulk_density,
+    grain_strength,
+    coefficient,
+    exponent,
+    rigid_ratio,
+    d1_factor,
+    reference_pressure,
+):
     """d1 [m], k [kg/s2], d1s [m], k_s [kg/s2], k/k_s and Pi' of the hierarchical drag law (arrays broadcast)."""
     rho_p = equivalent_density(mass, diameter)
     d1s = inertial_length_rigid(friction, bulk_density, rho_p, diameter)

@@ -16,11 +16,11 @@ from .stopping import (
     _GK_NODES,
     _GK_WEIGHTS,
     _feature_edges,
+    _h_end,
+    _h_start,
     penetration,
     stop_depth_dimensionless,
     time_integrand,
-    _h_end,
-    _h_start,
 )
 
 
@@ -52,7 +52,9 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400) -> Trajectory:
     x_star = float(stop_depth_dimensionless(beta, gamma))
     edges = np.unique(_feature_edges(np.array([beta]), np.array([gamma]), np.array([x_star]))[0])
     per_panel = max(2, samples // (edges.size - 1))
-    phi = np.unique(np.concatenate([np.linspace(lo, hi, per_panel) for lo, hi in zip(edges[:-1], edges[1:])]))
+    phi = np.unique(
+        np.concatenate([np.linspace(lo, hi, per_panel) for lo, hi in zip(edges[:-1], edges[1:], strict=True)])
+    )
     lo, hi = phi[:-1], phi[1:]
     mid, rad = 0.5 * (lo + hi), 0.5 * (hi - lo)
     nodes = mid[:, None] + rad[:, None] * _GK_NODES

@@ -39,13 +39,15 @@ class ModelConstants:
     name: str = ""
     path: str = ""
 
-    def with_values(self, **values: float) -> "ModelConstants":
+    def with_values(self, **values: float) -> ModelConstants:
         """A copy with some constants' values replaced (spreads and sources kept), e.g. for Monte Carlo draws."""
         return replace(self, **{key: replace(getattr(self, key), value=float(v)) for key, v in values.items()})
 
     def values(self) -> dict[str, float]:
         """Constant name -> value."""
-        return {f.name: getattr(self, f.name).value for f in fields(self) if isinstance(getattr(self, f.name), Constant)}
+        return {
+            f.name: getattr(self, f.name).value for f in fields(self) if isinstance(getattr(self, f.name), Constant)
+        }
 
 
 _REQUIRED = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor", "reference_pressure")
@@ -83,4 +85,6 @@ def load_model(path: str | Path | None = None) -> ModelConstants:
         constants[key] = Constant(value, sigma, str(entry.get("source", "")))
     domain = dict(data.get("domain", {}))
     domain.setdefault("outside_factor", 10.0)
-    return ModelConstants(**constants, domain=domain, name=str(data.get("model", {}).get("name", source.stem)), path=str(source))
+    return ModelConstants(
+        **constants, domain=domain, name=str(data.get("model", {}).get("name", source.stem)), path=str(source)
+    )

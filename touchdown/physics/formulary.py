@@ -160,9 +160,12 @@ def depth_drag_ratio(pi_prime, model: ModelConstants) -> u.Quantity:
     grains :math:`k \to k_s` (plateau). The crossover is at :math:`\Pi'_c = (C/R)^{1/\alpha}` (15 with the defaults).
     """
     p = to_si("pi_prime", pi_prime, u.one, allow_inf=True)
-    return scaling.depth_drag_ratio(
-        p, model.strength_coefficient.value, model.strength_exponent.value, model.rigid_ratio.value
-    ) * u.one
+    return (
+        scaling.depth_drag_ratio(
+            p, model.strength_coefficient.value, model.strength_exponent.value, model.rigid_ratio.value
+        )
+        * u.one
+    )
 
 
 def froude_number(contact_speed, gravity, diameter) -> u.Quantity:

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
-import numpy as np
 import astropy.units as u
+import numpy as np
 
 from ..exceptions import InputError
 
 
-def to_si(name: str, value, unit: u.UnitBase, *, positive: bool = True, allow_zero: bool = False, allow_inf: bool = False):
+def to_si(
+    name: str, value, unit: u.UnitBase, *, positive: bool = True, allow_zero: bool = False, allow_inf: bool = False
+):
     """Convert ``value`` (a Quantity, or a bare number read as ``unit``) to a float or array in ``unit``.
 
     Wrong dimensions raise astropy's ``UnitConversionError``; NaN, infinite (unless ``allow_inf``), negative or zero

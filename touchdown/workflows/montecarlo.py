@@ -38,4 +38,4 @@ def percentiles(samples: np.ndarray, levels=(5, 50, 95)) -> dict[str, float]:
     finite = samples[np.isfinite(samples)]
     if finite.size == 0:
         return {f"p{q}": float("nan") for q in levels}
-    return {f"p{q}": float(v) for q, v in zip(levels, np.percentile(finite, levels))}
+    return {f"p{q}": float(v) for q, v in zip(levels, np.percentile(finite, levels), strict=True)}

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import astropy.units as u
 import numpy as np
 
-from ..exceptions import DomainWarning
+from ..exceptions import AssumedValueWarning, DomainWarning
 from ..kernels import penetration
 from ..kernels.energy import energy_budget
 from ..kernels.scaling import drag_parameters, froude_number
@@ -22,8 +22,18 @@ QUASI_STATIC_FROUDE = 1.5
 #: z_max below this is not resolved by the seed's experiments (their smallest grains, 2 mm).
 SEED_DEPTH_CUT = 2e-3
 
-_UNITS = {"d1": u.m, "k": u.kg / u.s**2, "d1s": u.m, "ks": u.kg / u.s**2, "z_max": u.m, "t_stop": u.s,
-          "peak_deceleration": u.m / u.s**2, "k_over_ks": u.one, "pi_prime": u.one, "froude": u.one}
+_UNITS = {
+    "d1": u.m,
+    "k": u.kg / u.s**2,
+    "d1s": u.m,
+    "ks": u.kg / u.s**2,
+    "z_max": u.m,
+    "t_stop": u.s,
+    "peak_deceleration": u.m / u.s**2,
+    "k_over_ks": u.one,
+    "pi_prime": u.one,
+    "froude": u.one,
+}
 
 
 @dataclass(frozen=True)
@@ -64,19 +74,28 @@ class Prediction:
         if not np.isfinite(self.z_max.value):
             return {}
         path: Trajectory = trajectory(*self._trajectory_inputs, samples=samples)
-        return {"time": path.time * u.s, "depth": path.depth * u.m, "velocity": path.velocity * u.m / u.s,
-                "acceleration": path.acceleration * u.m / u.s**2}
+        return {
+            "time": path.time * u.s,
+            "depth": path.depth * u.m,
+            "velocity": path.velocity * u.m / u.s,
+            "acceleration": path.acceleration * u.m / u.s**2,
+        }
 
     def to_dict(self) -> dict:
         """JSON-ready: physical values as {"value", "unit"} in SI, plus regime, warnings, inputs, percentiles."""
+
         def q(x):
             return None if x is None else {"value": _finite(x.si.value), "unit": x.si.unit.to_string()}
 
         out = {name: q(getattr(self, name)) for name in _UNITS}
         out.update(
-            regime=self.strength_regime, flow_regime=self.flow_regime, method=self.method, model=self.model,
+            regime=self.strength_regime,
+            flow_regime=self.flow_regime,
+            method=self.method,
+            model=self.model,
             peak_location=self.peak_location,
-            energy={k: q(v) for k, v in self.energy.items()}, energy_shares=dict(self.energy_shares),
+            energy={k: q(v) for k, v in self.energy.items()},
+            energy_shares=dict(self.energy_shares),
             warnings=list(self.warnings),
             inputs={k: (q(v) if isinstance(v, u.Quantity) else v) for k, v in self.scene.inputs().items()},
         )
@@ -93,22 +112,30 @@ class Prediction:
         labels = self.scene.labels
         lines = [
             "touchdown prediction"
-            + (f": {labels.get('probe', 'custom probe')} on {labels.get('body', 'custom gravity')}"
-               f", regolith {labels.get('regolith', 'custom')}" if labels else ""),
+            + (
+                f": {labels.get('probe', 'custom probe')} on {labels.get('body', 'custom gravity')}"
+                f", regolith {labels.get('regolith', 'custom')}"
+                if labels
+                else ""
+            ),
             f"  contact speed      {self.scene.contact_speed:.4g} m/s   gravity {self.scene.gravity:.4g} m/s2",
             f"  probe              m = {self.scene.mass:.4g} kg, D_p = {self.scene.diameter:.4g} m",
             f"  regime             {self.regime} (Froude {self.froude.value:.3g}"
-            + (f", Pi' {self.pi_prime.value:.3g}" if self.pi_prime is not None else "") + ")",
+            + (f", Pi' {self.pi_prime.value:.3g}" if self.pi_prime is not None else "")
+            + ")",
             f"  d1                 {self.d1:.4g}" + (f"   (d1s {self.d1s:.4g})" if self.d1s is not None else ""),
-            f"  k                  {self.k:.4g}" + (f"   (k/k_s {self.k_over_ks.value:.3g})" if self.k_over_ks is not None else ""),
+            f"  k                  {self.k:.4g}"
+            + (f"   (k/k_s {self.k_over_ks.value:.3g})" if self.k_over_ks is not None else ""),
             f"  z_max              {_fmt(self.z_max, u.m)}",
             f"  t_stop             {_fmt(self.t_stop, u.s)}",
             f"  peak deceleration  {_fmt(self.peak_deceleration, u.m / u.s**2)} ({self.peak_deceleration.to_value(u.m / u.s**2) / 9.80665:.3g} g0) at {self.peak_location}",
         ]
         if self.energy_shares:
             s = self.energy_shares
-            lines.append(f"  energy             inertial drag {s['inertial_drag']:.1%}, depth drag {s['depth_drag']:.1%}"
-                         f" (gravity work supplied {s['gravity_work']:.1%} of the input)")
+            lines.append(
+                f"  energy             inertial drag {s['inertial_drag']:.1%}, depth drag {s['depth_drag']:.1%}"
+                f" (gravity work supplied {s['gravity_work']:.1%} of the input)"
+            )
         if self.percentiles:
             lines.append(f"  Monte Carlo        {self.samples} draws (seed {self.seed}): 5 / 50 / 95 %")
             for name in ("z_max", "t_stop", "peak_deceleration"):
@@ -137,12 +164,17 @@ def _parameters(scene: Scene, model: ModelConstants, gravity=None, constants=Non
     if scene.friction is None:  # both d1 and k given
         return scene.d1, scene.k, None, None, None, None
     d1, k, d1s, ks, ratio, pi_prime = drag_parameters(
-        scene.mass, scene.diameter, g, scene.contact_speed,
-        r.get("friction", scene.friction), r.get("bulk_density", scene.bulk_density),
+        scene.mass,
+        scene.diameter,
+        g,
+        scene.contact_speed,
+        r.get("friction", scene.friction),
+        r.get("bulk_density", scene.bulk_density),
         r.get("grain_strength", scene.grain_strength),
         c.get("strength_coefficient", model.strength_coefficient.value),
         c.get("strength_exponent", model.strength_exponent.value),
-        c.get("rigid_ratio", model.rigid_ratio.value), c.get("d1_factor", model.d1_factor.value),
+        c.get("rigid_ratio", model.rigid_ratio.value),
+        c.get("d1_factor", model.d1_factor.value),
         model.reference_pressure.value,
     )
     if scene.d1 is not None:
@@ -159,8 +191,10 @@ def _domain_warnings(scene: Scene, model: ModelConstants, pi_prime, z_max) -> li
     def outside(name, value, key, unit=""):
         lo, hi = dom.get(key, (None, None))
         if lo is not None and (value < lo / factor or value > hi * factor):
-            out.append(f"{name} = {value:.3g}{unit} is far outside the calibrated range {lo:g}-{hi:g}{unit} "
-                       f"(Okubo & Katsuragi 2022)")
+            out.append(
+                f"{name} = {value:.3g}{unit} is far outside the calibrated range {lo:g}-{hi:g}{unit} "
+                f"(Okubo & Katsuragi 2022)"
+            )
 
     if pi_prime is not None and np.isfinite(pi_prime):
         outside("Pi'", pi_prime, "strength_number")
@@ -177,8 +211,10 @@ def _domain_warnings(scene: Scene, model: ModelConstants, pi_prime, z_max) -> li
     elif z_max < SEED_DEPTH_CUT:
         out.append(f"z_max = {z_max:.3g} m is below 2 mm, where the seed experiments were not fitted")
     if z_max > scene.diameter:
-        out.append(f"z_max = {z_max:.3g} m exceeds the probe's contact size {scene.diameter:.3g} m: the probe is buried "
-                   "and the equivalent-sphere drag is an extrapolation")
+        out.append(
+            f"z_max = {z_max:.3g} m exceeds the probe's contact size {scene.diameter:.3g} m: the probe is buried "
+            "and the equivalent-sphere drag is an extrapolation"
+        )
     if scene.layer_thickness is not None and z_max > scene.layer_thickness:
         out.append(f"z_max = {z_max:.3g} m exceeds the regolith layer thickness {scene.layer_thickness:.3g} m")
     return out
@@ -204,33 +240,61 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
     if scene.d1 is not None or scene.k is not None:
         strength += " (d1/k overridden)" if ratio is not None else ""
     flow = "quasi-static" if froude < QUASI_STATIC_FROUDE else "inertial"
-    method = ("no stop (k = 0)" if not result.stops else "harmonic closed form (d1 = inf)" if np.isinf(d1)
-              else "closed form (Lambert W)")
+    method = (
+        "no stop (k = 0)"
+        if not result.stops
+        else "harmonic closed form (d1 = inf)"
+        if np.isinf(d1)
+        else "closed form (Lambert W)"
+    )
 
     energy, shares = {}, {}
     if result.stops and z_max > 0:
         budget = energy_budget(scene.mass, d1, k, scene.gravity, scene.contact_speed, z_max)
         energy = {name: float(getattr(budget, name)) * u.J for name in budget._fields}
         supplied = float(budget.kinetic + budget.gravity_work)
-        shares = {"inertial_drag": float(budget.inertial_drag) / supplied, "depth_drag": float(budget.depth_drag) / supplied,
-                  "gravity_work": float(budget.gravity_work) / supplied, "kinetic": float(budget.kinetic) / supplied}
+        shares = {
+            "inertial_drag": float(budget.inertial_drag) / supplied,
+            "depth_drag": float(budget.depth_drag) / supplied,
+            "gravity_work": float(budget.gravity_work) / supplied,
+            "kinetic": float(budget.kinetic) / supplied,
+        }
 
     messages = _domain_warnings(scene, model, None if pi_prime is None else float(pi_prime), z_max)
     for message in messages:
-        _warnings.warn(message, DomainWarning, stacklevel=2)
+        category = AssumedValueWarning if message in scene.notes else DomainWarning
+        _warnings.warn(message, category, stacklevel=2)
 
     table = None
     if samples > 0:
         table = _monte_carlo(scene, model, samples, seed)
 
-    opt = (lambda x, unit: None if x is None else float(x) * unit)
+    def opt(x, unit):
+        return None if x is None else float(x) * unit
+
     return Prediction(
-        scene=scene, model=model.name, d1=float(d1) * u.m, k=float(k) * u.kg / u.s**2,
-        d1s=opt(d1s, u.m), ks=opt(ks, u.kg / u.s**2), k_over_ks=opt(ratio, u.one), pi_prime=opt(pi_prime, u.one),
-        froude=froude * u.one, strength_regime=strength, flow_regime=flow, method=method,
-        z_max=z_max * u.m, t_stop=t_stop * u.s, peak_deceleration=peak * u.m / u.s**2,
+        scene=scene,
+        model=model.name,
+        d1=float(d1) * u.m,
+        k=float(k) * u.kg / u.s**2,
+        d1s=opt(d1s, u.m),
+        ks=opt(ks, u.kg / u.s**2),
+        k_over_ks=opt(ratio, u.one),
+        pi_prime=opt(pi_prime, u.one),
+        froude=froude * u.one,
+        strength_regime=strength,
+        flow_regime=flow,
+        method=method,
+        z_max=z_max * u.m,
+        t_stop=t_stop * u.s,
+        peak_deceleration=peak * u.m / u.s**2,
         peak_location="contact" if bool(result.peak_at_contact) else "the stop",
-        energy=energy, energy_shares=shares, warnings=tuple(messages), percentiles=table, samples=samples, seed=seed,
+        energy=energy,
+        energy_shares=shares,
+        warnings=tuple(messages),
+        percentiles=table,
+        samples=samples,
+        seed=seed,
         _trajectory_inputs=(scene.mass, float(d1), float(k), scene.gravity, scene.contact_speed),
     )
 
@@ -239,15 +303,24 @@ def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | 
     rng = np.random.default_rng(seed)
     spreads = scene.spreads
     gravity = draw(rng, scene.gravity, spreads.get("gravity"), samples)
-    constants = {name: draw(rng, getattr(model, name).value, Spread(sigma=getattr(model, name).sigma), samples)
-                 for name in ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")}
+    constants = {
+        name: draw(rng, getattr(model, name).value, Spread(sigma=getattr(model, name).sigma), samples)
+        for name in ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
+    }
     regolith = {}
     if scene.friction is not None:
-        regolith = {name: draw(rng, getattr(scene, name), spreads.get(name), samples)
-                    for name in ("friction", "bulk_density", "grain_strength")}
+        regolith = {
+            name: draw(rng, getattr(scene, name), spreads.get(name), samples)
+            for name in ("friction", "bulk_density", "grain_strength")
+        }
     d1, k, *_ = _parameters(scene, model, gravity=gravity, constants=constants, regolith=regolith)
     d1 = np.broadcast_to(d1, (samples,))
     k = np.broadcast_to(k, (samples,))
     result = penetration(scene.mass, d1, k, gravity, scene.contact_speed)
-    return {"z_max": percentiles(result.z_max), "t_stop": percentiles(result.t_stop),
-            "peak_deceleration": percentiles(result.peak_deceleration), "d1": percentiles(d1), "k": percentiles(k)}
+    return {
+        "z_max": percentiles(result.z_max),
+        "t_stop": percentiles(result.t_stop),
+        "peak_deceleration": percentiles(result.peak_deceleration),
+        "d1": percentiles(d1),
+        "k": percentiles(k),
+    }

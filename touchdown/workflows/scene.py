@@ -44,9 +44,19 @@ class Scene:
 
     def inputs(self) -> dict[str, u.Quantity | str]:
         """The scene's inputs as Quantities, for reports and JSON."""
-        units = {"mass": u.kg, "diameter": u.m, "gravity": u.m / u.s**2, "contact_speed": u.m / u.s,
-                 "friction": u.one, "bulk_density": u.kg / u.m**3, "grain_strength": u.Pa, "d1": u.m,
-                 "k": u.kg / u.s**2, "grain_size": u.m, "layer_thickness": u.m}
+        units = {
+            "mass": u.kg,
+            "diameter": u.m,
+            "gravity": u.m / u.s**2,
+            "contact_speed": u.m / u.s,
+            "friction": u.one,
+            "bulk_density": u.kg / u.m**3,
+            "grain_strength": u.Pa,
+            "d1": u.m,
+            "k": u.kg / u.s**2,
+            "grain_size": u.m,
+            "layer_thickness": u.m,
+        }
         values = {name: getattr(self, name) * unit for name, unit in units.items() if getattr(self, name) is not None}
         return {**values, **{f"{key}_from": text for key, text in self.labels.items()}}
 
@@ -102,13 +112,17 @@ def build_scene(
         labels["body"] = body_entry.name
         gravity_si = to_si("gravity", body_entry.gravity.quantity, u.m / u.s**2)
         if body_entry.gravity_min is not None and body_entry.gravity_max is not None:
-            spreads["gravity"] = Spread(low=float(body_entry.gravity_min.si.value), high=float(body_entry.gravity_max.si.value))
+            spreads["gravity"] = Spread(
+                low=float(body_entry.gravity_min.si.value), high=float(body_entry.gravity_max.si.value)
+            )
     else:
         gravity_si = to_si("gravity", gravity, u.m / u.s**2)
 
     if contact_speed is None:
         if probe_entry is None or probe_entry.contact_speed is None:
-            raise InputError("give --speed: " + ("the probe has no nominal contact speed" if probe_entry else "no probe given"))
+            raise InputError(
+                "give --speed: " + ("the probe has no nominal contact speed" if probe_entry else "no probe given")
+            )
         contact_speed = probe_entry.contact_speed.quantity
         labels["contact_speed"] = f"nominal speed of {probe_entry.name}"
     speed_si = to_si("contact_speed", contact_speed, u.m / u.s, allow_zero=True)
@@ -141,7 +155,16 @@ def build_scene(
                 regolith_values[key] = to_si(key, value.quantity, unit)
                 spreads[key] = _spread(value)
     return Scene(
-        mass=mass_si, diameter=diameter_si, gravity=gravity_si, contact_speed=speed_si,
-        d1=d1_si, k=k_si, grain_size=grain_size, layer_thickness=layer, spreads=spreads, labels=labels,
-        notes=tuple(notes), **regolith_values,
+        mass=mass_si,
+        diameter=diameter_si,
+        gravity=gravity_si,
+        contact_speed=speed_si,
+        d1=d1_si,
+        k=k_si,
+        grain_size=grain_size,
+        layer_thickness=layer,
+        spreads=spreads,
+        labels=labels,
+        notes=tuple(notes),
+        **regolith_values,
     )

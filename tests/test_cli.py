@@ -1,0 +1,111 @@
+"""The command line: exit codes (0 ok, 2 usage, 1 data/physics), one clear line on stderr, no traceback."""
+
+import json
+
+import pytest
+
+from touchdown.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_version(capsys):
+    code, out, _ = run(capsys, "--version")
+    assert code == 0 and out.startswith("touchdown ")
+
+
+def test_default_predict(capsys):
+    code, out, err = run(capsys, "predict")
+    assert code == 0 and "z_max" in out and "mascot on ryugu" in out and err == ""
+
+
+def test_predict_json(capsys):
+    code, out, _ = run(
+        capsys, "predict", "--probe", "philae", "--speed", "0.8 m/s", "--samples", "50", "--seed", "2", "--json"
+    )
+    assert code == 0 and json.loads(out)["inputs"]["contact_speed"] == {"value": 0.8, "unit": "m / s"}
+
+
+def test_predict_plot(capsys, tmp_path):
+    path = tmp_path / "scene.png"
+    code, _, _ = run(capsys, "predict", "--plot", str(path))
+    assert code == 0 and path.stat().st_size > 1000
+
+
+@pytest.mark.parametrize(
+    "argv, code, message",
+    [
+        (["predict", "--speed", "3 kg"], 2, "is not a speed"),
+        (["predict", "--gravity", "fast"], 2, "not a number"),
+        (["predict", "--speed", "1 parsec/fortnight2"], 2, "is not a speed"),
+        (["predict", "--speed", "2 furlongz"], 2, "unknown unit"),
+        (["predict", "--no-such-option"], 2, "No such option"),
+        (["catalog", "list", "planets"], 2, "not one of"),
+        (["predict", "--mass", "-3 kg", "--diameter", "0.3"], 1, "mass must be > 0"),
+        (["predict", "--speed", "-1"], 1, "contact_speed must be >= 0"),
+        (["predict", "--friction", "0"], 1, "friction must be > 0"),
+        (["predict", "--gravity", "nan"], 1, "gravity is NaN"),
+        (["predict", "--probe", "mascott"], 1, "closest: mascot"),
+        (["predict", "--probe", "okubo2022_sphere"], 1, "give --speed"),
+        (["catalog", "show", "nothing_like_it"], 1, "in no catalogue"),
+        (["catalog", "validate", "/no/such/file.ecsv"], 1, "no such file"),
+    ],
+)
+def test_errors_exit_codes_and_messages(capsys, argv, code, message):
+    got, out, err = run(capsys, *argv)
+    assert got == code
+    assert message in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_debug_shows_traceback(capsys):
+    code, _, err = run(capsys, "--debug", "predict", "--speed", "-1")
+    assert code == 1 and "Traceback" in err
+
+
+def test_quantity_forms(capsys):
+    for speed in ("0.11 m/s", "11 cm/s", "0.11", "0.396 km/h", "0.11m/s"):
+        code, out, _ = run(capsys, "predict", "--speed", speed, "--json")
+        assert code == 0 and json.loads(out)["inputs"]["contact_speed"]["value"] == pytest.approx(0.11)
+    code, out, _ = run(capsys, "predict", "--gravity", "1e-5 g0", "--json")
+    assert json.loads(out)["inputs"]["gravity"]["value"] == pytest.approx(9.80665e-5)
+
+
+@pytest.mark.parametrize("kind", ["regolith", "bodies", "probes"])
+def test_catalog_list_formats(capsys, kind):
+    code, out, _ = run(capsys, "catalog", "list", kind)
+    assert code == 0 and kind in out
+    code, out, _ = run(capsys, "catalog", "list", kind, "--json")
+    assert code == 0 and len(json.loads(out)[kind]) > 5
+    code, out, _ = run(capsys, "catalog", "list", kind, "--csv")
+    assert code == 0 and out.splitlines()[0].startswith("kind,name,display_name")
+
+
+def test_catalog_list_flags_assumptions(capsys):
+    _, out, _ = run(capsys, "catalog", "list", "regolith", "--csv")
+    ryugu = next(line for line in out.splitlines() if ",ryugu," in line)
+    assert "friction assumed" in ryugu
+
+
+def test_catalog_show(capsys):
+    code, out, _ = run(capsys, "catalog", "show", "ryugu")  # a body and a regolith: the first kind found
+    assert code == 0
+    code, out, _ = run(capsys, "catalog", "show", "philae", "--json")
+    fields = {f["field"]: f for f in json.loads(out)["fields"]}
+    assert fields["contact_diameter"]["placeholder"] is True
+    assert fields["mass"]["value"] == {"value": 100.0, "unit": "kg"}
+
+
+def test_catalog_validate(capsys, tmp_path):
+    from touchdown._resources import catalog_dir
+
+    code, out, _ = run(capsys, "catalog", "validate", str(catalog_dir() / "probes.ecsv"))
+    assert code == 0 and "valid probes catalogue with 12 entries" in out
+    bad = tmp_path / "bad.ecsv"
+    bad.write_text((catalog_dir() / "probes.ecsv").read_text().replace("mascot ", "philae ", 1))
+    code, _, err = run(capsys, "catalog", "validate", str(bad))
+    assert code == 1 and "duplicate name 'philae'" in err

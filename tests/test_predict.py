@@ -1,0 +1,130 @@
+"""The predict workflow: default scene, regimes, warnings, Monte Carlo, JSON, trajectory."""
+
+import json
+import warnings
+
+import astropy.units as u
+import numpy as np
+import pytest
+
+from touchdown.exceptions import AssumedValueWarning, DomainWarning, InputError
+from touchdown.workflows import build_scene, predict
+
+
+def _predict(catalog, model, **kw):
+    samples, seed = kw.pop("samples", 0), kw.pop("seed", 1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DomainWarning)
+        warnings.simplefilter("ignore", AssumedValueWarning)
+        return predict(build_scene(catalog, **kw), model, samples=samples, seed=seed)
+
+
+def test_default_scene_is_mascot_on_ryugu(catalog, model):
+    p = _predict(catalog, model)
+    assert p.scene.labels == {
+        "probe": "mascot",
+        "body": "ryugu",
+        "contact_speed": "nominal speed of mascot",
+        "regolith": "ryugu",
+    }
+    assert p.scene.contact_speed == 0.11
+    assert 0 < p.z_max.to_value(u.m) < 1 and p.t_stop.to_value(u.s) > 0
+    assert any("assumption" in w for w in p.warnings)
+
+
+def test_json_has_the_documented_keys(catalog, model):
+    out = json.loads(json.dumps(_predict(catalog, model, samples=64).to_dict()))
+    for key in ("d1", "k", "k_over_ks", "pi_prime", "z_max", "t_stop", "peak_deceleration"):
+        assert set(out[key]) == {"value", "unit"}
+    assert out["z_max"]["unit"] == "m" and out["k"]["unit"] == "kg / s2"
+    assert {"regime", "warnings", "inputs", "percentiles"} <= set(out)
+    assert set(out["percentiles"]["z_max"]) == {"p5", "p50", "p95", "unit"}
+
+
+def test_monte_carlo_is_seeded_and_ordered(catalog, model):
+    a = _predict(catalog, model, samples=300, seed=4).percentiles
+    b = _predict(catalog, model, samples=300, seed=4).percentiles
+    assert a == b
+    for name in ("z_max", "t_stop", "peak_deceleration"):
+        assert a[name]["p5"] <= a[name]["p50"] <= a[name]["p95"]
+
+
+def test_fracture_and_rigid_regimes(catalog, model):
+    soft = _predict(catalog, model, probe="okubo2022_sphere", regolith="wet", contact_speed=2.0 * u.m / u.s)
+    hard = _predict(catalog, model, probe="okubo2022_sphere", regolith="glass", contact_speed=1.0 * u.m / u.s)
+    assert soft.strength_regime == "fracture" and soft.k_over_ks.value > 1
+    assert hard.strength_regime == "rigid" and hard.k_over_ks.value == model.rigid_ratio.value
+
+
+def test_flow_regime_from_froude(catalog, model):
+    slow = _predict(catalog, model, probe="okubo2022_sphere", regolith="glass", contact_speed=0.1 * u.m / u.s)
+    assert slow.flow_regime == "quasi-static" and slow.froude.value < 1.5
+
+
+def test_energy_shares_add_up(catalog, model):
+    p = _predict(catalog, model, probe="philae")
+    assert p.energy_shares["inertial_drag"] + p.energy_shares["depth_drag"] == pytest.approx(1, rel=1e-9)
+
+
+def test_warnings_for_leaving_the_domain(catalog, model):
+    buried = _predict(
+        catalog,
+        model,
+        probe="okubo2022_sphere",
+        regolith="glass",
+        contact_speed=2.0 * u.m / u.s,
+        gravity=1e-4 * u.m / u.s**2,
+    )
+    assert any("exceeds the probe's contact size" in w for w in buried.warnings)
+    shallow = _predict(catalog, model, probe="okubo2022_sphere", regolith="wet", contact_speed=0.3 * u.m / u.s)
+    assert any("below the grain size" in w for w in shallow.warnings)
+    no_stop = _predict(catalog, model, k=0 * u.kg / u.s**2)
+    assert any("never stops" in w for w in no_stop.warnings) and not np.isfinite(no_stop.z_max.value)
+    assert no_stop.to_dict()["z_max"]["value"] is None  # no silent inf in JSON
+    with pytest.warns(DomainWarning, match="far outside the calibrated range"):
+        with pytest.warns(AssumedValueWarning, match="contact_diameter is a placeholder"):
+            predict(build_scene(catalog, probe="philae"), model)
+
+
+def test_layer_thickness_warning(catalog, model):
+    from dataclasses import replace
+
+    scene = build_scene(catalog, probe="hayabusa2_horn", body="phobos", regolith="phobos", contact_speed=3 * u.m / u.s)
+    assert scene.layer_thickness == 5.0  # the catalogue's mobile-layer estimate
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DomainWarning)
+        deep = predict(replace(scene, layer_thickness=1.0), model)
+        shallow = predict(scene, model)
+    assert deep.z_max.to_value(u.m) > 1 and any("layer thickness 1 m" in w for w in deep.warnings)
+    assert not any("layer thickness" in w for w in shallow.warnings)
+
+
+def test_trajectory_ends_at_the_stop(catalog, model):
+    p = _predict(catalog, model, probe="okubo2022_sphere", regolith="dry", contact_speed=1.2 * u.m / u.s)
+    path = p.trajectory()
+    assert path["time"][-1].to_value(u.s) == pytest.approx(p.t_stop.to_value(u.s), rel=1e-8)
+    assert path["depth"][-1].to_value(u.m) == pytest.approx(p.z_max.to_value(u.m), rel=1e-12)
+    assert np.all(np.diff(path["time"].value) > 0) and np.all(np.diff(path["depth"].value) >= 0)
+
+
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        ({"mass": 0 * u.kg, "diameter": 1 * u.m}, "mass"),
+        ({"mass": 1 * u.kg, "diameter": -1 * u.m}, "diameter"),
+        ({"bulk_density": 0 * u.kg / u.m**3}, "bulk_density"),
+        ({"friction": -0.5}, "friction"),
+        ({"gravity": 0 * u.m / u.s**2}, "gravity"),
+        ({"contact_speed": -1 * u.m / u.s}, "contact_speed"),
+        ({"grain_strength": np.nan * u.Pa}, "grain_strength"),
+        ({"mass": np.inf * u.kg, "diameter": 1 * u.m}, "mass"),
+    ],
+)
+def test_unphysical_input_names_the_parameter(catalog, kw, name):
+    with pytest.raises(InputError, match=name):
+        build_scene(catalog, **kw)
+
+
+def test_wrong_units_are_astropy_errors(catalog):
+    with pytest.raises(u.UnitConversionError):
+        build_scene(catalog, contact_speed=3 * u.kg)
