@@ -11,7 +11,7 @@ import typer
 
 from ..catalogue import load_catalog
 from ..physics import load_model
-from ..workflows import build_scene, predict
+from ..workflows import build_scene, predict, predict_scenarios, read_scenarios
 from .app import app
 from .quantities import parse_number, parse_quantity
 
@@ -46,8 +46,24 @@ def predict_command(
         Path | None, typer.Option(help="Model-constants TOML file (default: the shipped okubo2022.toml).")
     ] = None,
     catalog: Annotated[list[Path] | None, typer.Option("--catalog", help="Extra ECSV catalogue (repeatable).")] = None,
+    scenarios: Annotated[
+        Path | None, typer.Option(help="Batch: CSV of scenarios with 'name [unit]' headers (see docs/usage.md).")
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="Batch: write the results CSV here (default: standard output).")
+    ] = None,
 ):
     """Predict how a probe penetrates a body's surface (with no options: MASCOT on Ryugu)."""
+    if scenarios is not None:
+        batch = predict_scenarios(read_scenarios(scenarios), load_model(model), source=str(scenarios))
+        for problem in batch.problems:
+            typer.echo(f"touchdown: warning: {scenarios}: {problem} (row flagged, not computed)", err=True)
+        text = batch.to_csv(out)
+        if out is None:
+            typer.echo(text.rstrip("\n"))
+        else:
+            typer.echo(f"{len(batch.table)} scenarios written to {out} ({len(batch.problems)} bad cell(s))")
+        return
     scene = build_scene(
         load_catalog(catalog or []),
         probe=probe,

@@ -1,0 +1,78 @@
+"""Batch prediction from a scenario CSV: units in headers, bad rows reported and flagged, others computed."""
+
+import io
+
+import pandas as pd
+import pytest
+
+from touchdown.cli import main
+from touchdown.exceptions import InputError
+from touchdown.workflows import build_scene, predict, predict_scenarios
+
+CSV = """name,mass [g],gravity [m/s2],speed [cm/s],diameter [mm],friction,bulk_density [g/cm3],grain_strength [kPa]
+lab,1.126,9.8,120,12.7,0.45,1.5,1.5e5
+ast,10000,1.5e-4,11,325,0.7,0.7,240
+bad,-1,9.8,120,12.7,0.45,1.5,abc
+"""
+
+
+def _frame(text):
+    return pd.read_csv(io.StringIO(text), dtype=str, keep_default_na=False)
+
+
+def test_rows_match_single_predictions(catalog, model):
+    result = predict_scenarios(_frame(CSV), model)
+    scene = build_scene(catalog, probe="mascot", regolith="ryugu")
+    single = predict(scene, model)
+    row = result.table.iloc[1]
+    assert row["z_max [m]"] == pytest.approx(single.z_max.value, rel=1e-12)
+    assert row["t_stop [s]"] == pytest.approx(single.t_stop.value, rel=1e-12)
+    assert row["regime"] == "rigid"
+
+
+def test_bad_row_is_reported_with_row_and_column_and_others_computed(model):
+    result = predict_scenarios(_frame(CSV), model)
+    assert [(p.row, p.column) for p in result.problems] == [(3, "mass [g]"), (3, "grain_strength [kPa]")]
+    assert result.table["regime"].tolist()[2] == "invalid input"
+    assert "row 3, column 'mass [g]'" in result.table["warnings"].iloc[2]
+    assert result.table["z_max [m]"].notna().tolist() == [True, True, False]
+
+
+def test_given_d1_and_k(model):
+    text = "mass [kg],gravity [m/s2],speed [m/s],d1 [mm],k [kg/s2]\n1.126e-3,9.8,1.33,2.77,3.35\n"
+    table = predict_scenarios(_frame(text), model).table
+    assert table["z_max [m]"].iloc[0] == pytest.approx(6.33e-3, rel=0.1)  # Table 2, glass beads at 1.33 m/s
+    assert table["regime"].iloc[0] == "given d1 and k"
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("mass [kg],speed [m/s]\n1,1\n", "missing column"),
+        ("mass [kg],gravity [m],speed [m/s],d1 [m],k [kg/s2]\n1,1,1,1,1\n", "not convertible"),
+        ("mass [kg],gravity [m/s2],speed [zorks],d1 [m],k [kg/s2]\n1,1,1,1,1\n", "unknown unit"),
+    ],
+)
+def test_bad_tables_are_errors(model, text, message):
+    with pytest.raises(InputError, match=message):
+        predict_scenarios(_frame(text), model)
+
+
+def test_cli_batch_writes_csv(tmp_path, capsys):
+    source = tmp_path / "in.csv"
+    source.write_text(CSV)
+    target = tmp_path / "out.csv"
+    assert main(["predict", "--scenarios", str(source), "--out", str(target)]) == 0
+    err = capsys.readouterr().err
+    assert "row 3, column 'mass [g]'" in err
+    table = pd.read_csv(target)
+    assert list(table.columns[-7:]) == [
+        "d1 [m]",
+        "k [kg/s2]",
+        "z_max [m]",
+        "t_stop [s]",
+        "peak_deceleration [m/s2]",
+        "regime",
+        "warnings",
+    ]
+    assert main(["predict", "--scenarios", str(tmp_path / "none.csv")]) == 1

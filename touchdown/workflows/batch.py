@@ -1,0 +1,164 @@
+"""Batch prediction of many scenarios from a table whose headers carry units, e.g. ``mass [kg]``."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import astropy.units as u
+import numpy as np
+import pandas as pd
+
+from ..exceptions import InputError
+from ..kernels import penetration
+from ..kernels.scaling import drag_parameters
+from ..physics.constants import ModelConstants
+
+_HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[(.*)\])?\s*$")
+#: Input columns: SI unit, and whether zero is allowed.
+COLUMNS = {
+    "mass": (u.kg, False),
+    "gravity": (u.m / u.s**2, False),
+    "speed": (u.m / u.s, True),
+    "diameter": (u.m, False),
+    "friction": (u.one, False),
+    "bulk_density": (u.kg / u.m**3, False),
+    "grain_strength": (u.Pa, False),
+    "d1": (u.m, False),
+    "k": (u.kg / u.s**2, True),
+}
+REGOLITH_SET = ("diameter", "friction", "bulk_density", "grain_strength")
+OUTPUTS = ("d1 [m]", "k [kg/s2]", "z_max [m]", "t_stop [s]", "peak_deceleration [m/s2]")
+
+
+@dataclass(frozen=True)
+class RowProblem:
+    """A bad input cell: 1-based data row, column, and what is wrong."""
+
+    row: int
+    column: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"row {self.row}, column '{self.column}': {self.message}"
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """The input columns plus the outputs, one row per scenario; ``problems`` lists the bad rows."""
+
+    table: pd.DataFrame
+    problems: tuple[RowProblem, ...]
+
+    def to_csv(self, path: str | Path | None = None) -> str | None:
+        return self.table.to_csv(path, index=False)
+
+
+def _parse_headers(frame: pd.DataFrame, source: str) -> dict[str, tuple[str, float]]:
+    """Map physical column name -> (header, factor to SI); other columns (e.g. 'name') pass through."""
+    found = {}
+    for header in frame.columns:
+        match = _HEADER.match(str(header))
+        if not match or match.group(1) not in COLUMNS:
+            continue
+        name, unit_text = match.group(1), (match.group(2) or "").strip()
+        unit, _ = COLUMNS[name]
+        try:
+            given = u.Unit(unit_text) if unit_text else unit
+        except ValueError:
+            raise InputError(f"{source}: column '{header}': unknown unit '{unit_text}'") from None
+        if not given.is_equivalent(unit):
+            raise InputError(f"{source}: column '{header}': unit '{unit_text}' is not convertible to {unit:s}")
+        found[name] = (header, given.to(unit))
+    missing = [c for c in ("mass", "gravity", "speed") if c not in found]
+    has_regolith = all(c in found for c in REGOLITH_SET)
+    has_drag = "d1" in found and "k" in found
+    if missing or not (has_regolith or has_drag):
+        need = ", ".join(missing) if missing else "either diameter, friction, bulk_density, grain_strength or d1, k"
+        raise InputError(f"{source}: missing column(s): {need} (headers are 'name [unit]', e.g. 'mass [kg]')")
+    return found
+
+
+def predict_scenarios(frame: pd.DataFrame, model: ModelConstants, source: str = "scenarios") -> BatchResult:
+    """Predict every row of ``frame``; a bad row is reported (row, column) and flagged, the others computed."""
+    if frame.empty:
+        raise InputError(f"{source}: no scenarios (the table is empty)")
+    columns = _parse_headers(frame, source)
+    given_drag = "d1" in columns and "k" in columns
+    used = ("mass", "gravity", "speed") + (("d1", "k") if given_drag else REGOLITH_SET)
+    n = len(frame)
+    values: dict[str, np.ndarray] = {}
+    problems: list[RowProblem] = []
+    for name, (header, factor) in columns.items():
+        raw = pd.to_numeric(frame[header], errors="coerce").to_numpy(float)
+        values[name] = raw * factor
+        if name not in used:  # e.g. diameter beside d1 and k: optional, used only for the buried flag
+            continue
+        _, zero_ok = COLUMNS[name]
+        for i, v in enumerate(raw):
+            if np.isnan(v):
+                problems.append(RowProblem(i + 1, header, f"'{frame[header].iloc[i]}' is not a number"))
+            elif np.isinf(v):
+                problems.append(RowProblem(i + 1, header, "value is infinite"))
+            elif v < 0 or (v == 0 and not zero_ok):
+                problems.append(RowProblem(i + 1, header, f"must be {'>=' if zero_ok else '>'} 0, got {v:g}"))
+    bad = np.zeros(n, bool)
+    for p in problems:
+        bad[p.row - 1] = True
+    ok = ~bad
+    out = {key: np.full(n, np.nan) for key in OUTPUTS}
+    regime = np.full(n, "invalid input", dtype=object)
+    notes = np.full(n, "", dtype=object)
+    for p in problems:
+        notes[p.row - 1] = (notes[p.row - 1] + "; " if notes[p.row - 1] else "") + str(p)
+    if ok.any():
+        v = {k: a[ok] for k, a in values.items()}
+        if given_drag:
+            d1, k = v["d1"], v["k"]
+            regime_ok = np.full(ok.sum(), "given d1 and k", dtype=object)
+        else:
+            d1, k, _, _, _, pi_prime = drag_parameters(
+                v["mass"],
+                v["diameter"],
+                v["gravity"],
+                v["speed"],
+                v["friction"],
+                v["bulk_density"],
+                v["grain_strength"],
+                model.strength_coefficient.value,
+                model.strength_exponent.value,
+                model.rigid_ratio.value,
+                model.d1_factor.value,
+                model.reference_pressure.value,
+            )
+            with np.errstate(divide="ignore"):
+                fracture = model.strength_coefficient.value * pi_prime ** (-model.strength_exponent.value)
+            regime_ok = np.where(fracture > model.rigid_ratio.value, "fracture", "rigid").astype(object)
+        result = penetration(v["mass"], d1, k, v["gravity"], v["speed"])
+        for key, array in zip(OUTPUTS, (d1, k, result.z_max, result.t_stop, result.peak_deceleration), strict=True):
+            out[key][ok] = np.where(np.isfinite(array), array, np.nan)
+        regime[ok] = regime_ok
+        flags = np.full(ok.sum(), "", dtype=object)
+        flags[~result.stops] = "k = 0: never stops"
+        if "diameter" in v:
+            buried = result.stops & (result.z_max > np.nan_to_num(v["diameter"], nan=np.inf))
+            flags[buried] = "z_max exceeds the contact diameter"
+        notes[ok] = flags
+    table = frame.copy()
+    for key in OUTPUTS:
+        table[key] = out[key]
+    table["regime"] = regime
+    table["warnings"] = notes
+    return BatchResult(table, tuple(problems))
+
+
+def read_scenarios(path: str | Path) -> pd.DataFrame:
+    """Read a scenario CSV (strings kept as given so that bad cells can be reported)."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no such file")
+    try:
+        return pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
+    except pd.errors.EmptyDataError:
+        raise InputError(f"{path}: no scenarios (the file is empty)") from None
