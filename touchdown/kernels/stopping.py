@@ -18,7 +18,7 @@ whose positive root is :math:`x_* = 1 + \gamma + W_0\big((\beta - 1 - \gamma) e^
 no cancellation; :math:`\omega` is taken from the branch-point series where the argument nears :math:`-1/e`
 (shallow penetration, :math:`z_* \ll d_1`) and from :func:`scipy.special.lambertw` elsewhere, then polished by
 Newton steps on a cancellation-free residual. The stopping time is
-:math:`t_* = (2k/m)^{-1/2}\int_0^{x_*} H^{-1/2}\,dx`, integrated after :math:`x = x_*\sin^2\varphi`, which removes
+:math:`t_* = (2k/m)^{-1/2}\int_0^{x_*} H^{-1/2}\,dx`, integrated after :math:`x = x_* u^2(3-2u)`, which removes
 the inverse-square-root singularity at the stop (and at the start when :math:`v_0 = 0`), by adaptive Gauss-Kronrod
 panels. The deceleration :math:`D(z) = \dot z^2/d_1 + kz/m - g` obeys :math:`dD/dz = k/m - 2D/d_1`, so it is
 monotonic in depth and its peak is at contact or at the stop.
@@ -32,6 +32,7 @@ import numpy as np
 from scipy.special import lambertw
 
 from ..exceptions import ConvergenceError
+from . import _compiled
 
 #: Relative tolerance of the Newton polish of the stopping depth.
 ROOT_RTOL = 4.0 * np.finfo(float).eps
@@ -39,10 +40,7 @@ ROOT_RTOL = 4.0 * np.finfo(float).eps
 ROOT_MAX_STEPS = 12
 #: Relative tolerance (QUADPACK error estimate) of the stopping-time quadrature.
 TIME_RTOL = 1e-12
-#: Most bisection levels allowed in the stopping-time quadrature.
-TIME_MAX_LEVELS = 60
 
-_SERIES_SMALL = 0.5  # below this |x|, chi (and phi, psi) come from their Taylor series
 _BRANCH_P = 0.05  # below this branch-point distance p, omega = 1 + W0 comes from its series
 
 
@@ -61,24 +59,9 @@ class Penetration(NamedTuple):
     """False where the probe never stops (k = 0 with motion)."""
 
 
-_CHI_COEFFS = tuple(1.0 / np.prod(np.arange(1.0, n + 1.0)) for n in range(2, 19))  # 1/n!, n = 2..18
-
-
 def _chi(x):
-    r""":math:`\chi(x) = \mathrm{expm1}(x) - x = \sum_{n\ge2} x^n/n!`, to full precision at any x.
-
-    Below :math:`|x| < 1/2` the Taylor series (17 terms, truncation below :math:`10^{-19}` relative) replaces the
-    direct difference, whose relative rounding error grows like :math:`\epsilon/x^2`.
-    """
-    x = np.asarray(x, float)
-    small = np.abs(x) < _SERIES_SMALL
-    xs = np.where(small, x, 0.0)
-    series = np.zeros_like(xs)
-    for c in reversed(_CHI_COEFFS):
-        series = c + xs * series
-    with np.errstate(over="ignore"):
-        direct = np.expm1(x) - x
-    return np.where(small, xs * xs * series, direct)
+    r""":math:`\chi(x) = \mathrm{expm1}(x) - x = \sum_{n\ge2} x^n/n!`, to full precision at any x (ufunc)."""
+    return _compiled.chi(np.asarray(x, float))
 
 
 def _phi(x):
@@ -170,148 +153,6 @@ def stop_depth_dimensionless(beta, gamma):
     )
 
 
-def _h_start(x, beta, gamma):
-    r""":math:`H(x) = \beta e^{-x} + \gamma(1 - e^{-x}) - \varphi(x)`: accurate away from the stop."""
-    return beta * np.exp(-x) - gamma * np.expm1(-x) - _phi(x)
-
-
-def _h_end(s, x, x_star, beta, gamma):
-    r""":math:`H` as a function of the distance :math:`s = x_* - x` to the stop: accurate near it.
-
-    For :math:`x_* \le 1`, :math:`H = \omega\,\mathrm{expm1}(s) - \chi(s)` with :math:`\omega = x_* - \gamma`;
-    for :math:`x_* > 1`, :math:`H = s - (1+\gamma-\beta) e^{-x}(1 - e^{-s})`.
-    """
-    shallow = x_star <= 1.0
-    s_sh = np.where(shallow, s, 0.0)
-    h_shallow = (x_star - gamma) * np.expm1(s_sh) - _chi(s_sh)
-    h_deep = s + (1.0 + gamma - beta) * np.exp(-x) * np.expm1(-s)
-    return np.where(shallow, h_shallow, h_deep)
-
-
-# Gauss-Kronrod 7/15 nodes on [-1, 1] and their weights (Piessens et al. 1983, QUADPACK qk15).
-_GK_NODES = np.array(
-    [
-        -0.991455371120812639206854697526329,
-        -0.949107912342758524526189684047851,
-        -0.864864423359769072789712788640926,
-        -0.741531185599394439863864773280788,
-        -0.586087235467691130294144838258730,
-        -0.405845151377397166906606412076961,
-        -0.207784955007898467600689403773245,
-        0.0,
-        0.207784955007898467600689403773245,
-        0.405845151377397166906606412076961,
-        0.586087235467691130294144838258730,
-        0.741531185599394439863864773280788,
-        0.864864423359769072789712788640926,
-        0.949107912342758524526189684047851,
-        0.991455371120812639206854697526329,
-    ]
-)
-_GK_WEIGHTS = np.array(
-    [
-        0.022935322010529224963732008058970,
-        0.063092092629978553290700663189204,
-        0.104790010322250183839876322541518,
-        0.140653259715525918745189590510238,
-        0.169004726639267902826583426598550,
-        0.190350578064785409913256402421014,
-        0.204432940075298892414161999234649,
-        0.209482141084727828012999174891714,
-        0.204432940075298892414161999234649,
-        0.190350578064785409913256402421014,
-        0.169004726639267902826583426598550,
-        0.140653259715525918745189590510238,
-        0.104790010322250183839876322541518,
-        0.063092092629978553290700663189204,
-        0.022935322010529224963732008058970,
-    ]
-)
-_G_WEIGHTS = np.zeros(15)
-_G_WEIGHTS[1::2] = [
-    0.129484966168869693270611432679082,
-    0.279705391489276667901467771423780,
-    0.381830050505118944950369775488975,
-    0.417959183673469387755102040816327,
-    0.381830050505118944950369775488975,
-    0.279705391489276667901467771423780,
-    0.129484966168869693270611432679082,
-]
-
-
-def time_integrand(phi, beta, gamma, x_star):
-    r"""Integrand :math:`2x_*\sin\varphi\cos\varphi / \sqrt{H(x_*\sin^2\varphi)}` of :math:`\tau_*` over :math:`[0, \pi/2]`.
-
-    :math:`H` is evaluated about the start for :math:`x < x_*/2` and about the stop beyond, each without cancellation.
-    """
-    sin, cos = np.sin(phi), np.cos(phi)
-    x, s = x_star * sin**2, x_star * cos**2
-    with np.errstate(under="ignore", over="ignore"):
-        h = np.where(x < s, _h_start(x, beta, gamma), _h_end(s, x, x_star, beta, gamma))
-    return 2.0 * x_star * sin * cos / np.sqrt(np.maximum(h, np.finfo(float).tiny))
-
-
-def _gauss_kronrod(lo, hi, beta, gamma, x_star):
-    """Kronrod estimate and QUADPACK error estimate of the time integral on panels [lo, hi] (1-d arrays)."""
-    half = 0.5 * (hi - lo)
-    phi = (0.5 * (hi + lo))[:, None] + half[:, None] * _GK_NODES
-    f = time_integrand(phi, beta[:, None], gamma[:, None], x_star[:, None])
-    kronrod = half * (f @ _GK_WEIGHTS)
-    gauss = half * (f @ _G_WEIGHTS)
-    mean = kronrod / (2.0 * half)
-    resasc = half * (np.abs(f - mean[:, None]) @ _GK_WEIGHTS)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        scale = np.where(resasc > 0, np.minimum(1.0, (200.0 * np.abs(kronrod - gauss) / resasc) ** 1.5), 0.0)
-    error = np.maximum(resasc * scale, 50.0 * np.finfo(float).eps * np.abs(kronrod))
-    return kronrod, error
-
-
-_TRANSIENT_EFOLDS = 36.0  # e-folds after which an exp(-x) transient is below double precision
-_MAX_GRADED_EDGES = 40
-
-
-def _feature_scales(beta, gamma):
-    """Depths x where the slow-start, terminal-speed and inertial features begin (inf where absent)."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        slow = np.where(beta < gamma, beta / gamma, np.inf)
-        terminal = np.where(gamma > 1.0, 1.0, np.inf)
-        inertial = np.where(beta > gamma, 1.0 + np.log(beta / gamma), np.inf)
-    return slow, terminal, inertial
-
-
-def _graded_levels(beta, gamma, x_star):
-    """Number of geometric edges (ratio 4 in x) from x*/2 down to the smallest feature, 0 to ``_MAX_GRADED_EDGES``."""
-    smallest = np.minimum.reduce(_feature_scales(beta, gamma))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        levels = np.ceil(np.log(0.5 * x_star / smallest) / np.log(4.0))
-    return np.clip(np.nan_to_num(levels, nan=0.0), 0, _MAX_GRADED_EDGES).astype(int)
-
-
-def _feature_edges(beta, gamma, x_star):
-    r"""Panel edges in :math:`\varphi` (shape ``(n, L + 4)``, sorted, padded with :math:`\pi/2`) at the integrand's scales.
-
-    Near the start :math:`H` has up to three features, each beginning at a depth :math:`x = \ell`:
-    a slow start under gravity, :math:`H \approx \beta + \gamma x` (:math:`\beta < \gamma`, :math:`\ell = \beta/\gamma`);
-    the approach to the terminal speed :math:`\sqrt{g d_1}` (:math:`\gamma > 1`, :math:`\ell = 1`);
-    and the inertial transient :math:`H \approx \beta e^{-x} + \gamma` (:math:`\beta > \gamma`,
-    :math:`\ell = 1 + \ln(\beta/\gamma)`); the exponential ones last ``_TRANSIENT_EFOLDS`` more in x. A feature
-    narrower than the node spacing is invisible to any error estimate, so the edges are graded geometrically (ratio 4
-    in x, 2 in :math:`\varphi`) from :math:`x_*/2` down to the smallest :math:`\ell`, with edges added where the
-    transients end; :math:`\varphi = \arcsin\sqrt{x/x_*}`.
-    """
-    n = beta.size
-    slow, terminal, inertial = _feature_scales(beta, gamma)
-    levels = _graded_levels(beta, gamma, x_star)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        j = np.arange(1, max(int(levels.max(initial=0)), 1) + 1)
-        graded = np.where(j <= levels[:, None], 0.5 * 4.0 ** (-j.astype(float)), 0.5)
-        ends = np.stack([terminal + _TRANSIENT_EFOLDS, inertial + _TRANSIENT_EFOLDS], axis=-1) / x_star[:, None]
-        fractions = np.concatenate([graded, np.where(ends < 0.5, ends, 0.5)], axis=-1)
-    phi = np.arcsin(np.sqrt(fractions))
-    bounds = [np.zeros((n, 1)), phi, np.full((n, 1), 0.5 * np.pi)]
-    return np.sort(np.concatenate(bounds, axis=-1), axis=-1)
-
-
 def stop_time_dimensionless(beta, gamma, x_star):
     r"""Dimensionless stopping time :math:`\tau_* = \int_0^{x_*} H(x)^{-1/2}\,dx`, so :math:`t_{stop} = \tau_*/\sqrt{2k/m}`.
 
@@ -330,56 +171,31 @@ def stop_time_dimensionless(beta, gamma, x_star):
     Raises
     ------
     ConvergenceError
-        If some integral has not met ``TIME_RTOL`` after ``TIME_MAX_LEVELS`` bisections.
+        If some integral has not met ``TIME_RTOL`` within ``MAX_PANELS`` panels.
 
     Notes
     -----
-    The substitution :math:`x = x_*\sin^2\varphi` turns the inverse-square-root singularities at the stop (and at
-    the start when :math:`\beta = 0`) into a smooth integrand on :math:`[0, \pi/2]`. The integral is then taken by
-    vectorized adaptive Gauss-Kronrod 7/15 quadrature: every scene starts on panels split at the scales of its start features (:func:`_feature_edges`), and only the
-    panels whose QUADPACK error estimate exceeds their share of the tolerance are bisected. Sharp features of the
-    integrand near the start (a slow start under gravity, the approach to terminal speed, the inertial transient of
-    a fast, soft impact) are thus resolved at no cost to the smooth majority.
+    The substitution :math:`x = x_* u^2(3 - 2u)` turns the inverse-square-root singularities at the stop (and at
+    the start when :math:`\beta = 0`) into a smooth integrand on :math:`[0, 1]`; :math:`H` is evaluated about the
+    start for :math:`x < x_*/2` and about the stop beyond, each without cancellation. The integral is then taken per
+    scene by adaptive Gauss-Kronrod 7/15 quadrature (QUADPACK error estimate; the worst panel is bisected until the
+    total meets the tolerance), compiled with numba. The first panels are graded to the integrand's start features,
+    each beginning at a depth :math:`x = \ell`: a slow start under gravity, :math:`H \approx \beta + \gamma x`
+    (:math:`\beta < \gamma`, :math:`\ell = \beta/\gamma`); the approach to the terminal speed :math:`\sqrt{g d_1}`
+    (:math:`\gamma > 1`, :math:`\ell = 1`); the inertial transient :math:`H \approx \beta e^{-x} + \gamma`
+    (:math:`\beta > \gamma`, :math:`\ell = 1 + \ln(\beta/\gamma)`), the exponential ones lasting 36 more e-folds.
+    A feature narrower than the node spacing is invisible to any error estimate, so the edges are graded geometrically
+    (ratio 4 in x) from :math:`x_*/2` down to the smallest :math:`\ell` rather than found by bisection.
     """
     beta, gamma, x_star = np.broadcast_arrays(*(np.asarray(a, float) for a in (beta, gamma, x_star)))
     shape = beta.shape
-    beta, gamma, x_star = beta.ravel(), gamma.ravel(), x_star.ravel()
-    n = beta.size
-    total_width = 0.5 * np.pi
-    # Scenes are grouped by how many graded edges they need, so one extreme scene does not widen every other's.
-    lo_parts, hi_parts, sid_parts = [], [], []
-    depth = _graded_levels(beta, gamma, x_star)
-    for level in np.unique(depth):
-        members = np.flatnonzero(depth == level)
-        edges = _feature_edges(beta[members], gamma[members], x_star[members])
-        lo_parts.append(edges[:, :-1].ravel())
-        hi_parts.append(edges[:, 1:].ravel())
-        sid_parts.append(np.repeat(members, edges.shape[1] - 1))
-    lo, hi, sid = (np.concatenate(parts) for parts in (lo_parts, hi_parts, sid_parts))
-    real = hi > lo
-    lo, hi, sid = lo[real], hi[real], sid[real]
-    accepted = np.zeros(n)
-    accepted_error = np.zeros(n)
-    for _ in range(TIME_MAX_LEVELS):
-        value, error = _gauss_kronrod(lo, hi, beta[sid], gamma[sid], x_star[sid])
-        total = accepted + np.bincount(sid, value, n)
-        total_error = accepted_error + np.bincount(sid, error, n)
-        converged = total_error <= TIME_RTOL * np.abs(total)
-        allowed = TIME_RTOL * np.abs(total[sid]) * (hi - lo) / total_width
-        keep = ~converged[sid] & (error > allowed)
-        done = ~keep
-        accepted += np.bincount(sid[done], value[done], n)
-        accepted_error += np.bincount(sid[done], error[done], n)
-        if not np.any(keep):
-            return accepted.reshape(shape)
-        mid = 0.5 * (lo[keep] + hi[keep])
-        sid = np.repeat(sid[keep], 2)
-        lo = np.column_stack([lo[keep], mid]).ravel()
-        hi = np.column_stack([mid, hi[keep]]).ravel()
-    raise ConvergenceError(
-        f"stopping time did not converge to rtol={TIME_RTOL:.0e} after {TIME_MAX_LEVELS} bisections "
-        f"for {np.unique(sid).size} scene(s)"
-    )
+    tau, ok = _compiled.stop_times(beta.ravel(), gamma.ravel(), x_star.ravel(), TIME_RTOL)
+    if not np.all(ok):
+        raise ConvergenceError(
+            f"stopping time did not converge to rtol={TIME_RTOL:.0e} within {_compiled.MAX_PANELS} panels "
+            f"for {int(np.count_nonzero(~ok))} scene(s)"
+        )
+    return tau.reshape(shape)
 
 
 def penetration(mass, d1, k, gravity, contact_speed) -> Penetration:

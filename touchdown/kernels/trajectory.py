@@ -1,6 +1,6 @@
 r"""Penetration trajectory z(t), v(t), a(t) from contact to the stop, on plain floats (SI).
 
-Depth is sampled in :math:`\varphi` (:math:`x = x_*\sin^2\varphi`, as for the stopping time), the speed follows in
+Depth is sampled in :math:`u` (:math:`x = x_* u^2(3-2u)`, as for the stopping time), the speed follows in
 closed form from :math:`v^2 = bH(x)`, and the time at each sample is the running Gauss-Kronrod integral of
 :math:`dz/v`, so the last time equals the stopping time of :func:`touchdown.kernels.penetration` to quadrature
 precision. The deceleration is :math:`v^2/d_1 + kz/m - g`.
@@ -12,16 +12,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .stopping import (
-    _GK_NODES,
-    _GK_WEIGHTS,
-    _feature_edges,
-    _h_end,
-    _h_start,
-    penetration,
-    stop_depth_dimensionless,
-    time_integrand,
-)
+from ._compiled import GK_NODES, GK_WEIGHTS, feature_edges, h_function, time_integrand
+from .stopping import penetration, stop_depth_dimensionless
 
 
 class Trajectory(NamedTuple):
@@ -50,20 +42,20 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400) -> Trajectory:
     b = k * d1**2 / (2 * m)
     beta, gamma = v0**2 / b, g * d1 / b
     x_star = float(stop_depth_dimensionless(beta, gamma))
-    edges = np.unique(_feature_edges(np.array([beta]), np.array([gamma]), np.array([x_star]))[0])
+    edges = feature_edges(beta, gamma, x_star)
+    exp_neg_xstar = np.exp(-x_star)
     per_panel = max(2, samples // (edges.size - 1))
-    phi = np.unique(
+    grid = np.unique(
         np.concatenate([np.linspace(lo, hi, per_panel) for lo, hi in zip(edges[:-1], edges[1:], strict=True)])
     )
-    lo, hi = phi[:-1], phi[1:]
+    lo, hi = grid[:-1], grid[1:]
     mid, rad = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    nodes = mid[:, None] + rad[:, None] * _GK_NODES
-    steps = rad * (time_integrand(nodes, beta, gamma, x_star) @ _GK_WEIGHTS)
+    nodes = mid[:, None] + rad[:, None] * GK_NODES
+    steps = rad * (time_integrand(nodes, beta, gamma, x_star, exp_neg_xstar) @ GK_WEIGHTS)
     tau = np.concatenate([[0.0], np.cumsum(steps)])
-    x = x_star * np.sin(phi) ** 2
-    s = x_star * np.cos(phi) ** 2
-    with np.errstate(under="ignore"):
-        h = np.where(x < s, _h_start(x, beta, gamma), _h_end(s, x, x_star, beta, gamma))
+    x = x_star * grid**2 * (3.0 - 2.0 * grid)
+    s = x_star * (1.0 - grid) ** 2 * (1.0 + 2.0 * grid)
+    h = h_function(x, s, beta, gamma, x_star, exp_neg_xstar)
     z = 0.5 * d1 * x
     v = np.sqrt(b * np.maximum(h, 0.0))
     v[-1] = 0.0
