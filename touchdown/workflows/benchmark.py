@@ -1,0 +1,111 @@
+"""Forward-kernel speed benchmark: the vectorized kernel against a per-scene scipy solve_ivp loop, in one run.
+
+Run ``python -m touchdown.workflows.benchmark [--scenes N] [--out FILE]``; it prints (or writes) a Markdown table.
+Times vary between machines, so the figure that matters is the ratio measured in the same run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..kernels import penetration
+from ..kernels.scaling import drag_parameters
+
+
+@dataclass(frozen=True)
+class ForwardSpeed:
+    scenes: int
+    kernel_seconds: float
+    ivp_scenes: int
+    ivp_seconds: float
+    max_depth_difference: float  # largest relative z_max difference kernel vs solve_ivp on the ivp sample
+
+    @property
+    def kernel_per_scene(self) -> float:
+        return self.kernel_seconds / self.scenes
+
+    @property
+    def ivp_per_scene(self) -> float:
+        return self.ivp_seconds / self.ivp_scenes
+
+    @property
+    def speedup(self) -> float:
+        return self.ivp_per_scene / self.kernel_per_scene
+
+    def markdown(self) -> str:
+        return "\n".join([
+            "| method | scenes | time [s] | per scene [us] | ratio to solve_ivp |",
+            "|---|---|---|---|---|",
+            f"| touchdown.kernels.penetration (vectorized) | {self.scenes} | {self.kernel_seconds:.3f} | "
+            f"{1e6 * self.kernel_per_scene:.3g} | {self.speedup:.0f}x faster |",
+            f"| scipy solve_ivp DOP853 loop (rtol 1e-10, terminal event) | {self.ivp_scenes} | {self.ivp_seconds:.3f} | "
+            f"{1e6 * self.ivp_per_scene:.3g} | 1 |",
+            "",
+            f"Largest relative z_max difference between the two on the solve_ivp sample: {self.max_depth_difference:.1e}.",
+            f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+            f"{platform.platform()}; one process (the kernel is single-threaded).",
+        ])
+
+
+def mission_like_scenes(n: int, seed: int = 0):
+    """Random scenes drawn like catalogue ones: probes 1 g-1 t, 1 cm-1 m; regolith mu 0.4-0.9, rho_g 500-1700 kg/m3,
+    Y_g 10 Pa-100 MPa; gravity 1e-5-10 m/s2; contact speed 1 cm/s-3 m/s (seeded)."""
+    rng = np.random.default_rng(seed)
+    mass = 10 ** rng.uniform(-3, 3, n)
+    diameter = 10 ** rng.uniform(-2, 0, n)
+    gravity = 10 ** rng.uniform(-5, 1, n)
+    speed = 10 ** rng.uniform(-2, 0.5, n)
+    d1, k, *_ = drag_parameters(mass, diameter, gravity, speed, rng.uniform(0.4, 0.9, n), rng.uniform(500, 1700, n),
+                                10 ** rng.uniform(1, 8, n), 2.4, 0.32, 1.0, 0.5, 1000.0)
+    return mass, d1, k, gravity, speed
+
+
+def _ivp_depth(m, d1, k, g, v0):
+    def rhs(t, y):
+        return (y[1], g - y[1] * y[1] / d1 - k / m * y[0])
+
+    def stopped(t, y):
+        return y[1]
+
+    stopped.terminal, stopped.direction = True, -1
+    horizon = 1e3 * np.sqrt(m / k) + 1e3 * d1 / max(v0, 1e-12)
+    sol = solve_ivp(rhs, (0.0, horizon), (0.0, v0), method="DOP853", rtol=1e-10, atol=1e-14 * d1, events=stopped)
+    return sol.y_events[0][0][0] if sol.t_events[0].size else np.nan
+
+
+def forward_speed(scenes: int = 10**6, ivp_scenes: int = 200, seed: int = 0) -> ForwardSpeed:
+    """Time the kernel on ``scenes`` mission-like scenes and solve_ivp on the first ``ivp_scenes`` of them."""
+    args = mission_like_scenes(scenes, seed)
+    penetration(*(a[:10] for a in args))  # compile (numba) outside the timing
+    start = time.perf_counter()
+    result = penetration(*args)
+    kernel = time.perf_counter() - start
+    start = time.perf_counter()
+    depths = np.array([_ivp_depth(*(float(a[i]) for a in args)) for i in range(ivp_scenes)])
+    ivp = time.perf_counter() - start
+    diff = float(np.nanmax(np.abs(depths / result.z_max[:ivp_scenes] - 1)))
+    return ForwardSpeed(scenes, kernel, ivp_scenes, ivp, diff)
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenes", type=int, default=10**6)
+    parser.add_argument("--ivp-scenes", type=int, default=200)
+    parser.add_argument("--out", default=None, help="write the Markdown table here")
+    options = parser.parse_args(argv)
+    table = forward_speed(options.scenes, options.ivp_scenes).markdown()
+    if options.out:
+        with open(options.out, "w") as handle:
+            handle.write(table + "\n")
+    print(table)
+
+
+if __name__ == "__main__":
+    main()
