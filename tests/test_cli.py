@@ -30,10 +30,15 @@ def test_predict_json(capsys):
     assert code == 0 and json.loads(out)["inputs"]["contact_speed"] == {"value": 0.8, "unit": "m / s"}
 
 
-def test_predict_plot(capsys, tmp_path):
-    path = tmp_path / "scene.png"
-    code, _, _ = run(capsys, "predict", "--plot", str(path))
+def test_predict_plot_and_trajectory(capsys, tmp_path):
+    import pandas as pd
+
+    path, table = tmp_path / "scene.png", tmp_path / "path.csv"
+    code, _, _ = run(capsys, "predict", "--plot", str(path), "--trajectory", str(table))
     assert code == 0 and path.stat().st_size > 1000
+    frame = pd.read_csv(table)
+    assert list(frame.columns) == ["time [s]", "depth [m]", "velocity [m / s]", "acceleration [m / s2]"]
+    assert frame["velocity [m / s]"].iloc[0] == pytest.approx(0.11) and frame["velocity [m / s]"].iloc[-1] == 0
 
 
 @pytest.mark.parametrize(

@@ -42,6 +42,9 @@ def predict_command(
     plot: Annotated[
         Path | None, typer.Option(help="Write a figure of z(t), v(z), a(t) to this file (.png, .pdf, .svg).")
     ] = None,
+    trajectory: Annotated[
+        Path | None, typer.Option(help="Write the trajectory (time, depth, velocity, acceleration) as CSV here.")
+    ] = None,
     model: Annotated[
         Path | None, typer.Option(help="Model-constants TOML file (default: the shipped okubo2022.toml).")
     ] = None,
@@ -84,4 +87,6 @@ def predict_command(
         from ..plots import plot_prediction
 
         plot_prediction(result, plot)
+    if trajectory is not None:
+        result.trajectory_table().to_csv(trajectory, index=False)
     typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())

@@ -40,18 +40,20 @@ class ForwardSpeed:
         return self.ivp_per_scene / self.kernel_per_scene
 
     def markdown(self) -> str:
-        return "\n".join([
-            "| method | scenes | time [s] | per scene [us] | ratio to solve_ivp |",
-            "|---|---|---|---|---|",
-            f"| touchdown.kernels.penetration (vectorized) | {self.scenes} | {self.kernel_seconds:.3f} | "
-            f"{1e6 * self.kernel_per_scene:.3g} | {self.speedup:.0f}x faster |",
-            f"| scipy solve_ivp DOP853 loop (rtol 1e-10, terminal event) | {self.ivp_scenes} | {self.ivp_seconds:.3f} | "
-            f"{1e6 * self.ivp_per_scene:.3g} | 1 |",
-            "",
-            f"Largest relative z_max difference between the two on the solve_ivp sample: {self.max_depth_difference:.1e}.",
-            f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
-            f"{platform.platform()}; one process (the kernel is single-threaded).",
-        ])
+        return "\n".join(
+            [
+                "| method | scenes | time [s] | per scene [us] | ratio to solve_ivp |",
+                "|---|---|---|---|---|",
+                f"| touchdown.kernels.penetration (vectorized) | {self.scenes} | {self.kernel_seconds:.3f} | "
+                f"{1e6 * self.kernel_per_scene:.3g} | {self.speedup:.0f}x faster |",
+                f"| scipy solve_ivp DOP853 loop (rtol 1e-10, terminal event) | {self.ivp_scenes} | {self.ivp_seconds:.3f} | "
+                f"{1e6 * self.ivp_per_scene:.3g} | 1 |",
+                "",
+                f"Largest relative z_max difference between the two on the solve_ivp sample: {self.max_depth_difference:.1e}.",
+                f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+                f"{platform.platform()}; one process (the kernel is single-threaded).",
+            ]
+        )
 
 
 def mission_like_scenes(n: int, seed: int = 0):
@@ -62,8 +64,20 @@ def mission_like_scenes(n: int, seed: int = 0):
     diameter = 10 ** rng.uniform(-2, 0, n)
     gravity = 10 ** rng.uniform(-5, 1, n)
     speed = 10 ** rng.uniform(-2, 0.5, n)
-    d1, k, *_ = drag_parameters(mass, diameter, gravity, speed, rng.uniform(0.4, 0.9, n), rng.uniform(500, 1700, n),
-                                10 ** rng.uniform(1, 8, n), 2.4, 0.32, 1.0, 0.5, 1000.0)
+    d1, k, *_ = drag_parameters(
+        mass,
+        diameter,
+        gravity,
+        speed,
+        rng.uniform(0.4, 0.9, n),
+        rng.uniform(500, 1700, n),
+        10 ** rng.uniform(1, 8, n),
+        2.4,
+        0.32,
+        1.0,
+        0.5,
+        1000.0,
+    )
     return mass, d1, k, gravity, speed
 
 

@@ -81,6 +81,12 @@ class Prediction:
             "acceleration": path.acceleration * u.m / u.s**2,
         }
 
+    def trajectory_table(self, samples: int = 400):
+        """The trajectory as a pandas DataFrame with unit headers ('time [s]', 'depth [m]', ...)."""
+        import pandas as pd
+
+        return pd.DataFrame({f"{name} [{q.unit.to_string()}]": q.value for name, q in self.trajectory(samples).items()})
+
     def to_dict(self) -> dict:
         """JSON-ready: physical values as {"value", "unit"} in SI, plus regime, warnings, inputs, percentiles."""
 
