@@ -7,7 +7,8 @@ from astropy.table import Table
 
 from touchdown._resources import catalog_dir
 from touchdown.kernels import penetration
-from touchdown.kernels.scaling import drag_parameters, equivalent_density, strength_number
+from touchdown.kernels.scaling import equivalent_density, strength_number
+from touchdown.physics.drag import drag_parameters
 
 #: Table 2 prints z_max to 3 significant digits and d1 to 2-3: 5 % on the median ratio, 30 % on any row.
 MEDIAN_RATIO_TOL = 0.05
@@ -37,6 +38,11 @@ def table2(catalog):
     }
 
 
+def _inputs(table2):
+    keys = ("mass", "diameter", "g", "v0", "mu", "rho_g", "y_g")
+    return tuple(table2[key] for key in keys)
+
+
 def test_printed_d1_and_k_reproduce_printed_depths(table2):
     fitted = ~np.isnan(table2["d1"])
     z = penetration(table2["mass"], table2["d1"][fitted], table2["k"][fitted], table2["g"], table2["v0"][fitted]).z_max
@@ -46,43 +52,17 @@ def test_printed_d1_and_k_reproduce_printed_depths(table2):
 
 
 def test_catalogue_alone_predicts_depths(table2, model):
-    d1, k, *_ = drag_parameters(
-        table2["mass"],
-        table2["diameter"],
-        table2["g"],
-        table2["v0"],
-        table2["mu"],
-        table2["rho_g"],
-        table2["y_g"],
-        model.strength_coefficient.value,
-        model.strength_exponent.value,
-        model.rigid_ratio.value,
-        model.d1_factor.value,
-        model.reference_pressure.value,
-    )
+    d1, k, *_ = drag_parameters(model, *_inputs(table2))
     z = penetration(table2["mass"], d1, k, table2["g"], table2["v0"]).z_max
     fitted = ~np.isnan(table2["d1"])
     rms = np.sqrt(np.mean(np.log10(z[fitted] / table2["z_max"][fitted]) ** 2))
     assert rms <= CATALOGUE_ONLY_RMS
 
 
-def _refit(table2, reference_pressure):
+def _refit(table2, model, reference_pressure):
     """Log-log fit of k/k_s against Pi for the fracture rows (Pi' < 1 in the kPa/Pa convention)."""
     rho_p = equivalent_density(table2["mass"], table2["diameter"])
-    _, _, _, ks, _, _ = drag_parameters(
-        table2["mass"],
-        table2["diameter"],
-        table2["g"],
-        table2["v0"],
-        table2["mu"],
-        table2["rho_g"],
-        table2["y_g"],
-        1,
-        1,
-        1,
-        1,
-        1,
-    )
+    _, _, _, ks, _, _ = drag_parameters(model, *_inputs(table2))
     pi_prime = strength_number(table2["y_g"], rho_p, table2["v0"], 1000.0)
     rows = ~np.isnan(table2["k"]) & (pi_prime < 1)
     pi = strength_number(table2["y_g"], rho_p, table2["v0"], reference_pressure)[rows]
@@ -91,10 +71,10 @@ def _refit(table2, reference_pressure):
 
 
 def test_published_fit_needs_kpa_over_pa(table2, model):
-    c, alpha, n = _refit(table2, model.reference_pressure.value)
+    c, alpha, n = _refit(table2, model, model.reference_pressure.value)
     assert n == 19
     assert abs(c - C_PAPER) <= C_ERR + 0.1  # 2.67: the paper's value within its error and rounding
     assert abs(alpha - ALPHA_PAPER) <= ALPHA_ERR + 0.01  # 0.284
-    c_si, alpha_si, _ = _refit(table2, 1.0)  # Pi in SI: same slope, a coefficient 1000^alpha larger
+    c_si, alpha_si, _ = _refit(table2, model, 1.0)  # Pi in SI: same slope, a coefficient 1000^alpha larger
     assert alpha_si == pytest.approx(alpha, rel=1e-12)
     assert c_si > 15

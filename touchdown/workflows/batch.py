@@ -12,8 +12,8 @@ import pandas as pd
 
 from ..exceptions import InputError
 from ..kernels import penetration
-from ..kernels.scaling import drag_parameters
 from ..physics.constants import ModelConstants
+from ..physics.drag import drag_parameters, strength_regime
 
 _HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[(.*)\])?\s*$")
 #: Input columns: SI unit, and whether zero is allowed.
@@ -119,6 +119,7 @@ def predict_scenarios(frame: pd.DataFrame, model: ModelConstants, source: str = 
             regime_ok = np.full(ok.sum(), "given d1 and k", dtype=object)
         else:
             d1, k, _, _, _, pi_prime = drag_parameters(
+                model,
                 v["mass"],
                 v["diameter"],
                 v["gravity"],
@@ -126,15 +127,8 @@ def predict_scenarios(frame: pd.DataFrame, model: ModelConstants, source: str = 
                 v["friction"],
                 v["bulk_density"],
                 v["grain_strength"],
-                model.strength_coefficient.value,
-                model.strength_exponent.value,
-                model.rigid_ratio.value,
-                model.d1_factor.value,
-                model.reference_pressure.value,
             )
-            with np.errstate(divide="ignore"):
-                fracture = model.strength_coefficient.value * pi_prime ** (-model.strength_exponent.value)
-            regime_ok = np.where(fracture > model.rigid_ratio.value, "fracture", "rigid").astype(object)
+            regime_ok = strength_regime(model, pi_prime)
         result = penetration(v["mass"], d1, k, v["gravity"], v["speed"])
         for key, array in zip(OUTPUTS, (d1, k, result.z_max, result.t_stop, result.peak_deceleration), strict=True):
             out[key][ok] = np.where(np.isfinite(array), array, np.nan)

@@ -16,7 +16,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..kernels import penetration
-from ..kernels.scaling import drag_parameters
+from ..physics.drag import drag_parameters
 
 
 @dataclass(frozen=True)
@@ -57,8 +57,8 @@ class ForwardSpeed:
 
 
 def mission_like_scenes(n: int, seed: int = 0):
-    """Random scenes drawn like catalogue ones: probes 1 g-1 t, 1 cm-1 m; regolith mu 0.4-0.9, rho_g 500-1700 kg/m3,
-    Y_g 10 Pa-100 MPa; gravity 1e-5-10 m/s2; contact speed 1 cm/s-3 m/s (seeded)."""
+    """Random scenes drawn like catalogue ones (default model constants): probes 1 g-1 t, 1 cm-1 m; regolith mu
+    0.4-0.9, rho_g 500-1700 kg/m3, Y_g 10 Pa-100 MPa; gravity 1e-5-10 m/s2; contact speed 1 cm/s-3 m/s (seeded)."""
     rng = np.random.default_rng(seed)
     mass = 10 ** rng.uniform(-3, 3, n)
     diameter = 10 ** rng.uniform(-2, 0, n)

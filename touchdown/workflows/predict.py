@@ -11,9 +11,10 @@ import numpy as np
 from ..exceptions import AssumedValueWarning, DomainWarning
 from ..kernels import penetration
 from ..kernels.energy import energy_budget
-from ..kernels.scaling import drag_parameters, froude_number
+from ..kernels.scaling import froude_number
 from ..kernels.trajectory import Trajectory, trajectory
 from ..physics.constants import ModelConstants
+from ..physics.drag import drag_parameters, strength_regime
 from .montecarlo import draw, percentiles
 from .scene import Scene, Spread
 
@@ -170,6 +171,7 @@ def _parameters(scene: Scene, model: ModelConstants, gravity=None, constants=Non
     if scene.friction is None:  # both d1 and k given
         return scene.d1, scene.k, None, None, None, None
     d1, k, d1s, ks, ratio, pi_prime = drag_parameters(
+        model,
         scene.mass,
         scene.diameter,
         g,
@@ -177,11 +179,7 @@ def _parameters(scene: Scene, model: ModelConstants, gravity=None, constants=Non
         r.get("friction", scene.friction),
         r.get("bulk_density", scene.bulk_density),
         r.get("grain_strength", scene.grain_strength),
-        c.get("strength_coefficient", model.strength_coefficient.value),
-        c.get("strength_exponent", model.strength_exponent.value),
-        c.get("rigid_ratio", model.rigid_ratio.value),
-        c.get("d1_factor", model.d1_factor.value),
-        model.reference_pressure.value,
+        **c,
     )
     if scene.d1 is not None:
         d1 = np.broadcast_to(scene.d1, np.shape(d1)) if np.ndim(d1) else scene.d1
@@ -238,11 +236,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
     z_max, t_stop, peak = (float(x) for x in (result.z_max, result.t_stop, result.peak_deceleration))
     froude = float(froude_number(scene.contact_speed, scene.gravity, scene.diameter))
 
-    if ratio is None:
-        strength = "given d1 and k"
-    else:
-        fracture = model.strength_coefficient.value * pi_prime ** (-model.strength_exponent.value)
-        strength = "fracture" if fracture > model.rigid_ratio.value else "rigid"
+    strength = "given d1 and k" if ratio is None else strength_regime(model, pi_prime)
     if scene.d1 is not None or scene.k is not None:
         strength += " (d1/k overridden)" if ratio is not None else ""
     flow = "quasi-static" if froude < QUASI_STATIC_FROUDE else "inertial"

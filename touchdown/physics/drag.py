@@ -1,0 +1,42 @@
+"""The drag law with a set of model constants: SI arrays in, SI arrays out (vectorized for Monte Carlo and batches)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..kernels import scaling
+from .constants import ModelConstants
+
+_CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
+
+
+def drag_parameters(
+    model: ModelConstants, mass, diameter, gravity, contact_speed, friction, bulk_density, grain_strength, **constants
+):
+    """d1 [m], k [kg/s2], d1s [m], k_s [kg/s2], k/k_s and Pi' from SI inputs (see docs/model.md).
+
+    ``constants`` may replace any of C, alpha, R and the d1 factor by name (e.g. arrays of Monte Carlo draws).
+    """
+    values = {name: constants.get(name, getattr(model, name).value) for name in _CONSTANTS}
+    return scaling.drag_parameters(
+        mass,
+        diameter,
+        gravity,
+        contact_speed,
+        friction,
+        bulk_density,
+        grain_strength,
+        values["strength_coefficient"],
+        values["strength_exponent"],
+        values["rigid_ratio"],
+        values["d1_factor"],
+        model.reference_pressure.value,
+    )
+
+
+def strength_regime(model: ModelConstants, pi_prime):
+    """'fracture' where C Pi'^-alpha exceeds the rigid plateau R, else 'rigid' (array of str, or str)."""
+    with np.errstate(divide="ignore"):
+        fracture = model.strength_coefficient.value * np.asarray(pi_prime, float) ** (-model.strength_exponent.value)
+    regime = np.where(fracture > model.rigid_ratio.value, "fracture", "rigid")
+    return str(regime) if regime.ndim == 0 else regime.astype(object)
