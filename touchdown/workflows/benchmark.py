@@ -16,6 +16,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..kernels import penetration
+from ..physics import load_model
 from ..physics.drag import drag_parameters
 
 
@@ -64,20 +65,12 @@ def mission_like_scenes(n: int, seed: int = 0):
     diameter = 10 ** rng.uniform(-2, 0, n)
     gravity = 10 ** rng.uniform(-5, 1, n)
     speed = 10 ** rng.uniform(-2, 0.5, n)
-    d1, k, *_ = drag_parameters(
-        mass,
-        diameter,
-        gravity,
-        speed,
+    friction, bulk_density, grain_strength = (
         rng.uniform(0.4, 0.9, n),
         rng.uniform(500, 1700, n),
         10 ** rng.uniform(1, 8, n),
-        2.4,
-        0.32,
-        1.0,
-        0.5,
-        1000.0,
     )
+    d1, k, *_ = drag_parameters(load_model(), mass, diameter, gravity, speed, friction, bulk_density, grain_strength)
     return mass, d1, k, gravity, speed
 
 
