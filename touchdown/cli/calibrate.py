@@ -1,0 +1,67 @@
+"""`touchdown calibrate`: refit the model constants from laboratory drops and write a model file."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ..catalogue import load_catalog
+from ..exceptions import InputError
+from ..physics import load_model
+from ..workflows.calibrate import calibrate, load_experiments
+from .app import app
+
+
+def write_atomically(path: Path, text: str, force: bool) -> None:
+    """Write via a temporary file and rename; refuse to overwrite without ``force``."""
+    if path.exists() and not force:
+        raise InputError(f"{path} exists: give --force to overwrite it")
+    handle, temporary = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", prefix=f".{path.name}.")
+    try:
+        with os.fdopen(handle, "w") as stream:
+            stream.write(text)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+@app.command("calibrate")
+def calibrate_command(
+    data: Annotated[
+        Path | None,
+        typer.Argument(
+            help="Drop table (ECSV like catalogs/experiments/okubo2022_table2.ecsv); default: the seed's Table 2."
+        ),
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="Write the refitted model-constants TOML here (use with predict --model).")
+    ] = None,
+    bootstrap: Annotated[int, typer.Option(min=0, help="Bootstrap resamples for the intervals.")] = 1000,
+    seed: Annotated[int, typer.Option(help="Seed of the bootstrap.")] = 0,
+    fracture_below: Annotated[
+        float, typer.Option(help="Rows with Pi' below this are fitted with the fracture law.")
+    ] = 1.0,
+    force: Annotated[bool, typer.Option(help="Overwrite --out if it exists.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+    model: Annotated[Path | None, typer.Option(help="Model file supplying p_ref and the domain factor.")] = None,
+    catalog: Annotated[
+        list[Path] | None, typer.Option("--catalog", help="Extra ECSV catalogue with the targets' grains (repeatable).")
+    ] = None,
+):
+    """Refit C, alpha, the rigid plateau R and the d1 factor; bootstrap intervals; leave-one-material-out score."""
+    result = calibrate(
+        load_experiments(load_catalog(catalog or []), data),
+        load_model(model),
+        bootstrap=bootstrap,
+        seed=seed,
+        fracture_below=fracture_below,
+    )
+    if out is not None:
+        write_atomically(out, result.to_toml(), force)
+    typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())

@@ -1,0 +1,371 @@
+"""Recalibrate the model constants from laboratory drops in the format of catalogs/experiments/okubo2022_table2.ecsv.
+
+The fracture law k/k_s = C Pi'^-alpha is fitted as a straight line in log-log space with errors in both variables
+(effective variance: each row weighted by 1/(s_y^2 + alpha^2 s_x^2), with s_x from the errors of Y_g and v0 and s_y
+from the error of k), on the rows in the fracture regime (Pi' < ``fracture_below``, 1 by default). The rigid plateau R
+is the geometric mean of k/k_s over the rows beyond the crossover (C/R)^(1/alpha), found self-consistently; the d1
+factor is the geometric mean of d1/d1s. Intervals come from a seeded bootstrap over rows; a leave-one-material-out
+cross-validation scores the depths predicted from the grain table alone.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import astropy.units as u
+import numpy as np
+from astropy.table import Table
+from scipy.optimize import least_squares
+
+from .._resources import catalog_dir
+from ..catalogue import Catalog
+from ..exceptions import ConvergenceError, InputError
+from ..kernels import penetration
+from ..physics.constants import ModelConstants
+from ..physics.drag import drag_parameters
+
+DEFAULT_EXPERIMENTS = "okubo2022_table2.ecsv"
+_COLUMNS = {"target": None, "contact_speed": u.m / u.s, "z_max": u.m, "d1": u.m, "k": u.kg / u.s**2}
+#: Most iterations of the self-consistent plateau row selection.
+PLATEAU_MAX_ITER = 100
+NAMES = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
+
+
+@dataclass(frozen=True)
+class Experiments:
+    """Laboratory drops in SI, one entry per row, with the grain properties of each row's target."""
+
+    source: str
+    target: np.ndarray
+    contact_speed: np.ndarray
+    contact_speed_err: np.ndarray
+    z_max: np.ndarray
+    d1: np.ndarray
+    k: np.ndarray
+    k_err: np.ndarray
+    friction: np.ndarray
+    bulk_density: np.ndarray
+    grain_strength: np.ndarray
+    grain_strength_err: np.ndarray
+    mass: float
+    diameter: float
+    gravity: float
+
+    @property
+    def fitted(self) -> np.ndarray:
+        """Rows with fitted d1 and k."""
+        return np.isfinite(self.d1) & np.isfinite(self.k)
+
+    def subset(self, rows) -> Experiments:
+        arrays = {
+            name: getattr(self, name)[rows]
+            for name in self.__dataclass_fields__
+            if isinstance(getattr(self, name), np.ndarray)
+        }
+        return Experiments(source=self.source, mass=self.mass, diameter=self.diameter, gravity=self.gravity, **arrays)
+
+
+def load_experiments(catalog: Catalog, path: str | Path | None = None) -> Experiments:
+    """Read a drop table (default: the seed's Table 2); targets are looked up in the regolith catalogue."""
+    path = Path(path) if path is not None else catalog_dir() / "experiments" / DEFAULT_EXPERIMENTS
+    if not path.is_file():
+        raise InputError(f"{path}: no such file")
+    try:
+        table = Table.read(path, format="ascii.ecsv")
+    except Exception as exc:
+        raise InputError(f"{path}: not a readable ECSV table ({exc})") from None
+    for column, unit in _COLUMNS.items():
+        if column not in table.colnames:
+            raise InputError(f"{path}: missing column '{column}'")
+        if unit is not None and (table[column].unit is None or not table[column].unit.is_equivalent(unit)):
+            raise InputError(f"{path}: column '{column}' needs a unit convertible to {unit:s}")
+    projectile = table.meta.get("projectile", {})
+    try:
+        mass, diameter = float(projectile["mass_kg"]), float(projectile["diameter_m"])
+        gravity = float(table.meta["gravity_m_s2"])
+    except (KeyError, TypeError, ValueError):
+        raise InputError(f"{path}: metadata needs projectile.mass_kg, projectile.diameter_m and gravity_m_s2") from None
+    if not (mass > 0 and diameter > 0 and gravity > 0):
+        raise InputError(f"{path}: projectile mass, diameter and gravity must be > 0")
+    if len(table) == 0:
+        raise InputError(f"{path}: no rows")
+
+    def si(column, unit, default=np.nan):
+        if column not in table.colnames:
+            return np.full(len(table), default)
+        return np.asarray(table[column].quantity.to_value(unit), float)
+
+    grains = [catalog.get("regolith", str(name)) for name in table["target"]]
+
+    def grain(attr, unit, error=False):
+        values = []
+        for g in grains:
+            value = getattr(g, attr)
+            q = value.error if error else value.quantity
+            values.append(np.nan if q is None else q.to_value(unit))
+        return np.array(values)
+
+    return Experiments(
+        source=str(path),
+        target=np.array([g.name for g in grains]),
+        contact_speed=si("contact_speed", u.m / u.s),
+        contact_speed_err=si("contact_speed_err", u.m / u.s, 0.0),
+        z_max=si("z_max", u.m),
+        d1=si("d1", u.m),
+        k=si("k", u.kg / u.s**2),
+        k_err=si("k_err", u.kg / u.s**2, 0.0),
+        friction=grain("friction", u.one),
+        bulk_density=grain("bulk_density", u.kg / u.m**3),
+        grain_strength=grain("grain_strength", u.Pa),
+        grain_strength_err=np.nan_to_num(grain("grain_strength", u.Pa, True)),
+        mass=mass,
+        diameter=diameter,
+        gravity=gravity,
+    )
+
+
+def _rigid_parameters(data: Experiments, model: ModelConstants):
+    _, _, d1s, ks, _, pi_prime = drag_parameters(
+        model,
+        data.mass,
+        data.diameter,
+        data.gravity,
+        data.contact_speed,
+        data.friction,
+        data.bulk_density,
+        data.grain_strength,
+    )
+    return d1s, ks, pi_prime
+
+
+def _fit_fracture(x, y, sx, sy):
+    """Line y = a + b x with errors in both variables (effective variance); returns (a, b, covariance)."""
+    slope0, intercept0 = np.polyfit(x, y, 1)
+
+    def residuals(p):
+        return (y - p[0] - p[1] * x) / np.sqrt(sy**2 + (p[1] * sx) ** 2 + 1e-300)
+
+    fit = least_squares(residuals, (intercept0, slope0), xtol=1e-12, ftol=1e-12)
+    if not fit.success:
+        raise ConvergenceError(f"fracture-law fit did not converge: {fit.message}")
+    dof = max(x.size - 2, 1)
+    chi2 = float(np.sum(fit.fun**2)) / dof
+    cov = np.linalg.pinv(fit.jac.T @ fit.jac) * max(chi2, 1.0)
+    return fit.x[0], fit.x[1], cov
+
+
+def _plateau_rows(pi_prime, ratio, coefficient, exponent):
+    """Rows beyond the crossover (C/R)^(1/alpha), with R their own geometric-mean k/k_s: a discrete fixed point.
+
+    Starting from R = 1, the row set is updated until it repeats; if it cycles, the union of the cycle is taken.
+    """
+    seen: list[tuple] = []
+    plateau = 1.0
+    for _ in range(PLATEAU_MAX_ITER):
+        rows = pi_prime > (coefficient / plateau) ** (1 / exponent)
+        key = tuple(np.flatnonzero(rows))
+        if key in seen:
+            cycle = seen[seen.index(key) :]
+            union = np.zeros_like(rows)
+            for member in cycle:
+                union[list(member)] = True
+            return union
+        seen.append(key)
+        plateau = float(10 ** np.mean(np.log10(ratio[rows]))) if rows.any() else 1.0
+    raise ConvergenceError(f"rigid plateau rows did not settle in {PLATEAU_MAX_ITER} iterations")
+
+
+def fit_constants(data: Experiments, model: ModelConstants, fracture_below: float = 1.0) -> dict[str, float]:
+    """Point estimates of C, alpha, R and the d1 factor from ``data`` (see the module docstring)."""
+    d1s, ks, pi_prime = _rigid_parameters(data, model)
+    fitted = data.fitted
+    fracture = fitted & (pi_prime < fracture_below)
+    if fracture.sum() < 3:
+        raise InputError(f"{data.source}: fewer than 3 fitted rows with Pi' < {fracture_below:g}: cannot fit C, alpha")
+    x = np.log10(pi_prime[fracture])
+    y = np.log10(data.k[fracture] / ks[fracture])
+    sx = np.sqrt(
+        (data.grain_strength_err[fracture] / data.grain_strength[fracture]) ** 2
+        + (2 * data.contact_speed_err[fracture] / data.contact_speed[fracture]) ** 2
+    ) / math.log(10)
+    sy = data.k_err[fracture] / data.k[fracture] / math.log(10)
+    a, b, cov = _fit_fracture(x, y, sx, sy)
+    coefficient, exponent = 10**a, -b
+    ratio = data.k[fitted] / ks[fitted]
+    rigid = _plateau_rows(pi_prime[fitted], ratio, coefficient, exponent)
+    plateau = float(10 ** np.mean(np.log10(ratio[rigid]))) if rigid.any() else 1.0
+    d1_ratio = data.d1[fitted] / d1s[fitted]
+    return {
+        "strength_coefficient": coefficient,
+        "strength_exponent": exponent,
+        "rigid_ratio": plateau,
+        "d1_factor": float(10 ** np.mean(np.log10(d1_ratio))),
+        "_sigma_coefficient": coefficient * math.log(10) * math.sqrt(cov[0, 0]),
+        "_sigma_exponent": math.sqrt(cov[1, 1]),
+        "_sigma_rigid_ratio": float(np.std(ratio[rigid], ddof=1)) if rigid.sum() > 1 else float("nan"),
+        "_sigma_d1_factor": float(np.std(d1_ratio, ddof=1)),
+        "_fracture_rows": int(fracture.sum()),
+        "_rigid_rows": int(rigid.sum()),
+    }
+
+
+def depth_rms(data: Experiments, model: ModelConstants, constants: dict[str, float]) -> float:
+    """rms of log10(predicted/measured) z_max over the fitted rows, predicted from the grain table alone."""
+    rows = data.fitted
+    d1, k, *_ = drag_parameters(
+        model,
+        data.mass,
+        data.diameter,
+        data.gravity,
+        data.contact_speed[rows],
+        data.friction[rows],
+        data.bulk_density[rows],
+        data.grain_strength[rows],
+        **{n: constants[n] for n in NAMES},
+    )
+    z = penetration(data.mass, d1, k, data.gravity, data.contact_speed[rows]).z_max
+    return float(np.sqrt(np.mean(np.log10(z / data.z_max[rows]) ** 2)))
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """Refitted constants with their one-sigma errors and bootstrap 95 % intervals, and how well they predict."""
+
+    source: str
+    constants: dict[str, float]
+    sigmas: dict[str, float]
+    intervals: dict[str, tuple[float, float]]
+    fracture_rows: int
+    rigid_rows: int
+    fracture_below: float
+    in_sample_rms: float
+    cross_validated_rms: float
+    bootstrap: int
+    seed: int | None
+    reference_pressure: float
+    domain: dict = field(default_factory=dict)
+    warnings: tuple[str, ...] = field(default=())
+
+    def to_dict(self) -> dict:
+        return {
+            "source": self.source,
+            "constants": dict(self.constants),
+            "sigmas": dict(self.sigmas),
+            "intervals95": {k: list(v) for k, v in self.intervals.items()},
+            "fracture_rows": self.fracture_rows,
+            "rigid_rows": self.rigid_rows,
+            "fracture_selection": f"Pi' < {self.fracture_below:g}",
+            "z_max_rms_log10": self.in_sample_rms,
+            "z_max_rms_log10_leave_one_material_out": self.cross_validated_rms,
+            "bootstrap": self.bootstrap,
+            "seed": self.seed,
+            "warnings": list(self.warnings),
+        }
+
+    def report(self) -> str:
+        lines = [
+            f"touchdown calibration from {self.source}",
+            f"  fracture law fitted on {self.fracture_rows} rows with Pi' < {self.fracture_below:g} "
+            f"(errors in both variables); rigid plateau from {self.rigid_rows} rows beyond the crossover",
+        ]
+        for name in NAMES:
+            lo, hi = self.intervals[name]
+            lines.append(
+                f"  {name:22s}{self.constants[name]:.4g} +- {self.sigmas[name]:.2g}   "
+                f"(bootstrap 95 %: {lo:.4g} to {hi:.4g})"
+            )
+        lines.append(
+            f"  z_max from the grain table: rms log10 error {self.in_sample_rms:.3f} in sample, "
+            f"{self.cross_validated_rms:.3f} leaving each material out"
+        )
+        lines += [f"  warning: {w}" for w in self.warnings]
+        return "\n".join(lines)
+
+    def to_toml(self) -> str:
+        """A model-constants file that predict accepts with --model."""
+        provenance = f"touchdown calibrate on {Path(self.source).name}"
+        rows = []
+        rows.append(
+            f'[model]\nname = "calibrated"\ndescription = "Refit of the hierarchical drag constants by {provenance}"\n'
+        )
+        for name in NAMES:
+            lo, hi = self.intervals[name]
+            rows.append(
+                f"[constants.{name}]\nvalue = {self.constants[name]!r}\nsigma = {self.sigmas[name]!r}\n"
+                f'source = "{provenance}; bootstrap 95 % interval {lo:.4g}-{hi:.4g} ({self.bootstrap} draws, seed {self.seed})"\n'
+            )
+        rows.append(
+            f'[constants.reference_pressure]\nvalue = {self.reference_pressure!r}\nunit = "Pa"\n'
+            "source = \"Pi' = (Y_g / p_ref) / (rho_p v0^2 / 1 Pa), as the seed paper's fit requires\"\n"
+        )
+        rows.append(
+            "[domain]  # ranges of the calibration drops\n"
+            + "".join(f"{key} = {value!r}\n" for key, value in self.domain.items())
+        )
+        return "\n".join(rows)
+
+
+def calibrate(
+    data: Experiments, model: ModelConstants, bootstrap: int = 1000, seed: int | None = 0, fracture_below: float = 1.0
+) -> Calibration:
+    """Fit the constants on ``data``, bootstrap them over rows, and cross-validate by material."""
+    point = fit_constants(data, model, fracture_below)
+    rng = np.random.default_rng(seed)
+    fitted = np.flatnonzero(data.fitted)
+    draws = []
+    for _ in range(bootstrap):
+        sample = data.subset(rng.choice(fitted, fitted.size, replace=True))
+        try:
+            refit = fit_constants(sample, model, fracture_below)
+        except InputError:  # a resample with too few fracture rows: skip it
+            continue
+        draws.append([refit[n] for n in NAMES])
+    draws = np.array(draws) if draws else np.full((1, len(NAMES)), np.nan)
+    intervals = {
+        n: (float(np.percentile(draws[:, i], 2.5)), float(np.percentile(draws[:, i], 97.5)))
+        for i, n in enumerate(NAMES)
+    }
+    errors = []
+    for material in np.unique(data.target):
+        train = data.subset(data.target != material)
+        test = data.subset(data.target == material)
+        if not test.fitted.any():
+            continue
+        constants = fit_constants(train, model, fracture_below)
+        errors.append(depth_rms(test, model, constants) ** 2 * test.fitted.sum())
+    cv = float(math.sqrt(sum(errors) / data.fitted.sum()))
+    sigmas = {
+        "strength_coefficient": float(point["_sigma_coefficient"]),
+        "strength_exponent": float(point["_sigma_exponent"]),
+        "rigid_ratio": float(point["_sigma_rigid_ratio"]),
+        "d1_factor": float(point["_sigma_d1_factor"]),
+    }
+    _, _, pi_prime = _rigid_parameters(data, model)
+    rho_p = 6 * data.mass / (math.pi * data.diameter**3)
+    domain = {
+        "strength_number": [float(np.min(pi_prime)), float(np.max(pi_prime))],
+        "density_ratio": [float(np.min(rho_p / data.bulk_density)), float(np.max(rho_p / data.bulk_density))],
+        "contact_speed": [float(np.min(data.contact_speed)), float(np.max(data.contact_speed))],
+        "outside_factor": float(model.domain.get("outside_factor", 10.0)),
+    }
+    warnings = []
+    if len(draws) < 0.9 * bootstrap:
+        warnings.append(f"only {len(draws)} of {bootstrap} bootstrap resamples could be fitted")
+    return Calibration(
+        source=data.source,
+        constants={n: float(point[n]) for n in NAMES},
+        sigmas=sigmas,
+        intervals=intervals,
+        fracture_rows=point["_fracture_rows"],
+        rigid_rows=point["_rigid_rows"],
+        fracture_below=fracture_below,
+        in_sample_rms=depth_rms(data, model, point),
+        cross_validated_rms=cv,
+        bootstrap=bootstrap,
+        seed=seed,
+        reference_pressure=model.reference_pressure.value,
+        domain=domain,
+        warnings=tuple(warnings),
+    )
