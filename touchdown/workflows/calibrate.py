@@ -58,6 +58,20 @@ class Experiments:
         """Rows with fitted d1 and k."""
         return np.isfinite(self.d1) & np.isfinite(self.k)
 
+    def drag_parameters(self, model: ModelConstants, **constants):
+        """(d1, k, d1s, k_s, k/k_s, Pi') of every row from its grains, as :func:`touchdown.physics.drag.drag_parameters`."""
+        return drag_parameters(
+            model,
+            self.mass,
+            self.diameter,
+            self.gravity,
+            self.contact_speed,
+            self.friction,
+            self.bulk_density,
+            self.grain_strength,
+            **constants,
+        )
+
     def subset(self, rows) -> Experiments:
         arrays = {
             name: getattr(self, name)[rows]
@@ -127,16 +141,7 @@ def load_experiments(catalog: Catalog, path: str | Path | None = None) -> Experi
 
 
 def _rigid_parameters(data: Experiments, model: ModelConstants):
-    _, _, d1s, ks, _, pi_prime = drag_parameters(
-        model,
-        data.mass,
-        data.diameter,
-        data.gravity,
-        data.contact_speed,
-        data.friction,
-        data.bulk_density,
-        data.grain_strength,
-    )
+    _, _, d1s, ks, _, pi_prime = data.drag_parameters(model)
     return d1s, ks, pi_prime
 
 
@@ -213,20 +218,10 @@ def fit_constants(data: Experiments, model: ModelConstants, fracture_below: floa
 
 def depth_rms(data: Experiments, model: ModelConstants, constants: dict[str, float]) -> float:
     """rms of log10(predicted/measured) z_max over the fitted rows, predicted from the grain table alone."""
-    rows = data.fitted
-    d1, k, *_ = drag_parameters(
-        model,
-        data.mass,
-        data.diameter,
-        data.gravity,
-        data.contact_speed[rows],
-        data.friction[rows],
-        data.bulk_density[rows],
-        data.grain_strength[rows],
-        **{n: constants[n] for n in NAMES},
-    )
-    z = penetration(data.mass, d1, k, data.gravity, data.contact_speed[rows]).z_max
-    return float(np.sqrt(np.mean(np.log10(z / data.z_max[rows]) ** 2)))
+    rows = data.subset(data.fitted)
+    d1, k, *_ = rows.drag_parameters(model, **{n: constants[n] for n in NAMES})
+    z = penetration(rows.mass, d1, k, rows.gravity, rows.contact_speed).z_max
+    return float(np.sqrt(np.mean(np.log10(z / rows.z_max) ** 2)))
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,6 @@ import pandas as pd
 from ..catalogue import Catalog
 from ..kernels import penetration
 from ..physics.constants import ModelConstants
-from ..physics.drag import drag_parameters
 from .calibrate import Calibration, calibrate, load_experiments
 
 
@@ -55,16 +54,7 @@ class Reproduction:
 def reproduce(catalog: Catalog, model: ModelConstants, bootstrap: int = 1000, seed: int = 0) -> Reproduction:
     """Compare every row of the seed's Table 2 with the model; refit the constants on it."""
     data = load_experiments(catalog)
-    d1, k, d1s, ks, ratio, pi_prime = drag_parameters(
-        model,
-        data.mass,
-        data.diameter,
-        data.gravity,
-        data.contact_speed,
-        data.friction,
-        data.bulk_density,
-        data.grain_strength,
-    )
+    d1, k, d1s, ks, ratio, pi_prime = data.drag_parameters(model)
     from_catalogue = penetration(data.mass, d1, k, data.gravity, data.contact_speed).z_max
     fitted = data.fitted
     from_printed = np.full(data.z_max.size, np.nan)
