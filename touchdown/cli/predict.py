@@ -6,36 +6,28 @@ import json
 from pathlib import Path
 from typing import Annotated
 
-import astropy.units as u
 import typer
 
-from ..catalogue import load_catalog
 from ..physics import load_model
-from ..workflows import build_scene, predict, predict_scenarios, read_scenarios
+from ..workflows import predict, predict_scenarios, read_scenarios
+from . import scene_options as so
 from .app import app
-from .quantities import parse_number, parse_quantity
-
-_ACCEL = u.m / u.s**2
 
 
 @app.command("predict")
 def predict_command(
-    body: Annotated[str | None, typer.Option(help="Body name (default: the probe's home body).")] = None,
-    gravity: Annotated[
-        str | None, typer.Option(help="Surface gravity, e.g. '1.2e-4 m/s2' or '0.38 g0' (bare: m/s2).")
-    ] = None,
-    probe: Annotated[str | None, typer.Option(help="Probe name (default: mascot).")] = None,
-    mass: Annotated[str | None, typer.Option(help="Probe mass, e.g. '10 kg' (bare: kg).")] = None,
-    diameter: Annotated[str | None, typer.Option(help="Contact diameter, e.g. '32.5 cm' (bare: m).")] = None,
-    regolith: Annotated[str | None, typer.Option(help="Regolith name (default: the body's analogue).")] = None,
-    friction: Annotated[str | None, typer.Option(help="Friction coefficient mu (dimensionless).")] = None,
-    bulk_density: Annotated[str | None, typer.Option(help="Bulk density, e.g. '1.5 g/cm3' (bare: kg/m3).")] = None,
-    grain_strength: Annotated[str | None, typer.Option(help="Grain strength Y_g, e.g. '240 kPa' (bare: Pa).")] = None,
-    speed: Annotated[
-        str | None, typer.Option(help="Contact speed, e.g. '0.11 m/s' (bare: m/s; default: the probe's nominal).")
-    ] = None,
-    d1: Annotated[str | None, typer.Option(help="Override the inertial drag length d1 (bare: m).")] = None,
-    k: Annotated[str | None, typer.Option(help="Override the depth-drag coefficient k (bare: kg/s2).")] = None,
+    body: so.Body = None,
+    gravity: so.Gravity = None,
+    probe: so.Probe = None,
+    mass: so.Mass = None,
+    diameter: so.Diameter = None,
+    regolith: so.Regolith = None,
+    friction: so.Friction = None,
+    bulk_density: so.BulkDensity = None,
+    grain_strength: so.GrainStrength = None,
+    speed: so.Speed = None,
+    d1: so.D1 = None,
+    k: so.K = None,
     samples: Annotated[int, typer.Option(min=0, help="Monte Carlo draws over the uncertainties (0: none).")] = 0,
     seed: Annotated[int | None, typer.Option(help="Seed of the Monte Carlo draws.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON (SI values with units).")] = False,
@@ -45,10 +37,8 @@ def predict_command(
     trajectory: Annotated[
         Path | None, typer.Option(help="Write the trajectory (time, depth, velocity, acceleration) as CSV here.")
     ] = None,
-    model: Annotated[
-        Path | None, typer.Option(help="Model-constants TOML file (default: the shipped okubo2022.toml).")
-    ] = None,
-    catalog: Annotated[list[Path] | None, typer.Option("--catalog", help="Extra ECSV catalogue (repeatable).")] = None,
+    model: so.Model = None,
+    catalog: so.Catalogs = None,
     scenarios: Annotated[
         Path | None, typer.Option(help="Batch: CSV of scenarios with 'name [unit]' headers (see docs/usage.md).")
     ] = None,
@@ -67,20 +57,20 @@ def predict_command(
         else:
             typer.echo(f"{len(batch.table)} scenarios written to {out} ({len(batch.problems)} bad cell(s))")
         return
-    scene = build_scene(
-        load_catalog(catalog or []),
-        probe=probe,
+    scene = so.scene_from_options(
+        catalog,
         body=body,
+        gravity=gravity,
+        probe=probe,
+        mass=mass,
+        diameter=diameter,
         regolith=regolith,
-        gravity=parse_quantity(gravity, _ACCEL, "--gravity"),
-        mass=parse_quantity(mass, u.kg, "--mass"),
-        diameter=parse_quantity(diameter, u.m, "--diameter"),
-        friction=parse_number(friction, "--friction"),
-        bulk_density=parse_quantity(bulk_density, u.kg / u.m**3, "--bulk-density"),
-        grain_strength=parse_quantity(grain_strength, u.Pa, "--grain-strength"),
-        contact_speed=parse_quantity(speed, u.m / u.s, "--speed"),
-        d1=parse_quantity(d1, u.m, "--d1"),
-        k=parse_quantity(k, u.kg / u.s**2, "--k"),
+        friction=friction,
+        bulk_density=bulk_density,
+        grain_strength=grain_strength,
+        speed=speed,
+        d1=d1,
+        k=k,
     )
     result = predict(scene, load_model(model), samples=samples, seed=seed)
     if plot is not None:

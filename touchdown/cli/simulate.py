@@ -1,0 +1,77 @@
+"""`touchdown simulate`: synthetic telemetry of any scene predict accepts, in the format invert reads."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import astropy.units as u
+import typer
+
+from ..physics import load_model
+from ..workflows import predict
+from ..workflows.simulate import QUANTITIES, simulate
+from . import scene_options as so
+from .app import app
+from .quantities import parse_quantity
+
+
+@app.command("simulate")
+def simulate_command(
+    body: so.Body = None,
+    gravity: so.Gravity = None,
+    probe: so.Probe = None,
+    mass: so.Mass = None,
+    diameter: so.Diameter = None,
+    regolith: so.Regolith = None,
+    friction: so.Friction = None,
+    bulk_density: so.BulkDensity = None,
+    grain_strength: so.GrainStrength = None,
+    speed: so.Speed = None,
+    d1: so.D1 = None,
+    k: so.K = None,
+    quantity: Annotated[str, typer.Option(help="depth, velocity or acceleration.")] = "depth",
+    accelerometer: Annotated[bool, typer.Option(help="Acceleration as an accelerometer reads it (a - g).")] = False,
+    rate: Annotated[str, typer.Option(help="Sampling rate, e.g. '12 kHz' (bare: Hz).")] = "1000 Hz",
+    noise: Annotated[str | None, typer.Option(help="One-sigma noise in the quantity's unit, e.g. '30 um'.")] = None,
+    bias: Annotated[str | None, typer.Option(help="Constant offset in the quantity's unit.")] = None,
+    pre_contact: Annotated[str, typer.Option(help="Free-fall record before contact, e.g. '5 ms' (bare: s).")] = "0 s",
+    seed: Annotated[int | None, typer.Option(help="Seed of the noise.")] = None,
+    out: Annotated[Path | None, typer.Option(help="Write the CSV here (default: standard output).")] = None,
+    model: so.Model = None,
+    catalog: so.Catalogs = None,
+):
+    """Write synthetic probe telemetry (time and one recorded quantity) from the forward model."""
+    if quantity not in QUANTITIES:
+        raise typer.BadParameter(f"'{quantity}' is not one of {', '.join(QUANTITIES)}", param_hint="--quantity")
+    unit = u.Unit(QUANTITIES[quantity])
+    scene = so.scene_from_options(
+        catalog,
+        body=body,
+        gravity=gravity,
+        probe=probe,
+        mass=mass,
+        diameter=diameter,
+        regolith=regolith,
+        friction=friction,
+        bulk_density=bulk_density,
+        grain_strength=grain_strength,
+        speed=speed,
+        d1=d1,
+        k=k,
+    )
+    record = simulate(
+        predict(scene, load_model(model)),
+        quantity=quantity,
+        accelerometer=accelerometer,
+        rate=parse_quantity(rate, u.Hz, "--rate").value,
+        noise=0.0 if noise is None else parse_quantity(noise, unit, "--noise").value,
+        bias=0.0 if bias is None else parse_quantity(bias, unit, "--bias").value,
+        pre_contact=parse_quantity(pre_contact, u.s, "--pre-contact").value,
+        seed=seed,
+    )
+    text = record.table.to_csv(out, index=False)
+    if out is None:
+        typer.echo(text.rstrip("\n"))
+    else:
+        typer.echo(f"{len(record.table)} samples of {quantity} written to {out}")

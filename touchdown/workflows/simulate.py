@@ -1,0 +1,84 @@
+"""Synthetic probe telemetry from the forward model: what a camera or an accelerometer would record.
+
+Time runs from ``-pre_contact`` (free fall under gravity before contact) through the penetration to the stop, then a
+rest segment as long as a tenth of the stopping time (the model has no rebound). Depth and velocity are positive
+downward; depth is negative above the surface. An accelerometer reads the specific force a - g (zero in free fall,
+-g at rest on the surface); otherwise the kinematic acceleration a is written.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from scipy.interpolate import CubicHermiteSpline
+
+from ..exceptions import InputError
+from ..kernels.trajectory import trajectory
+from .predict import Prediction
+
+QUANTITIES = {"depth": "m", "velocity": "m/s", "acceleration": "m/s2"}
+#: Rest recorded after the stop, as a share of the stopping time.
+REST_SHARE = 0.1
+
+
+@dataclass(frozen=True)
+class Telemetry:
+    """A synthetic record and the truth it was made from."""
+
+    table: pd.DataFrame
+    quantity: str
+    accelerometer: bool
+    contact_time: float  # s (0 by construction)
+    truth: Prediction
+
+
+def simulate(
+    prediction: Prediction,
+    quantity: str = "depth",
+    rate: float = 1000.0,
+    noise: float = 0.0,
+    bias: float = 0.0,
+    pre_contact: float = 0.0,
+    accelerometer: bool = False,
+    seed: int | None = None,
+) -> Telemetry:
+    """Sample ``quantity`` at ``rate`` [Hz] with Gaussian ``noise`` (one sigma) and constant ``bias`` (SI units)."""
+    if quantity not in QUANTITIES:
+        raise InputError(f"quantity must be one of {', '.join(QUANTITIES)}, got '{quantity}'")
+    if accelerometer and quantity != "acceleration":
+        raise InputError("--accelerometer applies to --quantity acceleration only")
+    if not rate > 0 or not np.isfinite(rate):
+        raise InputError(f"rate must be > 0 Hz, got {rate:g}")
+    if noise < 0 or pre_contact < 0:
+        raise InputError("noise and pre_contact must be >= 0")
+    if not np.isfinite(prediction.t_stop.value):
+        raise InputError("the scene never stops (k = 0): no finite record to simulate")
+    m, d1, k, g, v0 = prediction._trajectory_inputs
+    path = trajectory(m, d1, k, g, v0, samples=2000)
+    t_stop, z_stop = float(path.time[-1]), float(path.depth[-1])
+    step = 1.0 / rate
+    first, last = -int(np.floor(pre_contact * rate + 1e-9)), int(np.ceil(t_stop * (1 + REST_SHARE) * rate))
+    times = step * np.arange(first, last + 1)
+    depth = np.empty_like(times)
+    velocity = np.empty_like(times)
+    acceleration = np.empty_like(times)
+    before, during = times < 0, (times >= 0) & (times <= t_stop)
+    after = times > t_stop
+    tb = times[before]
+    depth[before], velocity[before], acceleration[before] = v0 * tb + 0.5 * g * tb**2, v0 + g * tb, g
+    unique = np.concatenate([[True], np.diff(path.time) > 0])
+    z_of_t = CubicHermiteSpline(path.time[unique], path.depth[unique], path.velocity[unique])
+    v_of_t = CubicHermiteSpline(path.time[unique], path.velocity[unique], path.acceleration[unique])
+    td = times[during]
+    depth[during], velocity[during] = z_of_t(td), v_of_t(td)
+    acceleration[during] = g - velocity[during] ** 2 / d1 - k / m * depth[during]
+    depth[after], velocity[after], acceleration[after] = z_stop, 0.0, 0.0
+    values = {"depth": depth, "velocity": velocity, "acceleration": acceleration}[quantity]
+    if accelerometer:
+        values = values - g
+    rng = np.random.default_rng(seed)
+    recorded = values + bias + (rng.normal(0.0, noise, values.size) if noise > 0 else 0.0)
+    table = pd.DataFrame({"time [s]": times, f"{quantity} [{QUANTITIES[quantity]}]": recorded})
+    return Telemetry(table, quantity, accelerometer, 0.0, prediction)
