@@ -128,3 +128,16 @@ def test_unphysical_input_names_the_parameter(catalog, kw, name):
 def test_wrong_units_are_astropy_errors(catalog):
     with pytest.raises(u.UnitConversionError):
         build_scene(catalog, contact_speed=3 * u.kg)
+
+
+def test_explicit_values_replace_assumptions(catalog, model):
+    plain = _predict(catalog, model)
+    given = _predict(catalog, model, friction=0.7)
+    assert any("friction is an assumption" in w for w in plain.warnings)
+    assert not any("friction is an assumption" in w for w in given.warnings)
+    assert any("bulk_density is an assumption" in w for w in given.warnings)
+
+
+def test_body_without_analogue_asks_for_a_regolith(catalog):
+    with pytest.raises(InputError, match="body 'eros' has no regolith analogue"):
+        build_scene(catalog, probe="near_shoemaker")

@@ -8,7 +8,7 @@ import astropy.units as u
 
 from ..catalogue import Catalog
 from ..catalogue.records import Value
-from ..exceptions import InputError
+from ..exceptions import InputError, UnknownNameError
 from ..physics.validation import to_si
 
 DEFAULT_PROBE = "mascot"
@@ -139,9 +139,16 @@ def build_scene(
             name = regolith or (body_entry.name if body_entry is not None else body_name)
             if name is None:
                 raise InputError("give --regolith NAME, or --friction, --bulk-density and --grain-strength")
-            entry = catalog.get("regolith", name)
+            try:
+                entry = catalog.get("regolith", name)
+            except UnknownNameError:
+                if regolith is not None:
+                    raise
+                raise InputError(
+                    f"body '{name}' has no regolith analogue in the catalogue: give --regolith NAME "
+                    f"(one of {', '.join(catalog.names('regolith'))}) or the three regolith values"
+                ) from None
             labels["regolith"] = entry.name
-            notes += [f"regolith {entry.name}: {n} is an assumption" for n in entry.assumed_inputs]
             if entry.flags:
                 notes.append(f"regolith {entry.name}: {entry.flags}")
             grain_size = None if entry.grain_size_min is None else float(entry.grain_size_min.si.value)
@@ -154,6 +161,8 @@ def build_scene(
                 value = getattr(entry, key)
                 regolith_values[key] = to_si(key, value.quantity, unit)
                 spreads[key] = _spread(value)
+                if value.assumed:
+                    notes.append(f"regolith {entry.name}: {key} is an assumption")
     return Scene(
         mass=mass_si,
         diameter=diameter_si,
