@@ -209,7 +209,7 @@ def _domain_warnings(scene: Scene, model: ModelConstants, pi_prime, z_max) -> li
     if not np.isfinite(z_max):
         out.append("k = 0: the depth drag vanishes and the probe never stops in this model")
         return out
-    grain = scene.grain_size if scene.grain_size is not None else None
+    grain = scene.grain_size
     if grain is not None and z_max < grain:
         out.append(f"z_max = {z_max:.3g} m is below the grain size {grain:.3g} m: the continuum drag law does not hold")
     elif z_max < SEED_DEPTH_CUT:
