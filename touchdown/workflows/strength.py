@@ -1,0 +1,116 @@
+"""Grain strength from a fitted depth-drag coefficient k: the inverse of k/k_s = max(R, C Pi'^-alpha).
+
+Pi' = (k / (k_s C))^(-1/alpha) and Y_g = Pi' p_ref rho_p v0^2 in the fracture regime (k/k_s above the plateau R).
+Uncertainty is propagated by a seeded Monte Carlo over k (normal, its standard error), the regolith's friction and
+bulk density (its catalogue spreads), the body's gravity range, and C, alpha and R (their spreads). When k/k_s is not
+above the plateau (rigid grains), the data only bound Y_g from below, at the crossover; when k is not resolved, the
+estimate is "unidentifiable" and no number is given.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..exceptions import InputError
+from ..kernels import scaling
+from ..physics.constants import ModelConstants
+from .montecarlo import draw
+from .scene import Scene, Spread
+
+#: k is unresolved when its standard error exceeds this share of it (the interval would span zero at 2 sigma).
+UNRESOLVED_SHARE = 0.5
+#: A strength interval is given only when fewer than this share of the draws fall in the rigid regime.
+RIGID_DRAW_LIMIT = 0.025
+
+
+@dataclass(frozen=True)
+class StrengthEstimate:
+    """Y_g [Pa]: median and 68/95 % intervals (fracture), a lower bound (rigid), or a reason (unidentifiable)."""
+
+    regime: str
+    median: float | None = None
+    low68: float | None = None
+    high68: float | None = None
+    low95: float | None = None
+    high95: float | None = None
+    lower_bound: float | None = None
+    reason: str | None = None
+    rigid_share: float = 0.0
+
+    def to_dict(self) -> dict:
+        if self.regime == "unidentifiable":
+            return {"regime": self.regime, "reason": self.reason}
+        if self.regime == "rigid":
+            return {"regime": self.regime, "lower_bound": self.lower_bound, "unit": "Pa", "reason": self.reason}
+        return {
+            "regime": self.regime,
+            "median": self.median,
+            "low68": self.low68,
+            "high68": self.high68,
+            "low95": self.low95,
+            "high95": self.high95,
+            "unit": "Pa",
+            "rigid_share": self.rigid_share,
+        }
+
+
+def invert_strength(
+    scene: Scene, model: ModelConstants, k: float, k_stderr: float, samples: int = 4000, seed: int | None = None
+) -> StrengthEstimate:
+    """Grain strength implied by ``k`` [kg/s2] +- ``k_stderr`` for the probe, gravity, speed and regolith of ``scene``.
+
+    The scene needs friction and bulk density (its regolith); its grain strength, if any, is ignored.
+    """
+    if scene.friction is None or scene.bulk_density is None:
+        raise InputError("strength inversion needs the regolith's friction and bulk density")
+    if not (np.isfinite(k) and np.isfinite(k_stderr)) or k_stderr < 0:
+        raise InputError(f"k and its standard error must be finite (got {k} +- {k_stderr})")
+    if k <= 0 or k_stderr > UNRESOLVED_SHARE * k:
+        return StrengthEstimate(
+            "unidentifiable",
+            reason=f"the depth drag is not resolved by the data: k = {k:.3g} +- {k_stderr:.2g} kg/s2 "
+            f"(needs a standard error below {UNRESOLVED_SHARE:.0%} of k)",
+        )
+    rng = np.random.default_rng(seed)
+    k_draws = draw(rng, k, Spread(sigma=k_stderr), samples)
+    friction = draw(rng, scene.friction, scene.spreads.get("friction"), samples)
+    bulk_density = draw(rng, scene.bulk_density, scene.spreads.get("bulk_density"), samples)
+    gravity = draw(rng, scene.gravity, scene.spreads.get("gravity"), samples)
+    coefficient, exponent, plateau = (
+        draw(rng, getattr(model, n).value, Spread(sigma=getattr(model, n).sigma), samples)
+        for n in ("strength_coefficient", "strength_exponent", "rigid_ratio")
+    )
+    rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
+    ks = scaling.depth_drag_rigid(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter)
+    ratio = k_draws / ks
+    pressure = model.reference_pressure.value * rho_p * scene.contact_speed**2
+    crossover = (coefficient / plateau) ** (1 / exponent) * pressure  # Y_g where the law meets the plateau
+    rigid = ratio <= plateau
+    rigid_share = float(rigid.mean())
+    if scene.contact_speed == 0:
+        return StrengthEstimate("unidentifiable", reason="no impact pressure at zero contact speed")
+    nominal_ks = float(
+        scaling.depth_drag_rigid(scene.friction, scene.bulk_density, rho_p, scene.mass, scene.gravity, scene.diameter)
+    )
+    if k / nominal_ks <= model.rigid_ratio.value:
+        return StrengthEstimate(
+            "rigid",
+            lower_bound=float(np.percentile(crossover, 5)),
+            rigid_share=rigid_share,
+            reason=f"k/k_s = {k / nominal_ks:.3g} is not above the rigid plateau R = {model.rigid_ratio.value:g}: "
+            "grains did not fracture, so only a lower bound (5th percentile at the crossover) follows",
+        )
+    strength = np.where(rigid, np.inf, (ratio / coefficient) ** (-1 / exponent) * pressure)
+    levels = np.percentile(strength, [2.5, 16, 50, 84, 97.5])
+    finite = [float(v) if np.isfinite(v) else None for v in levels]
+    return StrengthEstimate(
+        "fracture",
+        median=finite[2],
+        low68=finite[1],
+        high68=finite[3],
+        low95=finite[0],
+        high95=finite[4] if rigid_share < RIGID_DRAW_LIMIT else None,
+        rigid_share=rigid_share,
+    )
