@@ -23,6 +23,29 @@ QUANTITIES = {"depth": "m", "velocity": "m/s", "acceleration": "m/s2"}
 REST_SHARE = 0.1
 
 
+def sample_motion(m, d1, k, g, v0, times):
+    """Depth, velocity and kinematic acceleration at ``times`` [s] (contact at 0; free fall before, rest after the stop).
+
+    Inside the penetration the closed-form trajectory is interpolated by cubic Hermite splines through its exact
+    (time, depth, velocity) and (time, velocity, acceleration) samples.
+    """
+    path = trajectory(m, d1, k, g, v0, samples=2000)
+    t_stop, z_stop = float(path.time[-1]), float(path.depth[-1])
+    times = np.asarray(times, float)
+    depth, velocity, acceleration = (np.empty_like(times) for _ in range(3))
+    before, during, after = times < 0, (times >= 0) & (times <= t_stop), times > t_stop
+    tb = times[before]
+    depth[before], velocity[before], acceleration[before] = v0 * tb + 0.5 * g * tb**2, v0 + g * tb, g
+    unique = np.concatenate([[True], np.diff(path.time) > 0])
+    z_of_t = CubicHermiteSpline(path.time[unique], path.depth[unique], path.velocity[unique])
+    v_of_t = CubicHermiteSpline(path.time[unique], path.velocity[unique], path.acceleration[unique])
+    td = times[during]
+    depth[during], velocity[during] = z_of_t(td), v_of_t(td)
+    acceleration[during] = g - velocity[during] ** 2 / d1 - k / m * depth[during]
+    depth[after], velocity[after], acceleration[after] = z_stop, 0.0, 0.0
+    return depth, velocity, acceleration
+
+
 @dataclass(frozen=True)
 class Telemetry:
     """A synthetic record and the truth it was made from."""
@@ -56,25 +79,11 @@ def simulate(
     if not np.isfinite(prediction.t_stop.value):
         raise InputError("the scene never stops (k = 0): no finite record to simulate")
     m, d1, k, g, v0 = prediction._trajectory_inputs
-    path = trajectory(m, d1, k, g, v0, samples=2000)
-    t_stop, z_stop = float(path.time[-1]), float(path.depth[-1])
+    t_stop = float(prediction.t_stop.value)
     step = 1.0 / rate
     first, last = -int(np.floor(pre_contact * rate + 1e-9)), int(np.ceil(t_stop * (1 + REST_SHARE) * rate))
     times = step * np.arange(first, last + 1)
-    depth = np.empty_like(times)
-    velocity = np.empty_like(times)
-    acceleration = np.empty_like(times)
-    before, during = times < 0, (times >= 0) & (times <= t_stop)
-    after = times > t_stop
-    tb = times[before]
-    depth[before], velocity[before], acceleration[before] = v0 * tb + 0.5 * g * tb**2, v0 + g * tb, g
-    unique = np.concatenate([[True], np.diff(path.time) > 0])
-    z_of_t = CubicHermiteSpline(path.time[unique], path.depth[unique], path.velocity[unique])
-    v_of_t = CubicHermiteSpline(path.time[unique], path.velocity[unique], path.acceleration[unique])
-    td = times[during]
-    depth[during], velocity[during] = z_of_t(td), v_of_t(td)
-    acceleration[during] = g - velocity[during] ** 2 / d1 - k / m * depth[during]
-    depth[after], velocity[after], acceleration[after] = z_stop, 0.0, 0.0
+    depth, velocity, acceleration = sample_motion(m, d1, k, g, v0, times)
     values = {"depth": depth, "velocity": velocity, "acceleration": acceleration}[quantity]
     if accelerometer:
         values = values - g

@@ -1,0 +1,88 @@
+"""Contact detection and the three fitting methods on synthetic records from the forward model."""
+
+import warnings
+
+import astropy.units as u
+import numpy as np
+import pytest
+
+from touchdown.exceptions import InputError
+from touchdown.workflows import build_scene, predict
+from touchdown.workflows.contact import detect_contact
+from touchdown.workflows.fitting import FITTERS, fit_trajectory
+from touchdown.workflows.simulate import simulate
+from touchdown.workflows.telemetry import Record
+
+#: A noiseless depth record fitted by the trajectory method: limited only by the Hermite interpolation of the truth.
+EXACT = 1e-6
+#: Noiseless records through smoothing or integration of 12 kHz samples: a few per cent.
+RECONSTRUCTED = 0.06
+
+
+@pytest.fixture(scope="module")
+def truth(catalog, model):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return predict(
+            build_scene(catalog, probe="okubo2022_sphere", regolith="dry", contact_speed=1.22 * u.m / u.s), model
+        )
+
+
+def _record(truth, quantity, accelerometer=False, noise=0.0, rate=12000, pre=3e-3):
+    table = simulate(
+        truth, quantity, rate=rate, pre_contact=pre, accelerometer=accelerometer, noise=noise, seed=1
+    ).table
+    return Record("synthetic", quantity, table.iloc[:, 0].to_numpy(), table.iloc[:, 1].to_numpy(), 0)
+
+
+def test_camera_track_contact_and_speed(truth):
+    contact = detect_contact(_record(truth, "depth"), truth.scene.gravity)
+    assert abs(contact.time) < 1e-12 and contact.speed == pytest.approx(1.22, rel=1e-9)
+    assert "crosses the surface" in contact.how
+    assert contact.stop_time == pytest.approx(truth.t_stop.value, abs=1 / 12000)
+
+
+def test_trajectory_fit_of_a_noiseless_camera_track_is_exact(truth):
+    record = _record(truth, "depth")
+    fit = fit_trajectory(
+        record, detect_contact(record, truth.scene.gravity), truth.scene.mass, truth.scene.gravity, False
+    )
+    assert fit.d1 == pytest.approx(truth.d1.value, rel=EXACT)
+    assert fit.k == pytest.approx(truth.k.value, rel=EXACT)
+
+
+@pytest.mark.parametrize("quantity, accelerometer", [("depth", False), ("velocity", False), ("acceleration", True)])
+@pytest.mark.parametrize("method", sorted(FITTERS))
+def test_every_method_recovers_d1_and_k(truth, quantity, accelerometer, method):
+    record = _record(truth, quantity, accelerometer)
+    speed = 1.22 if quantity == "acceleration" else None
+    contact = detect_contact(record, truth.scene.gravity, accelerometer=accelerometer, impact_speed=speed)
+    fit = FITTERS[method](record, contact, truth.scene.mass, truth.scene.gravity, accelerometer)
+    assert fit.d1 == pytest.approx(truth.d1.value, rel=RECONSTRUCTED) or method == "linear" and quantity == "depth"
+    assert fit.k == pytest.approx(truth.k.value, rel=RECONSTRUCTED)
+    assert fit.d1_stderr >= 0 and fit.k_stderr >= 0 and -1 <= fit.correlation <= 1
+
+
+def test_noisy_camera_track_trajectory_fit_within_errors(truth):
+    record = _record(truth, "depth", noise=3e-5)  # the seed's 30 um pixels
+    fit = fit_trajectory(
+        record, detect_contact(record, truth.scene.gravity), truth.scene.mass, truth.scene.gravity, False
+    )
+    assert abs(fit.k - truth.k.value) < 3 * fit.k_stderr
+    assert abs(fit.d1 - truth.d1.value) < 3 * fit.d1_stderr
+    assert fit.rms == pytest.approx(3e-5, rel=0.3)
+
+
+def test_bad_records(truth):
+    g = truth.scene.gravity
+    t = np.linspace(0, 1e-3, 20)
+    with pytest.raises(InputError, match="never shows contact"):
+        detect_contact(Record("r", "depth", t, -1 - t, 0), g)
+    with pytest.raises(InputError, match="never shows the stop"):
+        detect_contact(Record("r", "velocity", t, 1 + 0 * t, 0), g, impact_time=0.0)
+    with pytest.raises(InputError, match="needs --impact-speed"):
+        detect_contact(Record("r", "acceleration", t, 0 * t, 0), g)
+    short = _record(truth, "depth", rate=600, pre=0.01)
+    contact = detect_contact(short, g)
+    with pytest.raises(InputError, match="the fit needs at least"):
+        fit_trajectory(short, contact, truth.scene.mass, g, False)

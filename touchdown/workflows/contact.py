@@ -1,0 +1,158 @@
+"""Where a telemetry record shows contact and the stop, and the speed at contact.
+
+Depth (z down, negative above the surface): contact where z crosses 0, speed from a free-fall fit of the samples
+before it (known g). Velocity: contact where the record leaves the free-fall line v = v_c + g (t - t_c) by more than
+five noise sigmas. Acceleration: contact where it leaves its free-fall value (g, or 0 for an accelerometer); the
+speed must then be given. Without a pre-contact segment the first sample is taken as contact, and said so.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import cumulative_trapezoid
+
+from ..exceptions import InputError
+from .telemetry import Record
+
+#: A departure from free fall must exceed this many noise sigmas, on this many consecutive samples.
+DEPARTURE_SIGMAS = 5.0
+DEPARTURE_SAMPLES = 3
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Contact time [s], contact speed [m/s], the stop time [s], and how each was found."""
+
+    time: float
+    speed: float
+    how: str
+    stop_time: float
+    stop_how: str
+
+    def to_dict(self) -> dict:
+        return {
+            "time": {"value": self.time, "unit": "s"},
+            "speed": {"value": self.speed, "unit": "m / s"},
+            "how": self.how,
+            "stop_time": {"value": self.stop_time, "unit": "s"},
+            "stop_how": self.stop_how,
+        }
+
+
+def _noise(values) -> float:
+    """Robust noise sigma of a sequence from its second differences (MAD)."""
+    if values.size < 4:
+        return 0.0
+    second = np.diff(values, 2)
+    return float(1.4826 * np.median(np.abs(second - np.median(second))) / np.sqrt(6.0))
+
+
+def _first_departure(residual, sigma) -> int | None:
+    """First index where |residual| exceeds the threshold for DEPARTURE_SAMPLES consecutive samples."""
+    threshold = max(DEPARTURE_SIGMAS * sigma, 1e-12 * (np.max(np.abs(residual)) + 1e-300))
+    outside = np.abs(residual) > threshold
+    for i in range(outside.size - DEPARTURE_SAMPLES + 1):
+        if outside[i : i + DEPARTURE_SAMPLES].all():
+            return i
+    return None
+
+
+def _crossing(t, y, i):
+    """Linear interpolation of the zero of y between samples i - 1 and i."""
+    return float(t[i - 1] + (t[i] - t[i - 1]) * (0 - y[i - 1]) / (y[i] - y[i - 1]))
+
+
+def _free_fall_start(t, v, g) -> tuple[int, str]:
+    """Index of the first sample after contact in a velocity-like record, by departure from v = v_c + g t."""
+    head = min(max(8, t.size // 20), t.size)
+    offset = np.median(v[:head] - g * t[:head])
+    residual = v - (offset + g * t)
+    sigma = _noise(v[:head])
+    j = _first_departure(residual, sigma)
+    if j is None or j == 0:
+        return 0, "no free-fall segment: the first sample is taken as contact"
+    return j, f"departure from free fall (> {DEPARTURE_SIGMAS:g} noise sigmas on {DEPARTURE_SAMPLES} samples)"
+
+
+def detect_contact(
+    record: Record,
+    gravity: float,
+    accelerometer: bool = False,
+    impact_time: float | None = None,
+    impact_speed: float | None = None,
+) -> Contact:
+    """Find contact and stop in ``record`` (SI); ``impact_time`` / ``impact_speed`` override what is detected."""
+    t, y = record.time, record.values
+    g = gravity
+    if record.quantity == "depth":
+        if impact_time is not None:
+            tc, how = impact_time, "given (--impact-time)"
+        else:
+            above = y < 0
+            if not above[0]:
+                tc, how = float(t[0]), "record starts at or below the surface: the first sample is taken as contact"
+            elif not (~above).any():
+                raise InputError(f"{record.source}: the record never shows contact (depth stays below 0)")
+            else:
+                i = int(np.flatnonzero(~above)[0])
+                tc, how = _crossing(t, y, i), "depth crosses the surface (z = 0)"
+        before = t < tc
+        if impact_speed is not None:
+            speed = impact_speed
+        elif before.sum() >= 2:  # free fall: z = z_c + v_c (t - tc) + g/2 (t - tc)^2, least squares for z_c, v_c
+            dt = t[before] - tc
+            design = np.column_stack([np.ones_like(dt), dt])
+            (z_c, speed), *_ = np.linalg.lstsq(design, y[before] - 0.5 * g * dt**2, rcond=None)
+            how += f"; speed from a free-fall fit of {int(before.sum())} samples before contact"
+        else:
+            raise InputError(
+                f"{record.source}: no samples before contact to measure the contact speed: give --impact-speed"
+            )
+        i_max = int(np.argmax(y))
+        return Contact(float(tc), float(speed), how, float(t[i_max]), "maximum depth")
+
+    if record.quantity == "velocity":
+        if impact_time is not None:
+            tc, how = impact_time, "given (--impact-time)"
+            speed = float(np.interp(tc, t, y)) if impact_speed is None else impact_speed
+        else:
+            j, how = _free_fall_start(t, y, g)
+            tc = float(t[max(j - 1, 0)]) if j else float(t[0])
+            speed = float(y[max(j - 1, 0)]) if impact_speed is None else impact_speed
+        after = np.flatnonzero((t > tc) & (y <= 0))
+        if after.size == 0:
+            raise InputError(f"{record.source}: the record never shows the stop (velocity stays > 0)")
+        i = int(after[0])
+        return Contact(float(tc), float(speed), how, _crossing(t, y, i), "velocity crosses 0")
+
+    # acceleration
+    if impact_speed is None:
+        raise InputError(f"{record.source}: an acceleration record needs --impact-speed (the speed at contact)")
+    free = 0.0 if accelerometer else g
+    if impact_time is not None:
+        tc, how = impact_time, "given (--impact-time)"
+    else:
+        head = min(max(8, t.size // 20), t.size)
+        j = _first_departure(y - free, _noise(y[:head]))
+        if j is None:
+            raise InputError(f"{record.source}: the record never shows contact (acceleration stays at free fall)")
+        tc = float(t[j])  # the first sample off free fall: the acceleration jumps at contact
+        how = (
+            "no free-fall segment: the first sample is taken as contact"
+            if j == 0
+            else f"first sample off free-fall acceleration (> {DEPARTURE_SIGMAS:g} noise sigmas)"
+        )
+    kinematic = y + (g if accelerometer else 0.0)
+    inside = t >= tc
+    v = impact_speed + cumulative_trapezoid(kinematic[inside], t[inside], initial=0.0)
+    stopped = np.flatnonzero(v <= 0)
+    if stopped.size == 0:
+        raise InputError(f"{record.source}: the record never shows the stop (integrated velocity stays > 0)")
+    i = int(stopped[0])
+    ts = t[inside]
+    stop = _crossing(ts, v, i) if i > 0 else float(ts[0])
+    return Contact(
+        float(tc), float(impact_speed), how + "; speed given (--impact-speed)", stop, "integrated velocity crosses 0"
+    )

@@ -1,0 +1,191 @@
+"""Fitting the drag law to a telemetry record: three methods, each giving d1 and k with standard errors.
+
+1. ``linear``: a - g = -(1/d1) v^2 - (k/m) z is linear in 1/d1 and k/m once a, v and z are known at the same
+   samples: from a depth record by a smoothing spline (scipy, smoothing chosen by generalized cross-validation) and
+   its derivatives, from a velocity record by its spline, derivative and antiderivative, from an acceleration record by
+   integration from the contact speed.
+2. ``vz``: nonlinear least squares of the closed-form v(z) (the seed's Eq. 2) against the record's v(z) pairs.
+3. ``trajectory``: nonlinear least squares of the recorded quantity against time, against the forward model.
+Standard errors and the d1-k correlation come from the (linearized) covariance scaled by the residual variance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import cumulative_trapezoid
+from scipy.interpolate import make_smoothing_spline
+from scipy.optimize import least_squares
+
+from ..exceptions import ConvergenceError, InputError
+from .contact import Contact
+from .simulate import sample_motion
+from .telemetry import Record
+
+METHODS = ("linear", "vz", "trajectory")
+#: Fewest samples between contact and stop that a fit accepts.
+MIN_SAMPLES = 8
+#: Tolerances of the nonlinear fits (scipy least_squares xtol and ftol).
+FIT_XTOL = 1e-10
+FIT_FTOL = 1e-12
+
+
+@dataclass(frozen=True)
+class Fit:
+    """d1 [m] and k [kg/s2] with standard errors and correlation; rms residual in the record's SI unit."""
+
+    method: str
+    d1: float
+    d1_stderr: float
+    k: float
+    k_stderr: float
+    correlation: float
+    rms: float
+    samples: int
+
+
+def penetration_window(record: Record, contact: Contact) -> np.ndarray:
+    """Boolean mask of the samples between contact and the stop."""
+    window = (record.time >= contact.time) & (record.time <= contact.stop_time)
+    if window.sum() < MIN_SAMPLES:
+        raise InputError(
+            f"{record.source}: {int(window.sum())} samples between contact and stop; the fit needs at "
+            f"least {MIN_SAMPLES} (record faster, or give --impact-time)"
+        )
+    return window
+
+
+class _ScaledSpline:
+    """A smoothing spline fitted on time scaled to [0, 1] and values scaled to unit size (GCV misjudges raw SI
+    scales such as milliseconds and millimetres), evaluated and differentiated in SI."""
+
+    def __init__(self, t, y):
+        self.t0, self.span = float(t[0]), float(t[-1] - t[0])
+        self.scale = float(np.max(np.abs(y))) or 1.0
+        self.spline = make_smoothing_spline((t - self.t0) / self.span, y / self.scale)
+
+    def __call__(self, t, derivative=0):
+        s = (np.asarray(t, float) - self.t0) / self.span
+        f = self.spline if derivative == 0 else self.spline.derivative(derivative)
+        return f(s) * self.scale / self.span**derivative
+
+
+def kinematics(record: Record, contact: Contact, gravity: float, accelerometer: bool):
+    """(t, z, v, a) in SI between contact and stop, with z measured from the contact point."""
+    window = penetration_window(record, contact)
+    t = record.time[window]
+    if record.quantity == "depth":
+        spline = _ScaledSpline(t, record.values[window])
+        z0 = float(spline(contact.time))
+        return t, spline(t) - z0, spline(t, 1), spline(t, 2)
+    if record.quantity == "velocity":
+        spline = _ScaledSpline(t, record.values[window])
+        v = spline(t)
+        z = cumulative_trapezoid(v, t, initial=0.0) + 0.5 * (v[0] + contact.speed) * (t[0] - contact.time)
+        return t, z, v, spline(t, 1)
+    a = record.values[window] + (gravity if accelerometer else 0.0)
+    v = contact.speed + cumulative_trapezoid(a, t, initial=0.0)
+    z = cumulative_trapezoid(v, t, initial=0.0)
+    return t, z, v, a
+
+
+def _errors(jacobian, residual, scale):
+    """Standard errors and correlation from a least-squares jacobian, scaled by the residual variance."""
+    dof = max(residual.size - 2, 1)
+    variance = float(residual @ residual) / dof
+    cov = np.linalg.pinv(jacobian.T @ jacobian) * variance
+    se = np.sqrt(np.diag(cov)) * scale
+    corr = float(cov[0, 1] / np.sqrt(cov[0, 0] * cov[1, 1])) if cov[0, 0] > 0 and cov[1, 1] > 0 else 0.0
+    return se, corr
+
+
+def fit_linear(record, contact, mass, gravity, accelerometer) -> Fit:
+    """Method 1: linear least squares of g - a = v^2/d1 + (k/m) z."""
+    t, z, v, a = kinematics(record, contact, gravity, accelerometer)
+    design = np.column_stack([v**2, z])
+    target = gravity - a
+    (inverse_d1, kappa), *_ = np.linalg.lstsq(design, target, rcond=None)
+    residual = target - design @ (inverse_d1, kappa)
+    (se_inv, se_kappa), corr = _errors(design, residual, np.ones(2))
+    d1 = 1.0 / inverse_d1
+    # d1 = 1/p: its error is se_p / p^2 and its correlation with k changes sign
+    return Fit(
+        "linear",
+        d1,
+        se_inv / inverse_d1**2,
+        mass * kappa,
+        mass * se_kappa,
+        -corr,
+        float(np.sqrt(np.mean(residual**2))),
+        int(t.size),
+    )
+
+
+def _start(record, contact, mass, gravity, accelerometer):
+    """Starting values of (log d1, log k) from the linear fit, with guards for an unphysical start."""
+    try:
+        first = fit_linear(record, contact, mass, gravity, accelerometer)
+        d1, k = first.d1, first.k
+    except (InputError, np.linalg.LinAlgError):
+        d1 = k = np.nan
+    if not (np.isfinite(d1) and d1 > 0):
+        d1 = max(contact.speed, 1e-6) * max(contact.stop_time - contact.time, 1e-9)
+    if not (np.isfinite(k) and k > 0):
+        depth = max(contact.speed * (contact.stop_time - contact.time), 1e-9)
+        k = mass * (contact.speed**2 + 2 * gravity * depth) / depth**2
+    return np.log([d1, k])
+
+
+def fit_vz(record, contact, mass, gravity, accelerometer) -> Fit:
+    """Method 2: the closed-form v(z) of the seed's Eq. 2 against the record's v(z)."""
+    _, z, v, _ = kinematics(record, contact, gravity, accelerometer)
+    v0 = contact.speed
+
+    def model(p):
+        d1, k = np.exp(p)
+        x = 2 * z / d1
+        b = k * d1**2 / (2 * mass)
+        u2 = v0**2 * np.exp(-x) + (gravity * d1 + b) * (-np.expm1(-x)) - b * x
+        return np.sqrt(np.maximum(u2, 0.0))
+
+    return _nonlinear("vz", lambda p: model(p) - v, _start(record, contact, mass, gravity, accelerometer), z.size)
+
+
+def fit_trajectory(record, contact, mass, gravity, accelerometer) -> Fit:
+    """Method 3: the recorded quantity against time, against the forward model (from contact to the stop)."""
+    window = penetration_window(record, contact)
+    t = record.time[window] - contact.time
+    recorded = record.values[window]
+    offset = gravity if accelerometer else 0.0
+    column = {"depth": 0, "velocity": 1, "acceleration": 2}[record.quantity]
+    z0 = 0.0 if record.quantity != "depth" else float(np.interp(contact.time, record.time, record.values))
+
+    def residual(p):
+        d1, k = np.exp(p)
+        motion = sample_motion(mass, d1, k, gravity, contact.speed, t)
+        predicted = motion[column] + (z0 if column == 0 else 0.0) - (offset if column == 2 else 0.0)
+        return predicted - recorded
+
+    return _nonlinear("trajectory", residual, _start(record, contact, mass, gravity, accelerometer), t.size)
+
+
+def _nonlinear(method, residual, start, samples) -> Fit:
+    result = least_squares(residual, start, xtol=FIT_XTOL, ftol=FIT_FTOL, method="lm" if samples > 2 else "trf")
+    if not result.success:
+        raise ConvergenceError(f"{method} fit did not converge: {result.message}")
+    d1, k = np.exp(result.x)
+    (se_log_d1, se_log_k), corr = _errors(result.jac, result.fun, np.ones(2))
+    return Fit(
+        method,
+        float(d1),
+        float(d1 * se_log_d1),
+        float(k),
+        float(k * se_log_k),
+        corr,
+        float(np.sqrt(np.mean(result.fun**2))),
+        samples,
+    )
+
+
+FITTERS = {"linear": fit_linear, "vz": fit_vz, "trajectory": fit_trajectory}
