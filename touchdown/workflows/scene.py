@@ -83,11 +83,13 @@ def build_scene(
     contact_speed=None,
     d1=None,
     k=None,
+    strength_known: bool = True,
 ) -> Scene:
     """Assemble a scene; explicit values override catalogue entries, and the defaults fill the rest.
 
     Defaults: probe MASCOT; the probe's home body; the regolith analogue named after the body; the probe's nominal
-    contact speed. Raises :class:`InputError` when a needed value can be found nowhere.
+    contact speed. Raises :class:`InputError` when a needed value can be found nowhere. With
+    ``strength_known=False`` (inverting for it) the grain strength is neither needed nor taken from the catalogue.
     """
     labels: dict[str, str] = {}
     spreads: dict[str, Spread] = {}
@@ -135,7 +137,8 @@ def build_scene(
     needs_regolith = d1_si is None or k_si is None
     if needs_regolith:
         entry = None
-        if regolith is not None or any(v is None for v in explicit.values()):
+        wanted = [key for key in explicit if strength_known or key != "grain_strength"]
+        if regolith is not None or any(explicit[key] is None for key in wanted):
             name = regolith or (body_entry.name if body_entry is not None else body_name)
             if name is None:
                 raise InputError("give --regolith NAME, or --friction, --bulk-density and --grain-strength")
@@ -155,6 +158,8 @@ def build_scene(
             layer = None if entry.layer_thickness is None else float(entry.layer_thickness.si.value)
         units = {"friction": u.one, "bulk_density": u.kg / u.m**3, "grain_strength": u.Pa}
         for key, unit in units.items():
+            if key not in wanted:
+                continue
             if explicit[key] is not None:
                 regolith_values[key] = to_si(key, explicit[key], unit)
             else:

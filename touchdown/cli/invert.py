@@ -1,0 +1,79 @@
+"""`touchdown invert FILE`: recorded probe deceleration -> d1, k -> grain strength."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import astropy.units as u
+import typer
+
+from ..catalogue import load_catalog
+from ..physics import load_model
+from ..workflows.invert import invert
+from ..workflows.scene import build_scene
+from ..workflows.telemetry import read_telemetry
+from . import scene_options as so
+from .app import app
+from .quantities import parse_number, parse_quantity
+
+
+@app.command("invert")
+def invert_command(
+    file: Annotated[
+        Path, typer.Argument(help="Telemetry CSV ('time [unit]' and one of depth/velocity/acceleration) or ECSV.")
+    ],
+    probe: so.Probe = None,
+    mass: so.Mass = None,
+    diameter: so.Diameter = None,
+    regolith: so.Regolith = None,
+    friction: so.Friction = None,
+    bulk_density: so.BulkDensity = None,
+    body: so.Body = None,
+    gravity: so.Gravity = None,
+    impact_speed: Annotated[
+        str | None, typer.Option(help="Speed at contact (required for acceleration records).")
+    ] = None,
+    impact_time: Annotated[
+        str | None, typer.Option(help="Time of contact in the record's clock (else detected).")
+    ] = None,
+    accelerometer: Annotated[
+        bool, typer.Option(help="Acceleration values are accelerometer readings (a - g).")
+    ] = False,
+    method: Annotated[str, typer.Option(help="auto, linear, vz or trajectory.")] = "auto",
+    samples: Annotated[int, typer.Option(min=100, help="Monte Carlo draws for the strength.")] = 4000,
+    seed: Annotated[int | None, typer.Option(help="Seed of the Monte Carlo.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+    model: so.Model = None,
+    catalog: so.Catalogs = None,
+):
+    """Fit a recorded touchdown for d1 and k and read off the strength of the regolith grains."""
+    record = read_telemetry(file)
+    speed = parse_quantity(impact_speed, u.m / u.s, "--impact-speed")
+    scene = build_scene(
+        load_catalog(catalog or []),
+        probe=probe,
+        body=body,
+        regolith=regolith,
+        gravity=parse_quantity(gravity, u.m / u.s**2, "--gravity"),
+        mass=parse_quantity(mass, u.kg, "--mass"),
+        diameter=parse_quantity(diameter, u.m, "--diameter"),
+        friction=parse_number(friction, "--friction"),
+        bulk_density=parse_quantity(bulk_density, u.kg / u.m**3, "--bulk-density"),
+        contact_speed=speed if speed is not None else 0.0 * u.m / u.s,
+        strength_known=False,
+    )
+    time = parse_quantity(impact_time, u.s, "--impact-time")
+    result = invert(
+        record,
+        scene,
+        load_model(model),
+        method=method,
+        accelerometer=accelerometer,
+        impact_time=None if time is None else time.value,
+        impact_speed=None if speed is None else speed.value,
+        samples=samples,
+        seed=seed,
+    )
+    typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())

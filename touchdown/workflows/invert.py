@@ -1,0 +1,138 @@
+"""Telemetry inversion: a recorded touchdown -> d1, k -> grain strength, with the uncertainty the data allow."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..exceptions import InputError
+from ..kernels import scaling
+from ..physics.constants import ModelConstants
+from .contact import Contact, detect_contact
+from .fitting import FITTERS, METHODS, Fit
+from .scene import Scene
+from .strength import StrengthEstimate, invert_strength
+from .telemetry import Record
+
+#: Why ``--method auto`` picks what it picks.
+AUTO = {
+    "depth": (
+        "trajectory",
+        "a camera track: depth is fitted against time directly, so pixel noise is never differentiated",
+    ),
+    "velocity": ("trajectory", "a velocity record: fitted against time directly, without differentiating it"),
+    "acceleration": (
+        "linear",
+        "an acceleration record: a is measured, v and z follow by integration from the "
+        "contact speed, and the equation of motion is linear in 1/d1 and k/m",
+    ),
+}
+
+
+@dataclass(frozen=True)
+class Inversion:
+    """Fitted d1 and k, the grain strength they imply, the contact found, and warnings."""
+
+    fit: Fit
+    method_reason: str
+    contact: Contact
+    strength: StrengthEstimate
+    d1_consistency: float | None  # (mu rho_g) implied by d1 over the regolith's, with the model's d1 factor
+    record: Record
+    warnings: tuple[str, ...]
+
+    def to_dict(self) -> dict:
+        unit = {"depth": "m", "velocity": "m / s", "acceleration": "m / s2"}[self.record.quantity]
+        out = {
+            "d1": {"value": self.fit.d1, "unit": "m", "stderr": self.fit.d1_stderr},
+            "k": {"value": self.fit.k, "unit": "kg / s2", "stderr": self.fit.k_stderr},
+            "d1_k_correlation": self.fit.correlation,
+            "regime": self.strength.regime,
+            "grain_strength": self.strength.to_dict(),
+            "method": self.fit.method,
+            "method_reason": self.method_reason,
+            "fit_rms": {"value": self.fit.rms, "unit": unit},
+            "samples": self.fit.samples,
+            "contact": self.contact.to_dict(),
+            "d1_consistency": self.d1_consistency,
+            "dropped_rows": self.record.dropped,
+            "warnings": list(self.warnings),
+        }
+        out["grain_strength"].pop("regime", None)
+        return out
+
+    def report(self) -> str:
+        f, s = self.fit, self.strength
+        lines = [
+            f"touchdown inversion of {self.record.source} ({self.record.quantity}, {self.record.time.size} samples)",
+            f"  contact            t = {self.contact.time:.6g} s, v0 = {self.contact.speed:.4g} m/s ({self.contact.how})",
+            f"  stop               t = {self.contact.stop_time:.6g} s ({self.contact.stop_how})",
+            f"  method             {f.method}: {self.method_reason}",
+            f"  d1                 {f.d1:.4g} +- {f.d1_stderr:.2g} m",
+            f"  k                  {f.k:.4g} +- {f.k_stderr:.2g} kg/s2 (correlation {f.correlation:+.2f})",
+            f"  fit rms            {f.rms:.3g} (record units, SI) over {f.samples} samples",
+        ]
+        if s.regime == "fracture":
+            high = "unbounded" if s.high95 is None else f"{s.high95:.3g}"
+            lines.append(
+                f"  grain strength     {s.median:.3g} Pa (68 %: {s.low68:.3g}-{s.high68:.3g}; 95 %: "
+                f"{s.low95:.3g}-{high}) [fracture]"
+            )
+        elif s.regime == "rigid":
+            lines.append(f"  grain strength     >= {s.lower_bound:.3g} Pa [rigid: {s.reason}]")
+        else:
+            lines.append(f"  grain strength     unidentifiable: {s.reason}")
+        if self.d1_consistency is not None:
+            lines.append(f"  d1 consistency     mu rho_g implied by d1 / catalogue value = {self.d1_consistency:.3g}")
+        lines += [f"  warning: {w}" for w in self.warnings]
+        return "\n".join(lines)
+
+
+def invert(
+    record: Record,
+    scene: Scene,
+    model: ModelConstants,
+    method: str = "auto",
+    accelerometer: bool = False,
+    impact_time: float | None = None,
+    impact_speed: float | None = None,
+    samples: int = 4000,
+    seed: int | None = None,
+) -> Inversion:
+    """Fit ``record`` for d1 and k with ``method`` and invert k for the grain strength of the scene's regolith.
+
+    The scene supplies the probe (mass, diameter), gravity and the regolith's friction and bulk density (with their
+    spreads); its contact speed is replaced by the one found in the record (or ``impact_speed``).
+    """
+    if method != "auto" and method not in METHODS:
+        raise InputError(f"method must be auto or one of {', '.join(METHODS)}, got '{method}'")
+    if accelerometer and record.quantity != "acceleration":
+        raise InputError("--accelerometer applies to acceleration records only")
+    contact = detect_contact(record, scene.gravity, accelerometer, impact_time, impact_speed)
+    if method == "auto":
+        method, reason = AUTO[record.quantity]
+    else:
+        reason = "chosen (--method)"
+    fit = FITTERS[method](record, contact, scene.mass, scene.gravity, accelerometer)
+    warnings = []
+    if record.dropped:
+        warnings.append(f"{record.dropped} row(s) with NaN or infinite values were dropped")
+    if not record.regular:
+        warnings.append("irregular sampling: the fits use the sample times as given")
+    scene = replace(scene, contact_speed=contact.speed)
+    strength = invert_strength(scene, model, fit.k, fit.k_stderr, samples=samples, seed=seed)
+    consistency = None
+    if fit.d1 > 0 and scene.friction is not None:
+        rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
+        implied = model.d1_factor.value * 0.25 * rho_p * scene.diameter / fit.d1
+        consistency = float(implied / (scene.friction * scene.bulk_density))
+        spread = model.d1_factor.sigma / model.d1_factor.value
+        if not (1 - 2 * spread) < consistency < (1 + 2 * spread) / max(1 - 2 * spread, 0.1):
+            warnings.append(
+                f"d1 implies mu rho_g = {consistency:.2g} x the regolith's: beyond twice the d1-factor "
+                "spread; the regolith's friction or density may be off"
+            )
+    if not np.isfinite(fit.k) or fit.k <= 0:
+        warnings.append("the fitted k is not positive: the depth drag is not resolved")
+    return Inversion(fit, reason, contact, strength, consistency, record, tuple(warnings))
