@@ -1,0 +1,67 @@
+"""Honest uncertainty: over 200 seeded synthetic camera tracks, the nominal 95 % interval covers the true Y_g in
+92-98 % of the fracture-regime cases, rigid cases bound it from below, and no unidentifiable case gives a number.
+
+The synthetic truths draw the model constants and the regolith's friction and bulk density from the spreads the
+inversion assumes (otherwise intervals that carry those uncertainties would over-cover data made without them).
+"""
+
+import warnings
+from dataclasses import replace
+
+import astropy.units as u
+import numpy as np
+
+from touchdown.workflows import build_scene, predict
+from touchdown.workflows.invert import invert
+from touchdown.workflows.montecarlo import draw
+from touchdown.workflows.scene import Spread
+from touchdown.workflows.simulate import simulate
+from touchdown.workflows.telemetry import Record
+
+RECORDS = 200
+COVERAGE_RANGE = (0.92, 0.98)
+TARGETS = ("wet", "dry", "S650C02h", "S650C64h", "S750C01h", "S850C01h", "glass_beads")
+NOISE = (1e-5, 3e-5, 1e-4, 3e-4)  # m: sub-pixel to ten of the seed's 30 um pixels
+
+
+def test_interval_coverage(catalog, model):
+    rng = np.random.default_rng(2024)
+    covered = fracture = bounded = rigid = unidentifiable = 0
+    constants = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for i in range(RECORDS):
+            name = TARGETS[i % len(TARGETS)]
+            scene = build_scene(
+                catalog, probe="okubo2022_sphere", regolith=name, contact_speed=rng.uniform(0.6, 2.5) * u.m / u.s
+            )
+            truth_model = model.with_values(
+                **{
+                    n: draw(rng, getattr(model, n).value, Spread(sigma=getattr(model, n).sigma), 1)[0]
+                    for n in constants
+                }
+            )
+            truth_scene = replace(
+                scene,
+                friction=draw(rng, scene.friction, scene.spreads["friction"], 1)[0],
+                bulk_density=draw(rng, scene.bulk_density, scene.spreads["bulk_density"], 1)[0],
+            )
+            truth = predict(truth_scene, truth_model)
+            table = simulate(truth, "depth", rate=12000, pre_contact=3e-3, noise=NOISE[i % len(NOISE)], seed=i).table
+            record = Record("synthetic", "depth", table.iloc[:, 0].to_numpy(), table.iloc[:, 1].to_numpy(), 0)
+            result = invert(record, replace(scene, grain_strength=None), model, seed=i, samples=2000).strength
+            if result.regime == "fracture":
+                fracture += 1
+                high = np.inf if result.high95 is None else result.high95
+                covered += result.low95 <= scene.grain_strength <= high
+            elif result.regime == "rigid":
+                rigid += 1
+                bounded += result.lower_bound <= scene.grain_strength
+                assert result.median is None
+            else:
+                unidentifiable += 1
+                assert result.median is None and result.lower_bound is None and result.reason
+    coverage = covered / fracture
+    assert fracture >= 100 and rigid >= 20
+    assert COVERAGE_RANGE[0] <= coverage <= COVERAGE_RANGE[1], coverage
+    assert bounded / rigid >= COVERAGE_RANGE[0]
