@@ -63,7 +63,10 @@ class _ScaledSpline:
     def __init__(self, t, y):
         self.t0, self.span = float(t[0]), float(t[-1] - t[0])
         self.scale = float(np.max(np.abs(y))) or 1.0
-        self.spline = make_smoothing_spline((t - self.t0) / self.span, y / self.scale)
+        try:
+            self.spline = make_smoothing_spline((t - self.t0) / self.span, y / self.scale)
+        except (ValueError, np.linalg.LinAlgError) as exc:  # GCV can be ill-posed on long, nearly flat records
+            raise InputError(f"the smoothing spline of the record failed ({exc}); use --method trajectory") from None
 
     def __call__(self, t, derivative=0):
         s = (np.asarray(t, float) - self.t0) / self.span
