@@ -79,3 +79,12 @@ def test_acceleration_needs_the_speed(tmp_path, capsys):
     path = _simulate(tmp_path, capsys, "--quantity", "acceleration")
     code, err = _invert(capsys, path)
     assert code == 1 and "needs --impact-speed" in err
+
+
+def test_bootstrap_and_plot(tmp_path, capsys):
+    path = _simulate(tmp_path, capsys, "--noise", "30 um")
+    figure = tmp_path / "fit.png"
+    code, result = _invert(capsys, path, "--bootstrap", "30", "--plot", str(figure))
+    assert code == 0 and figure.stat().st_size > 1000
+    boot = result["bootstrap"]
+    assert boot["resamples"] >= 25 and boot["k_stderr"] > 0 and -1 <= boot["correlation"] <= 1

@@ -43,6 +43,10 @@ def invert_command(
     ] = False,
     method: Annotated[str, typer.Option(help="auto, linear, vz or trajectory.")] = "auto",
     samples: Annotated[int, typer.Option(min=100, help="Monte Carlo draws for the strength.")] = 4000,
+    bootstrap: Annotated[
+        int, typer.Option(min=0, help="Residual-bootstrap refits for the standard errors (0: none).")
+    ] = 0,
+    plot: Annotated[Path | None, typer.Option(help="Write a figure: v(z), the record and the fit, residuals.")] = None,
     seed: Annotated[int | None, typer.Option(help="Seed of the Monte Carlo.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
     model: so.Model = None,
@@ -75,5 +79,10 @@ def invert_command(
         impact_speed=None if speed is None else speed.value,
         samples=samples,
         seed=seed,
+        bootstrap=bootstrap,
     )
+    if plot is not None:
+        from ..plots.invert import plot_inversion
+
+        plot_inversion(result, plot)
     typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())

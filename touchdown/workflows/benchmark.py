@@ -101,6 +101,29 @@ def forward_speed(scenes: int = 10**6, ivp_scenes: int = 200, seed: int = 0) -> 
     return ForwardSpeed(scenes, kernel, ivp_scenes, ivp, diff)
 
 
+def inversion_speed(rate: float = 600.0, seed: int = 0) -> tuple[int, float]:
+    """Seconds for `invert` (method auto, covariance errors, strength Monte Carlo) on a MASCOT depth record of about
+    10^4 samples (600 Hz over the 15 s penetration and 1 s of fall); returns (samples, seconds), after a warm-up."""
+    from dataclasses import replace
+
+    from ..catalogue import load_catalog
+    from .invert import invert
+    from .predict import predict
+    from .scene import build_scene
+    from .simulate import simulate
+    from .telemetry import Record
+
+    scene = build_scene(load_catalog())
+    model = load_model()
+    truth = predict(scene, model)
+    table = simulate(truth, "depth", rate=rate, noise=1e-4, pre_contact=1.0, seed=seed).table
+    record = Record("benchmark", "depth", table.iloc[:, 0].to_numpy(), table.iloc[:, 1].to_numpy(), 0)
+    invert(record, replace(scene, grain_strength=None), model, seed=seed)
+    start = time.perf_counter()
+    invert(record, replace(scene, grain_strength=None), model, seed=seed)
+    return record.time.size, time.perf_counter() - start
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenes", type=int, default=10**6)
@@ -108,6 +131,12 @@ def main(argv=None) -> None:
     parser.add_argument("--out", default=None, help="write the Markdown table here")
     options = parser.parse_args(argv)
     table = forward_speed(options.scenes, options.ivp_scenes).markdown()
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        samples, seconds = inversion_speed()
+    table += f"\n\nInversion (`invert`, method auto, with its uncertainty) of a {samples}-sample depth record: {seconds:.3f} s."
     if options.out:
         with open(options.out, "w") as handle:
             handle.write(table + "\n")

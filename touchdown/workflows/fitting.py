@@ -11,7 +11,7 @@ Standard errors and the d1-k correlation come from the (linearized) covariance s
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.integrate import cumulative_trapezoid
@@ -26,6 +26,8 @@ from .telemetry import Record
 METHODS = ("linear", "vz", "trajectory")
 #: Fewest samples between contact and stop that a fit accepts.
 MIN_SAMPLES = 8
+#: At most this many samples feed the linear fit that starts the nonlinear ones.
+START_SAMPLES = 400
 #: Tolerances of the nonlinear fits (scipy least_squares xtol and ftol).
 FIT_XTOL = 1e-10
 FIT_FTOL = 1e-12
@@ -127,8 +129,10 @@ def fit_linear(record, contact, mass, gravity, accelerometer) -> Fit:
 
 def _start(record, contact, mass, gravity, accelerometer):
     """Starting values of (log d1, log k) from the linear fit, with guards for an unphysical start."""
+    step = max(1, int(np.ceil(penetration_window(record, contact).sum() / START_SAMPLES)))
+    thinned = replace(record, time=record.time[::step], values=record.values[::step])  # the start needs no more
     try:
-        first = fit_linear(record, contact, mass, gravity, accelerometer)
+        first = fit_linear(thinned, contact, mass, gravity, accelerometer)
         d1, k = first.d1, first.k
     except (InputError, np.linalg.LinAlgError):
         d1 = k = np.nan
@@ -158,19 +162,24 @@ def fit_vz(record, contact, mass, gravity, accelerometer) -> Fit:
 def fit_trajectory(record, contact, mass, gravity, accelerometer) -> Fit:
     """Method 3: the recorded quantity against time, against the forward model (from contact to the stop)."""
     window = penetration_window(record, contact)
-    t = record.time[window] - contact.time
-    recorded = record.values[window]
-    offset = gravity if accelerometer else 0.0
-    column = {"depth": 0, "velocity": 1, "acceleration": 2}[record.quantity]
-    z0 = 0.0 if record.quantity != "depth" else float(np.interp(contact.time, record.time, record.values))
+    times, recorded = record.time[window], record.values[window]
 
     def residual(p):
         d1, k = np.exp(p)
-        motion = sample_motion(mass, d1, k, gravity, contact.speed, t)
-        predicted = motion[column] + (z0 if column == 0 else 0.0) - (offset if column == 2 else 0.0)
-        return predicted - recorded
+        return model_quantity(record, contact, mass, gravity, accelerometer, d1, k, times) - recorded
 
-    return _nonlinear("trajectory", residual, _start(record, contact, mass, gravity, accelerometer), t.size)
+    return _nonlinear("trajectory", residual, _start(record, contact, mass, gravity, accelerometer), times.size)
+
+
+def model_quantity(record: Record, contact: Contact, mass, gravity, accelerometer, d1, k, times) -> np.ndarray:
+    """The record's quantity at ``times`` as the drag law with (d1, k) predicts it (depth offset to the record's
+    depth at contact; accelerometer readings as a - g)."""
+    depth, velocity, acceleration = sample_motion(mass, d1, k, gravity, contact.speed, times - contact.time)
+    if record.quantity == "depth":
+        return depth + float(np.interp(contact.time, record.time, record.values))
+    if record.quantity == "velocity":
+        return velocity
+    return acceleration - (gravity if accelerometer else 0.0)
 
 
 def _nonlinear(method, residual, start, samples) -> Fit:
@@ -192,3 +201,47 @@ def _nonlinear(method, residual, start, samples) -> Fit:
 
 
 FITTERS = {"linear": fit_linear, "vz": fit_vz, "trajectory": fit_trajectory}
+
+
+@dataclass(frozen=True)
+class Bootstrap:
+    """Standard errors and correlation of d1 and k from refits to resampled residuals."""
+
+    d1_stderr: float
+    k_stderr: float
+    correlation: float
+    resamples: int
+
+
+def residual_bootstrap(
+    record: Record, contact: Contact, fit: Fit, mass, gravity, accelerometer, resamples: int, seed: int | None = None
+) -> Bootstrap:
+    """Refit ``resamples`` records made of the fitted model plus residuals drawn with replacement (seeded).
+
+    The residuals are those of the recorded quantity between contact and stop, so the same bootstrap serves every
+    method; a refit that fails is skipped and counted out.
+    """
+    rng = np.random.default_rng(seed)
+    window = penetration_window(record, contact)
+    model = np.zeros_like(record.values)
+    model[window] = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, record.time[window])
+    residual = record.values[window] - model[window]
+    fitter = FITTERS[fit.method]
+    draws = []
+    for _ in range(resamples):
+        values = record.values.copy()
+        values[window] = model[window] + rng.choice(residual, residual.size, replace=True)
+        try:
+            refit = fitter(replace(record, values=values), contact, mass, gravity, accelerometer)
+        except (InputError, ConvergenceError):
+            continue
+        draws.append((refit.d1, refit.k))
+    if len(draws) < 3:
+        raise ConvergenceError(f"residual bootstrap: only {len(draws)} of {resamples} refits succeeded")
+    draws = np.array(draws)
+    return Bootstrap(
+        float(np.std(draws[:, 0], ddof=1)),
+        float(np.std(draws[:, 1], ddof=1)),
+        float(np.corrcoef(draws.T)[0, 1]),
+        len(draws),
+    )

@@ -10,7 +10,7 @@ from ..exceptions import InputError
 from ..kernels import scaling
 from ..physics.constants import ModelConstants
 from .contact import Contact, detect_contact
-from .fitting import FITTERS, METHODS, Fit
+from .fitting import FITTERS, METHODS, Bootstrap, Fit, residual_bootstrap
 from .scene import Scene
 from .strength import StrengthEstimate, invert_strength
 from .telemetry import Record
@@ -41,6 +41,9 @@ class Inversion:
     d1_consistency: float | None  # (mu rho_g) implied by d1 over the regolith's, with the model's d1 factor
     record: Record
     warnings: tuple[str, ...]
+    scene: Scene
+    accelerometer: bool = False
+    bootstrap: Bootstrap | None = None
 
     def to_dict(self) -> dict:
         unit = {"depth": "m", "velocity": "m / s", "acceleration": "m / s2"}[self.record.quantity]
@@ -60,6 +63,14 @@ class Inversion:
             "warnings": list(self.warnings),
         }
         out["grain_strength"].pop("regime", None)
+        if self.bootstrap is not None:
+            b = self.bootstrap
+            out["bootstrap"] = {
+                "d1_stderr": b.d1_stderr,
+                "k_stderr": b.k_stderr,
+                "correlation": b.correlation,
+                "resamples": b.resamples,
+            }
         return out
 
     def report(self) -> str:
@@ -73,6 +84,12 @@ class Inversion:
             f"  k                  {f.k:.4g} +- {f.k_stderr:.2g} kg/s2 (correlation {f.correlation:+.2f})",
             f"  fit rms            {f.rms:.3g} (record units, SI) over {f.samples} samples",
         ]
+        if self.bootstrap is not None:
+            b = self.bootstrap
+            lines.append(
+                f"  residual bootstrap d1 +- {b.d1_stderr:.2g} m, k +- {b.k_stderr:.2g} kg/s2, correlation "
+                f"{b.correlation:+.2f} ({b.resamples} refits)"
+            )
         if s.regime == "fracture":
             high = "unbounded" if s.high95 is None else f"{s.high95:.3g}"
             lines.append(
@@ -99,11 +116,14 @@ def invert(
     impact_speed: float | None = None,
     samples: int = 4000,
     seed: int | None = None,
+    bootstrap: int = 0,
 ) -> Inversion:
     """Fit ``record`` for d1 and k with ``method`` and invert k for the grain strength of the scene's regolith.
 
     The scene supplies the probe (mass, diameter), gravity and the regolith's friction and bulk density (with their
-    spreads); its contact speed is replaced by the one found in the record (or ``impact_speed``).
+    spreads); its contact speed is replaced by the one found in the record (or ``impact_speed``). With
+    ``bootstrap`` > 0 the standard errors are also estimated by a residual bootstrap, and the larger of the two
+    standard errors of k enters the strength.
     """
     if method != "auto" and method not in METHODS:
         raise InputError(f"method must be auto or one of {', '.join(METHODS)}, got '{method}'")
@@ -121,7 +141,12 @@ def invert(
     if not record.regular:
         warnings.append("irregular sampling: the fits use the sample times as given")
     scene = replace(scene, contact_speed=contact.speed)
-    strength = invert_strength(scene, model, fit.k, fit.k_stderr, samples=samples, seed=seed)
+    resampled = None
+    k_stderr = fit.k_stderr
+    if bootstrap > 0:
+        resampled = residual_bootstrap(record, contact, fit, scene.mass, scene.gravity, accelerometer, bootstrap, seed)
+        k_stderr = max(k_stderr, resampled.k_stderr)
+    strength = invert_strength(scene, model, fit.k, k_stderr, samples=samples, seed=seed)
     consistency = None
     if fit.d1 > 0 and scene.friction is not None:
         rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
@@ -135,4 +160,6 @@ def invert(
             )
     if not np.isfinite(fit.k) or fit.k <= 0:
         warnings.append("the fitted k is not positive: the depth drag is not resolved")
-    return Inversion(fit, reason, contact, strength, consistency, record, tuple(warnings))
+    return Inversion(
+        fit, reason, contact, strength, consistency, record, tuple(warnings), scene, accelerometer, resampled
+    )

@@ -1,0 +1,56 @@
+"""Figure of an inversion: v(z) of the data and the fit, the recorded quantity against time, and the residuals."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..workflows.fitting import kinematics, model_quantity
+from ..workflows.simulate import sample_motion
+
+
+def plot_inversion(inversion, path: str | Path) -> Path:
+    """Write a three-panel figure of ``inversion`` (a :class:`~touchdown.workflows.invert.Inversion`) to ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    record, contact, fit, scene = inversion.record, inversion.contact, inversion.fit, inversion.scene
+    mass, gravity, accelerometer = scene.mass, scene.gravity, inversion.accelerometer
+    window = (record.time >= contact.time) & (record.time <= contact.stop_time)
+    dense = np.linspace(contact.time, contact.stop_time, 400)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
+    try:
+        _, z, v, _ = kinematics(record, contact, gravity, accelerometer)
+        axes[0].plot(1e3 * z, v, ".", ms=3, label="record (reconstructed)")
+    except Exception:  # a record too flat for the spline still gets the other panels
+        pass
+    zm, vm, _ = sample_motion(mass, fit.d1, fit.k, gravity, contact.speed, dense - contact.time)
+    axes[0].plot(1e3 * zm, vm, "-", label="fit")
+    axes[0].set(xlabel="depth z [mm]", ylabel="speed v [m/s]", title="v(z)")
+    axes[0].legend(fontsize=8)
+
+    def fitted(times):
+        return model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times)
+
+    axes[1].plot(record.time, record.values, ".", ms=3, label="record")
+    axes[1].plot(dense, fitted(dense), "-", label=f"fit ({fit.method})")
+    axes[1].axvline(contact.time, color="grey", ls="--", lw=1)
+    axes[1].set(xlabel="time [s]", ylabel=f"{record.quantity} [SI]", title="recorded quantity")
+    axes[1].legend(fontsize=8)
+    axes[2].plot(record.time[window], record.values[window] - fitted(record.time[window]), ".", ms=3)
+    axes[2].axhline(0, color="k", lw=1)
+    axes[2].set(xlabel="time [s]", ylabel="residual [SI]", title=f"residuals (rms {fit.rms:.2g})")
+    s = inversion.strength
+    label = {
+        "fracture": f"Y_g ~ {s.median:.3g} Pa" if s.median else "",
+        "rigid": f"Y_g >= {s.lower_bound:.3g} Pa" if s.lower_bound else "",
+        "unidentifiable": "Y_g unidentifiable",
+    }[s.regime]
+    fig.suptitle(f"d1 = {fit.d1:.3g} m, k = {fit.k:.3g} kg/s2; {label}", fontsize=10)
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
