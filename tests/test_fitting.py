@@ -86,3 +86,15 @@ def test_bad_records(truth):
     contact = detect_contact(short, g)
     with pytest.raises(InputError, match="the fit needs at least"):
         fit_trajectory(short, contact, truth.scene.mass, g, False)
+
+
+def test_irregular_sampling_is_handled(truth):
+    """Jittered sample times (a camera with dropped frames): the fits use the times as given."""
+    record = _record(truth, "depth", rate=24000)
+    rng = np.random.default_rng(3)
+    keep = np.sort(rng.choice(record.time.size, record.time.size // 2, replace=False))
+    irregular = Record("jittered", "depth", record.time[keep], record.values[keep], 0)
+    assert not irregular.regular
+    contact = detect_contact(irregular, truth.scene.gravity)
+    fit = fit_trajectory(irregular, contact, truth.scene.mass, truth.scene.gravity, False)
+    assert fit.k == pytest.approx(truth.k.value, rel=5e-3)  # contact interpolated between uneven samples
