@@ -9,14 +9,12 @@ from typing import Annotated
 import astropy.units as u
 import typer
 
-from ..catalogue import load_catalog
 from ..physics import load_model
 from ..workflows.invert import invert
-from ..workflows.scene import build_scene
 from ..workflows.telemetry import read_telemetry
 from . import scene_options as so
 from .app import app
-from .quantities import parse_number, parse_quantity
+from .quantities import parse_quantity
 
 
 @app.command("invert")
@@ -55,17 +53,17 @@ def invert_command(
     """Fit a recorded touchdown for d1 and k and read off the strength of the regolith grains."""
     record = read_telemetry(file)
     speed = parse_quantity(impact_speed, u.m / u.s, "--impact-speed")
-    scene = build_scene(
-        load_catalog(catalog or []),
-        probe=probe,
+    scene = so.scene_from_options(  # the contact speed is replaced by the record's (or --impact-speed)
+        catalog,
         body=body,
+        gravity=gravity,
+        probe=probe,
+        mass=mass,
+        diameter=diameter,
         regolith=regolith,
-        gravity=parse_quantity(gravity, u.m / u.s**2, "--gravity"),
-        mass=parse_quantity(mass, u.kg, "--mass"),
-        diameter=parse_quantity(diameter, u.m, "--diameter"),
-        friction=parse_number(friction, "--friction"),
-        bulk_density=parse_quantity(bulk_density, u.kg / u.m**3, "--bulk-density"),
-        contact_speed=speed if speed is not None else 0.0 * u.m / u.s,
+        friction=friction,
+        bulk_density=bulk_density,
+        speed=impact_speed or "0 m/s",
         strength_known=False,
     )
     time = parse_quantity(impact_time, u.s, "--impact-time")

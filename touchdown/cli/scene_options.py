@@ -31,9 +31,23 @@ Catalogs = Annotated[list[Path] | None, typer.Option("--catalog", help="Extra EC
 
 
 def scene_from_options(
-    catalog, *, body, gravity, probe, mass, diameter, regolith, friction, bulk_density, grain_strength, speed, d1, k
+    catalog,
+    *,
+    body,
+    gravity,
+    probe,
+    mass,
+    diameter,
+    regolith,
+    friction,
+    bulk_density,
+    grain_strength=None,
+    speed=None,
+    d1=None,
+    k=None,
+    strength_known=True,
 ):
-    """Parse the scene options (strings with units) and build the scene."""
+    """Parse the scene options (strings with units) and build the scene (see build_scene for the defaults)."""
     return build_scene(
         load_catalog(catalog or []),
         probe=probe,
@@ -48,4 +62,5 @@ def scene_from_options(
         contact_speed=parse_quantity(speed, u.m / u.s, "--speed"),
         d1=parse_quantity(d1, u.m, "--d1"),
         k=parse_quantity(k, u.kg / u.s**2, "--k"),
+        strength_known=strength_known,
     )
