@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from mpmath_oracle import stop_reference
+from touchdown.workflows.oracle import stop_reference
 from scipy.integrate import solve_ivp
 
 from touchdown.kernels import penetration, stop_depth_dimensionless, stop_time_dimensionless

@@ -1,4 +1,4 @@
-"""mpmath reference solutions of the drag law, used as the accuracy oracle in tests and benchmarks.
+"""mpmath reference solutions of the drag law: the accuracy oracle of the tests and of `touchdown bench` (needs mpmath).
 
 Independent of the kernel: the stop comes from mpmath's Lambert W at 30 digits (no series, no Newton polish), and the
 stopping time from mpmath's tanh-sinh quadrature of dx / sqrt(H) with the stop singularity written in s = x* - x.
@@ -6,7 +6,7 @@ stopping time from mpmath's tanh-sinh quadrature of dx / sqrt(H) with the stop s
 
 from __future__ import annotations
 
-import mpmath as mp
+import mpmath as mp  # a test extra: only the tests and the benchmark import this module
 
 DIGITS = 30
 
