@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
-from touchdown.workflows.oracle import stop_reference
 from scipy.integrate import solve_ivp
 
 from touchdown.kernels import penetration, stop_depth_dimensionless, stop_time_dimensionless
+from touchdown.workflows.oracle import stop_reference
 
 #: Tolerances required by the forward-model issue: z_max to 1e-12, t_stop to 1e-10 (relative).
 DEPTH_RTOL = 1e-12
