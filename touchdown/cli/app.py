@@ -44,7 +44,7 @@ def root(
 
 
 def _register():
-    from . import calibrate, catalog, invert, predict, reproduce, simulate  # noqa: F401  (commands attach themselves to `app`)
+    from . import bench, calibrate, catalog, invert, predict, reproduce, simulate  # noqa: F401  (commands attach themselves to `app`)
 
 
 def main(argv: list[str] | None = None) -> int:

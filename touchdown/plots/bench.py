@@ -1,0 +1,71 @@
+"""Charts of `touchdown bench`: the speed-accuracy front, the stability map, and the inverse methods."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def plot_bench(result, directory: str | Path) -> list[Path]:
+    """Write bench_pareto.png, bench_stability.png and bench_inverse.png into ``directory``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = []
+
+    fig, ax = plt.subplots(figsize=(7, 5), constrained_layout=True)
+    for m in result.forward:
+        error = m.max_error if np.isfinite(m.max_error) else 1.0
+        ax.loglog(m.seconds_per_scene, max(error, 1e-17), "o" if np.isfinite(m.max_error) else "x")
+        ax.annotate(
+            m.name, (m.seconds_per_scene, max(error, 1e-17)), fontsize=6, xytext=(3, 3), textcoords="offset points"
+        )
+    ax.axhline(1e-6, color="grey", ls="--", lw=1)
+    ax.set(
+        xlabel="time per scene [s]",
+        ylabel="max relative error (z_max, t_stop, peak); x: failed",
+        title="Forward methods: speed against accuracy",
+    )
+    paths.append(directory / "bench_pareto.png")
+    fig.savefig(paths[-1], dpi=120)
+    plt.close(fig)
+
+    names = [k for k in result.grid if k != "axes"]
+    gravity_axis, depth_axis = result.grid["axes"]
+    fig, axes = plt.subplots(1, len(names), figsize=(4.5 * len(names), 4), constrained_layout=True)
+    for ax, name in zip(np.atleast_1d(axes), names, strict=True):
+        ax.imshow(
+            result.grid[name].T,
+            origin="lower",
+            aspect="auto",
+            cmap="Reds",
+            vmin=0,
+            vmax=1,
+            extent=(gravity_axis[0], gravity_axis[-1], depth_axis[0], depth_axis[-1]),
+        )
+        ax.set(xlabel="log10 g d1 / v0^2", ylabel="log10 k d1^2 / (2 m v0^2)", title=f"{name}: failures in red")
+    paths.append(directory / "bench_stability.png")
+    fig.savefig(paths[-1], dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(7, 5), constrained_layout=True)
+    markers = {"linear": "s", "vz": "^", "trajectory": "o"}
+    for row in result.inverse:
+        ax.loglog(row["seconds"], max(row["log_error"], 1e-4), markers[row["method"]], alpha=0.7, label=row["method"])
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles, strict=True))
+    ax.legend(unique.values(), unique.keys())
+    ax.set(
+        xlabel="time per record [s]",
+        ylabel="median |log10(Y_g estimate / truth)|",
+        title="Inverse methods across noise and frame rate",
+    )
+    paths.append(directory / "bench_inverse.png")
+    fig.savefig(paths[-1], dpi=120)
+    plt.close(fig)
+    return paths
