@@ -58,7 +58,7 @@ def plot_bench(result, directory: str | Path) -> list[Path]:
     for row in result.inverse:
         ax.loglog(row["seconds"], max(row["log_error"], 1e-4), markers[row["method"]], alpha=0.7, label=row["method"])
     handles, labels = ax.get_legend_handles_labels()
-    unique = dict(zip(labels, handles, strict=True))
+    unique = dict(zip(labels, handles, strict=True))  # one legend entry per method
     ax.legend(unique.values(), unique.keys())
     ax.set(
         xlabel="time per record [s]",

@@ -4,7 +4,8 @@ Forward: the default kernel, the seed's Eq. 2 solved naively (scipy lambertw; br
 DOP853, LSODA, Radau at several tolerances), timed in one run on the same seeded scenes (beta, gamma drawn
 log-uniformly over the kernel's domain) and scored against the mpmath oracle. The stability map scores them on a grid
 of (g d1/v0^2, k d1^2/(2 m v0^2)) against the kernel, itself within 1e-15 of mpmath there (tests). Inverse: the three
-fitting methods on seeded synthetic camera tracks across noise levels and frame rates, scored on the grain strength.
+fitting methods on seeded synthetic camera tracks across noise levels and frame rates, at low gravity and on records
+cut before the stop, scored on the grain strength.
 """
 
 from __future__ import annotations
@@ -53,13 +54,13 @@ class BenchResult:
             )
         rows += [
             "",
-            "| inverse method | noise [um] | rate [kHz] | records | time per record [s] | "
-            "median abs log10 error of Y_g | 95 % coverage | unidentifiable |",
-            "|---|---|---|---|---|---|---|---|",
+            "| inverse method | condition | noise [um] | rate [kHz] | records | time per record [s] | "
+            "median abs log10 error of Y_g | 95 % coverage | no estimate (rigid, unidentifiable, failed) |",
+            "|---|---|---|---|---|---|---|---|---|",
         ]
         for r in self.inverse:
             rows.append(
-                f"| {r['method']} | {1e6 * r['noise']:.0f} | {r['rate'] / 1e3:.0f} | {r['records']} | "
+                f"| {r['method']} | {r['condition']} | {1e6 * r['noise']:.0f} | {r['rate'] / 1e3:.0f} | {r['records']} | "
                 f"{r['seconds']:.3f} | {r['log_error']:.2f} | {r['coverage']:.0%} | {r['unidentifiable']} |"
             )
         return "\n".join(rows)
@@ -157,52 +158,56 @@ def inverse(records: int, seed: int) -> list[dict]:
     rng = np.random.default_rng(seed)
     rows = []
     targets = ("wet", "dry", "S650C02h", "S650C64h")
-    for noise in (1e-5, 3e-5, 1e-4):
-        for rate in (3e3, 12e3):
-            cases = []
-            for i in range(records):
-                scene = build_scene(
-                    catalog,
-                    probe="okubo2022_sphere",
-                    regolith=targets[i % len(targets)],
-                    contact_speed=rng.uniform(0.8, 2.5) * u.m / u.s,
-                )
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore")
-                    truth = predict(scene, model)
-                table = simulate(truth, "depth", rate=rate, noise=noise, pre_contact=3e-3, seed=i).table
-                cases.append(
-                    (scene, Record("bench", "depth", table.iloc[:, 0].to_numpy(), table.iloc[:, 1].to_numpy(), 0))
-                )
-            for method in METHODS:
-                errors, covered, unidentifiable, start = [], 0, 0, time.perf_counter()
-                for i, (scene, record) in enumerate(cases):
-                    try:
-                        with warnings.catch_warnings():
-                            warnings.simplefilter("ignore")
-                            s = invert(
-                                record, replace(scene, grain_strength=None), model, method=method, seed=i, samples=1000
-                            ).strength
-                    except Exception:  # a method that breaks on this record counts as unidentifiable
-                        unidentifiable += 1
-                        continue
-                    if s.regime != "fracture":
-                        unidentifiable += s.regime == "unidentifiable"
-                        continue
-                    errors.append(abs(np.log10(s.median / scene.grain_strength)))
-                    covered += s.low95 <= scene.grain_strength <= (s.high95 or np.inf)
-                rows.append(
-                    {
-                        "method": method,
-                        "noise": noise,
-                        "rate": rate,
-                        "records": records,
-                        "seconds": (time.perf_counter() - start) / records,
-                        "log_error": float(np.median(errors)) if errors else float("nan"),
-                        "coverage": covered / max(len(errors), 1),
-                        "unidentifiable": unidentifiable,
-                    }
-                )
+    conditions = [(noise, rate, "1 g") for noise in (1e-5, 3e-5, 1e-4) for rate in (3e3, 12e3)]
+    conditions += [(3e-5, 12e3, "low gravity (1e-3 g)"), (3e-5, 12e3, "short record (60 % of t_stop)")]
+    for noise, rate, condition in conditions:
+        cases = []
+        for i in range(records):
+            scene = build_scene(
+                catalog,
+                probe="okubo2022_sphere",
+                regolith=targets[i % len(targets)],
+                contact_speed=rng.uniform(0.8, 2.5) * u.m / u.s,
+            )
+            if condition.startswith("low gravity"):
+                scene = replace(scene, gravity=scene.gravity * 1e-3)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                truth = predict(scene, model)
+            table = simulate(truth, "depth", rate=rate, noise=noise, pre_contact=3e-3, seed=i).table
+            if condition.startswith("short"):
+                table = table[table.iloc[:, 0] <= 0.6 * truth.t_stop.value]
+            cases.append((scene, Record("bench", "depth", table.iloc[:, 0].to_numpy(), table.iloc[:, 1].to_numpy(), 0)))
+        for method in METHODS:
+            errors, covered, unidentifiable, start = [], 0, 0, time.perf_counter()
+            for i, (scene, record) in enumerate(cases):
+                try:
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore")
+                        s = invert(
+                            record, replace(scene, grain_strength=None), model, method=method, seed=i, samples=1000
+                        ).strength
+                except Exception:  # a method that breaks on this record gives no estimate
+                    unidentifiable += 1
+                    continue
+                if s.regime != "fracture" or s.median is None:  # no point estimate of Y_g
+                    unidentifiable += 1
+                    continue
+                errors.append(abs(np.log10(s.median / scene.grain_strength)))
+                covered += (s.low95 or 0.0) <= scene.grain_strength <= (s.high95 or np.inf)
+            rows.append(
+                {
+                    "condition": condition,
+                    "method": method,
+                    "noise": noise,
+                    "rate": rate,
+                    "records": records,
+                    "seconds": (time.perf_counter() - start) / records,
+                    "log_error": float(np.median(errors)) if errors else float("nan"),
+                    "coverage": covered / max(len(errors), 1),
+                    "unidentifiable": unidentifiable,
+                }
+            )
     return rows
 
 
