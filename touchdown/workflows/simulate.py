@@ -53,8 +53,7 @@ class Telemetry:
     table: pd.DataFrame
     quantity: str
     accelerometer: bool
-    contact_time: float  # s (0 by construction)
-    truth: Prediction
+    truth: Prediction  # contact is at t = 0 by construction
 
 
 def simulate(
@@ -90,4 +89,4 @@ def simulate(
     rng = np.random.default_rng(seed)
     recorded = values + bias + (rng.normal(0.0, noise, values.size) if noise > 0 else 0.0)
     table = pd.DataFrame({"time [s]": times, f"{quantity} [{QUANTITIES[quantity]}]": recorded})
-    return Telemetry(table, quantity, accelerometer, 0.0, prediction)
+    return Telemetry(table, quantity, accelerometer, prediction)

@@ -73,6 +73,8 @@ def invert_strength(
             reason=f"the depth drag is not resolved by the data: k = {k:.3g} +- {k_stderr:.2g} kg/s2 "
             f"(needs a standard error below {UNRESOLVED_SHARE:.0%} of k)",
         )
+    if scene.contact_speed == 0:
+        return StrengthEstimate("unidentifiable", reason="no impact pressure at zero contact speed")
     rng = np.random.default_rng(seed)
     k_draws = draw(rng, k, Spread(sigma=k_stderr), samples)
     friction = draw(rng, scene.friction, scene.spreads.get("friction"), samples)
@@ -89,8 +91,6 @@ def invert_strength(
     crossover = (coefficient / plateau) ** (1 / exponent) * pressure  # Y_g where the law meets the plateau
     rigid = ratio <= plateau
     rigid_share = float(rigid.mean())
-    if scene.contact_speed == 0:
-        return StrengthEstimate("unidentifiable", reason="no impact pressure at zero contact speed")
     nominal_ks = float(
         scaling.depth_drag_rigid(scene.friction, scene.bulk_density, rho_p, scene.mass, scene.gravity, scene.diameter)
     )
