@@ -15,6 +15,10 @@ class InputError(TouchdownError, ValueError):
     """An unphysical or malformed input; the message names the parameter."""
 
 
+class QuantityFormatError(InputError):
+    """A string that is not a number with a unit of the right dimension (a usage error: exit code 2)."""
+
+
 class CatalogError(TouchdownError):
     """A catalogue that cannot be read, or is malformed; the message names file, row and column."""
 

@@ -11,8 +11,7 @@ from astropy.units import UnitsError
 from typer.exceptions import TyperException
 
 from .. import __version__
-from ..exceptions import TouchdownError
-from .quantities import QuantityFormatError
+from ..exceptions import QuantityFormatError, TouchdownError
 
 app = typer.Typer(
     name="touchdown",

@@ -3,32 +3,16 @@
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
 from ..catalogue import load_catalog
-from ..exceptions import InputError
 from ..physics import load_model
 from ..workflows.calibrate import calibrate, load_experiments
+from ..workflows.tables import write_text_atomically
 from .app import app
-
-
-def write_atomically(path: Path, text: str, force: bool) -> None:
-    """Write via a temporary file and rename; refuse to overwrite without ``force``."""
-    if path.exists() and not force:
-        raise InputError(f"{path} exists: give --force to overwrite it")
-    handle, temporary = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", prefix=f".{path.name}.")
-    try:
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
 
 
 @app.command("calibrate")
@@ -63,5 +47,5 @@ def calibrate_command(
         fracture_below=fracture_below,
     )
     if out is not None:
-        write_atomically(out, result.to_toml(), force)
+        write_text_atomically(out, result.to_toml(), force)
     typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())

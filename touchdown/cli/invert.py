@@ -10,11 +10,11 @@ import astropy.units as u
 import typer
 
 from ..physics import load_model
+from ..physics.quantities import parse_quantity
 from ..workflows.invert import invert
 from ..workflows.telemetry import read_telemetry
 from . import scene_options as so
 from .app import app
-from .quantities import parse_quantity
 
 
 @app.command("invert")

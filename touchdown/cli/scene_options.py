@@ -9,8 +9,8 @@ import astropy.units as u
 import typer
 
 from ..catalogue import load_catalog
+from ..physics.quantities import parse_number, parse_quantity
 from ..workflows import build_scene
-from .quantities import parse_number, parse_quantity
 
 Body = Annotated[str | None, typer.Option(help="Body name (default: the probe's home body).")]
 Gravity = Annotated[str | None, typer.Option(help="Surface gravity, e.g. '1.2e-4 m/s2' or '0.38 g0' (bare: m/s2).")]

@@ -9,11 +9,11 @@ import astropy.units as u
 import typer
 
 from ..physics import load_model
+from ..physics.quantities import parse_quantity
 from ..workflows import predict
 from ..workflows.simulate import QUANTITIES, simulate
 from . import scene_options as so
 from .app import app
-from .quantities import parse_quantity
 
 
 @app.command("simulate")

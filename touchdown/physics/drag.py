@@ -40,3 +40,20 @@ def strength_regime(model: ModelConstants, pi_prime):
         fracture = model.strength_coefficient.value * np.asarray(pi_prime, float) ** (-model.strength_exponent.value)
     regime = np.where(fracture > model.rigid_ratio.value, "fracture", "rigid")
     return str(regime) if regime.ndim == 0 else regime.astype(object)
+
+
+def outside_calibration(model: ModelConstants, pi_prime, density_ratio, contact_speed):
+    """True where Pi', rho_p/rho_g or the contact speed lies more than the domain's ``outside_factor`` beyond the
+    range of the calibration experiments (the same test as the warnings of a single prediction)."""
+    domain, factor = model.domain, float(model.domain.get("outside_factor", 10.0))
+    outside = np.zeros(np.broadcast(pi_prime, density_ratio, contact_speed).shape, bool)
+    for key, value in (
+        ("strength_number", pi_prime),
+        ("density_ratio", density_ratio),
+        ("contact_speed", contact_speed),
+    ):
+        low, high = domain.get(key, (None, None))
+        if low is not None:
+            value = np.asarray(value, float)
+            outside |= (value < low / factor) | (value > high * factor)
+    return outside

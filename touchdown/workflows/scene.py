@@ -61,7 +61,9 @@ class Scene:
         return {**values, **{f"{key}_from": text for key, text in self.labels.items()}}
 
 
-def _spread(value: Value) -> Spread:
+def spread_of(value: Value) -> Spread:
+    """The Monte Carlo spread (SI) of a catalogued value: its error, or its range."""
+
     def si(q):
         return None if q is None else float(q.si.value)
 
@@ -165,7 +167,7 @@ def build_scene(
             else:
                 value = getattr(entry, key)
                 regolith_values[key] = to_si(key, value.quantity, unit)
-                spreads[key] = _spread(value)
+                spreads[key] = spread_of(value)
                 if value.assumed:
                     notes.append(f"regolith {entry.name}: {key} is an assumption")
     return Scene(

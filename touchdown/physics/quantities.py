@@ -1,4 +1,4 @@
-"""Reading quantities given on the command line as strings such as "0.11 m/s", "12 cm" or "1.2e-4 m/s2"."""
+"""Reading quantities written as strings such as "0.11 m/s", "12 cm" or "1.2e-4 m/s2" (command line, trade files)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import re
 import astropy.units as u
 from astropy.constants import g0
 
-from ..exceptions import InputError
+from ..exceptions import QuantityFormatError
 
 #: Units astropy does not know by these names.
 _EXTRA_UNITS = {"g0": g0.value * u.m / u.s**2, "g_0": g0.value * u.m / u.s**2}
@@ -16,8 +16,10 @@ _EXTRA_UNITS = {"g0": g0.value * u.m / u.s**2, "g_0": g0.value * u.m / u.s**2}
 _NUMBER = re.compile(r"^([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*)$")
 
 
-class QuantityFormatError(ValueError):
-    """A string that is not a number with a unit of the right dimension (a usage error)."""
+def split_number(text: str) -> tuple[str, str] | None:
+    """'0.2 m/s' -> ('0.2', 'm/s'); '20' -> ('20', ''); None when ``text`` does not start with a number."""
+    match = _NUMBER.match(text.strip())
+    return None if match is None else (match.group(1), match.group(2).strip())
 
 
 def parse_quantity(text: str | None, unit: u.UnitBase, name: str) -> u.Quantity | None:
@@ -50,4 +52,4 @@ def parse_number(text: str | None, name: str) -> float | None:
     return None if q is None else float(q.value)
 
 
-__all__ = ["InputError", "QuantityFormatError", "parse_number", "parse_quantity"]
+__all__ = ["QuantityFormatError", "parse_number", "parse_quantity", "split_number"]

@@ -1,0 +1,45 @@
+"""Optional Dask backend for trade studies larger than one machine (``pip install 'touchdown[dask]'``).
+
+:class:`DaskExecutor` has the one method :func:`touchdown.workflows.trade.run_trade` needs, ``map``: chunks go to
+the cluster's workers and come back in order, so the table is the one the serial path gives.
+"""
+
+from __future__ import annotations
+
+from ..exceptions import InputError
+
+
+class DaskExecutor:
+    """A context manager around a dask.distributed client: ``scheduler`` is 'local' (a LocalCluster on this
+    machine, ``workers`` processes, or threads with ``processes=False``) or the address of a running scheduler."""
+
+    def __init__(self, scheduler: str = "local", workers: int | None = None, processes: bool = True):
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            raise InputError(
+                "the Dask backend needs dask.distributed: pip install 'touchdown[dask]' (or run without --scheduler)"
+            ) from None
+        self._cluster = None
+        if scheduler == "local":
+            self._cluster = LocalCluster(n_workers=workers, processes=processes, threads_per_worker=1)
+            self.client = Client(self._cluster)
+        else:
+            self.client = Client(scheduler)
+
+    def map(self, function, tasks):
+        """``function`` over ``tasks`` on the workers; results in the order of ``tasks``."""
+        futures = self.client.map(function, list(tasks), pure=False)
+        for future in futures:
+            yield future.result()
+
+    def close(self) -> None:
+        self.client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

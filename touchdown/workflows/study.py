@@ -1,0 +1,229 @@
+"""A trade study and its grid: which bodies, gravity cases, probes, regoliths and speeds (or drop heights).
+
+:func:`build_grid` expands a :class:`TradeStudy` into groups (one body, gravity case, probe and regolith each) and
+rows (a group at one contact speed or drop height). Monte Carlo draws are made per group from ``(seed, group
+index)`` (:func:`group_draws`), so a row's percentiles depend neither on the chunking, nor on the executor, nor on
+the other rows, and every speed of a group sees the same draws (common random numbers: percentile curves are
+monotonic in speed, as the envelope solve needs).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..catalogue import Catalog
+from ..exceptions import InputError
+from ..kernels import penetration
+from ..physics.constants import ModelConstants
+from ..physics.drag import drag_parameters
+from .grid import HOME
+from .montecarlo import draw
+from .scene import Spread, spread_of
+
+GRAVITY_CASES = ("min", "nominal", "max")
+
+
+@dataclass(frozen=True)
+class TradeStudy:
+    """What to compare. ``bodies`` and ``regoliths`` may be ``("home",)``: each probe's home body, each body's
+    regolith analogue. Give ``speeds`` (m/s) or ``drop_heights`` (m; v0 = sqrt(v_sep^2 + 2 g h)); with neither,
+    each probe's nominal contact speed is used."""
+
+    probes: tuple[str, ...]
+    bodies: tuple[str, ...] = (HOME,)
+    regoliths: tuple[str, ...] = (HOME,)
+    speeds: np.ndarray | None = None
+    drop_heights: np.ndarray | None = None
+    separation_speed: float = 0.0
+    gravity_cases: tuple[str, ...] = ("nominal",)
+    samples: int = 0
+    seed: int = 0
+    max_depth: float | None = None
+    max_deceleration: float | None = None
+    percentile: float = 95.0
+
+    def __post_init__(self):
+        if self.speeds is not None and self.drop_heights is not None:
+            raise InputError("give contact speeds or drop heights, not both")
+        unknown = [c for c in self.gravity_cases if c not in GRAVITY_CASES]
+        if unknown or not self.gravity_cases:
+            raise InputError(f"gravity case must be one of {', '.join(GRAVITY_CASES)} or all, got {unknown or 'none'}")
+        if self.samples < 0:
+            raise InputError(f"samples must be >= 0, got {self.samples}")
+        if not 0 < self.percentile < 100:
+            raise InputError(f"percentile must be between 0 and 100, got {self.percentile:g}")
+        for name in ("max_depth", "max_deceleration"):
+            value = getattr(self, name)
+            if value is not None and not (np.isfinite(value) and value > 0):
+                raise InputError(f"{name} must be a positive finite limit, got {value:g}")
+        if not (np.isfinite(self.separation_speed) and self.separation_speed >= 0):
+            raise InputError(f"separation speed must be >= 0 m/s, got {self.separation_speed:g}")
+
+    @property
+    def variable(self) -> str:
+        """'drop_height' or 'contact_speed': the swept quantity."""
+        return "drop_height" if self.drop_heights is not None else "contact_speed"
+
+
+@dataclass(frozen=True)
+class Group:
+    """One body, gravity case, probe and regolith: everything but the swept speed or height (SI)."""
+
+    body: str
+    gravity_case: str
+    probe: str
+    regolith: str
+    mass: float
+    diameter: float
+    gravity: float
+    friction: float
+    bulk_density: float
+    grain_strength: float
+    grain_size: float
+    layer_thickness: float
+    values: tuple[float, ...]  # the swept speeds [m/s] or drop heights [m]
+    spreads: dict[str, Spread] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The expanded study: groups, and per row its group index and swept value."""
+
+    study: TradeStudy
+    groups: tuple[Group, ...]
+    group_index: np.ndarray
+    values: np.ndarray
+    notes: tuple[str, ...] = ()
+
+    def __len__(self) -> int:
+        return self.values.size
+
+
+def _gravity(body, case: str) -> tuple[float, Spread | None, str | None]:
+    nominal = float(body.gravity.quantity.si.value)
+    low = None if body.gravity_min is None else float(body.gravity_min.si.value)
+    high = None if body.gravity_max is None else float(body.gravity_max.si.value)
+    if case == "nominal":
+        spread = Spread(low=low, high=high) if low is not None and high is not None else None
+        return nominal, spread, None
+    bound = low if case == "min" else high
+    if bound is None:
+        return nominal, None, f"body {body.name} has no gravity range: the {case} case uses the nominal gravity"
+    return bound, None, None
+
+
+def _si(value) -> float:
+    return float("nan") if value is None else float(value.si.value)
+
+
+def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
+    """Expand ``study`` into groups and rows, ordered body, gravity case, probe, regolith, then the swept value.
+
+    Implicit pairings (``home``, nominal speeds) skip the combinations they cannot make, with a note; named ones
+    that cannot be made raise :class:`InputError`.
+    """
+    notes: list[str] = []
+    probes = [catalog.get("probes", name) for name in study.probes]
+    if study.bodies == (HOME,):
+        pairs = [(catalog.get("bodies", p.body), p) for p in probes]
+        order = {name: i for i, name in enumerate(catalog.names("bodies"))}
+        pairs.sort(key=lambda pair: order[pair[0].name])
+    else:
+        pairs = [(catalog.get("bodies", b), p) for b in study.bodies for p in probes]
+    groups: list[Group] = []
+    for body, probe in pairs:
+        if study.regoliths == (HOME,):
+            if body.name not in catalog.regolith:
+                notes.append(f"{probe.name} on {body.name} skipped: {body.name} has no regolith analogue")
+                continue
+            regoliths = [catalog.regolith[body.name]]
+        else:
+            regoliths = [catalog.get("regolith", name) for name in study.regoliths]
+        if study.variable == "contact_speed" and study.speeds is None:
+            if probe.contact_speed is None or not np.isfinite(probe.contact_speed.quantity.value):
+                notes.append(f"{probe.name} skipped: it has no nominal contact speed (give --speed)")
+                continue
+            values = (float(probe.contact_speed.quantity.si.value),)
+        else:
+            values = tuple(study.speeds if study.drop_heights is None else study.drop_heights)
+        for case in study.gravity_cases:
+            gravity, gravity_spread, note = _gravity(body, case)
+            if note and note not in notes:
+                notes.append(note)
+            for regolith in regoliths:
+                spreads = {n: spread_of(getattr(regolith, n)) for n in ("friction", "bulk_density", "grain_strength")}
+                if gravity_spread is not None:
+                    spreads["gravity"] = gravity_spread
+                groups.append(
+                    Group(
+                        body=body.name,
+                        gravity_case=case,
+                        probe=probe.name,
+                        regolith=regolith.name,
+                        mass=_si(probe.mass.quantity),
+                        diameter=_si(probe.contact_diameter.quantity),
+                        gravity=gravity,
+                        friction=_si(regolith.friction.quantity),
+                        bulk_density=_si(regolith.bulk_density.quantity),
+                        grain_strength=_si(regolith.grain_strength.quantity),
+                        grain_size=_si(regolith.grain_size_min),
+                        layer_thickness=_si(regolith.layer_thickness),
+                        values=values,
+                        spreads=spreads,
+                    )
+                )
+    if not groups:
+        raise InputError("the trade grid is empty: " + ("; ".join(notes) if notes else "nothing to combine"))
+    sizes = np.array([len(g.values) for g in groups])
+    return Grid(
+        study=study,
+        groups=tuple(groups),
+        group_index=np.repeat(np.arange(len(groups)), sizes),
+        values=np.concatenate([np.asarray(g.values, float) for g in groups]),
+        notes=tuple(notes),
+    )
+
+
+GROUP_FIELDS = (
+    "mass",
+    "diameter",
+    "gravity",
+    "friction",
+    "bulk_density",
+    "grain_strength",
+    "grain_size",
+    "layer_thickness",
+)
+DRAWN = ("friction", "bulk_density", "grain_strength", "gravity")
+CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
+
+
+def group_draws(grid: Grid, model: ModelConstants) -> dict[str, np.ndarray] | None:
+    """Monte Carlo draws, (groups, samples) per input and model constant, each group from ``(seed, index)``."""
+    samples = grid.study.samples
+    if samples == 0:
+        return None
+    out = {name: np.empty((len(grid.groups), samples)) for name in DRAWN + CONSTANTS}
+    for i, group in enumerate(grid.groups):
+        rng = np.random.default_rng([grid.study.seed, i])
+        for name in DRAWN:
+            out[name][i] = draw(rng, getattr(group, name), group.spreads.get(name), samples)
+        for name in CONSTANTS:
+            constant = getattr(model, name)
+            out[name][i] = draw(rng, constant.value, Spread(sigma=constant.sigma), samples)
+    return out
+
+
+def contact_speed(variable: str, values, gravity, separation_speed):
+    if variable == "contact_speed":
+        return values
+    return np.sqrt(separation_speed**2 + 2.0 * gravity * values)
+
+
+def outcome(model, mass, diameter, gravity, speed, friction, bulk_density, grain_strength, constants=None):
+    d1, k, _, _, ratio, pi_prime = drag_parameters(
+        model, mass, diameter, gravity, speed, friction, bulk_density, grain_strength, **(constants or {})
+    )
+    return d1, k, ratio, pi_prime, penetration(mass, d1, k, gravity, speed)

@@ -1,0 +1,287 @@
+"""Evaluating a trade grid: the table of every scene, with Monte Carlo percentiles and flags, and its envelope.
+
+:func:`run_trade` evaluates the rows of a :class:`~touchdown.workflows.study.Grid` in chunks (serially, on threads
+or on a Dask cluster, with the same results) and solves the design envelope if the study sets limits.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from astropy.constants import g0
+
+from ..exceptions import InputError
+from ..kernels.energy import energy_budget
+from ..kernels.scaling import equivalent_density, froude_number
+from ..physics.constants import ModelConstants
+from ..physics.drag import outside_calibration
+from .envelope import design_envelope
+from .study import CONSTANTS, GROUP_FIELDS, Grid, TradeStudy, contact_speed, group_draws, outcome
+from .tables import records
+
+#: Monte Carlo percentiles reported per row.
+PERCENTILE_LEVELS = (5, 50, 95)
+#: Quantities with Monte Carlo percentiles.
+SAMPLED = ("z_max", "t_stop", "peak_deceleration")
+#: Scene evaluations per chunk (rows x Monte Carlo draws) unless a chunk size is given.
+EVALUATIONS_PER_CHUNK = 200_000
+#: Froude number below which penetration is quasi-static (as in predict).
+QUASI_STATIC_FROUDE = 1.5
+STANDARD_GRAVITY = g0.value
+
+#: Output columns and their units ('' for dimensionless, None for labels and flags), in table order.
+UNITS = {
+    "body": None,
+    "gravity_case": None,
+    "probe": None,
+    "regolith": None,
+    "drop_height": "m",
+    "contact_speed": "m/s",
+    "gravity": "m/s2",
+    "d1": "m",
+    "k": "kg/s2",
+    "k_over_ks": "",
+    "pi_prime": "",
+    "regime": None,
+    "flow_regime": None,
+    "z_max": "m",
+    "t_stop": "s",
+    "peak_deceleration": "m/s2",
+    "peak_deceleration_g0": "g0",
+    "peak_force": "N",
+    "inertial_drag_share": "",
+    "depth_drag_share": "",
+    "gravity_work_share": "",
+    "buried": None,
+    "beyond_layer": None,
+    "below_grain_size": None,
+    "outside_domain": None,
+}
+for _name in SAMPLED:
+    for _level in PERCENTILE_LEVELS:
+        UNITS[f"{_name}_p{_level}"] = UNITS[_name]
+FLAGS = ("buried", "beyond_layer", "below_grain_size", "outside_domain")
+
+
+def header(name: str) -> str:
+    """Column header with its unit, e.g. 'z_max [m]'; labels, flags and dimensionless numbers have none."""
+    unit = UNITS.get(name)
+    return f"{name} [{unit}]" if unit else name
+
+
+def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: TradeStudy, draws=None) -> dict:
+    """Outputs of one chunk of rows: ``columns`` holds the group fields gathered per row and the swept ``value``;
+    ``draws`` the Monte Carlo draws gathered per row, (rows, samples). Plain arrays in, plain arrays out."""
+    c = columns
+    speed = contact_speed(study.variable, c["value"], c["gravity"], study.separation_speed)
+    d1, k, ratio, pi_prime, result = outcome(
+        model, c["mass"], c["diameter"], c["gravity"], speed, c["friction"], c["bulk_density"], c["grain_strength"]
+    )
+    budget = energy_budget(c["mass"], d1, k, c["gravity"], speed, np.where(result.stops, result.z_max, 0.0))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        supplied = budget.kinetic + budget.gravity_work
+        shares = {
+            "inertial_drag_share": budget.inertial_drag / supplied,
+            "depth_drag_share": budget.depth_drag / supplied,
+            "gravity_work_share": budget.gravity_work / supplied,
+        }
+    density_ratio = equivalent_density(c["mass"], c["diameter"]) / c["bulk_density"]
+    out = {
+        "contact_speed": speed,
+        "d1": d1,
+        "k": k,
+        "k_over_ks": ratio,
+        "pi_prime": pi_prime,
+        "fracture": model.strength_coefficient.value * pi_prime ** (-model.strength_exponent.value)
+        > model.rigid_ratio.value,
+        "quasi_static": froude_number(speed, c["gravity"], c["diameter"]) < QUASI_STATIC_FROUDE,
+        "z_max": result.z_max,
+        "t_stop": result.t_stop,
+        "peak_deceleration": result.peak_deceleration,
+        "peak_deceleration_g0": result.peak_deceleration / STANDARD_GRAVITY,
+        "peak_force": c["mass"] * result.peak_deceleration,
+        **shares,
+        "buried": result.z_max > c["diameter"],
+        "beyond_layer": result.z_max > c["layer_thickness"],  # NaN thickness (unknown) compares False
+        "below_grain_size": result.z_max < c["grain_size"],
+        "outside_domain": outside_calibration(model, pi_prime, density_ratio, speed),
+    }
+    if draws is not None:
+        rows, samples = draws["gravity"].shape
+        gravity = draws["gravity"]
+        sampled_speed = contact_speed(study.variable, c["value"][:, None], gravity, study.separation_speed)
+        *_, sampled = outcome(
+            model,
+            c["mass"][:, None],
+            c["diameter"][:, None],
+            gravity,
+            np.broadcast_to(sampled_speed, (rows, samples)),
+            draws["friction"],
+            draws["bulk_density"],
+            draws["grain_strength"],
+            constants={name: draws[name] for name in CONSTANTS},
+        )
+        for name in SAMPLED:
+            levels = np.percentile(getattr(sampled, name), PERCENTILE_LEVELS, axis=1)
+            for level, row in zip(PERCENTILE_LEVELS, levels, strict=True):
+                out[f"{name}_p{level}"] = row
+    return out
+
+
+def _chunks(rows: int, size: int) -> list[slice]:
+    return [slice(start, min(start + size, rows)) for start in range(0, rows, size)]
+
+
+def _chunk_task(args):
+    columns, model, study, draws = args
+    return evaluate_rows(columns, model, study, draws)
+
+
+@dataclass(frozen=True)
+class TradeResult:
+    """A trade table (long layout: one row per scene, units in the headers), its envelope, and notes."""
+
+    table: pd.DataFrame
+    envelope: pd.DataFrame | None
+    variable: str
+    samples: int
+    seed: int
+    model: str
+    notes: tuple[str, ...] = ()
+
+    def wide(self, value: str = "z_max") -> pd.DataFrame:
+        """A pivot for people: ``value`` by the swept quantity (columns) for each body, gravity case, regolith
+        and probe (rows)."""
+        name = header(value)
+        if name not in self.table.columns or UNITS.get(value) is None:
+            numeric = [n for n, unit in UNITS.items() if unit is not None and header(n) in self.table.columns]
+            raise InputError(f"cannot pivot '{value}': choose one of {', '.join(numeric)}")
+        swept = header(self.variable)
+        keys = ["body", "gravity_case", "regolith", "probe"]
+        pivot = self.table.pivot_table(index=keys, columns=swept, values=name, observed=True, sort=False)
+        unit = UNITS[self.variable]
+        pivot.columns = [f"{name} at {self.variable} = {v:.4g} {unit}" for v in pivot.columns]
+        return pivot.reset_index()
+
+    def report(self, max_rows: int = 40) -> str:
+        """A readable summary: the grid's size, the table's main columns, the envelope and the notes."""
+        shown = [
+            "body",
+            "gravity_case",
+            "probe",
+            "regolith",
+            self.variable,
+            "regime",
+            "z_max",
+            "t_stop",
+            "peak_deceleration_g0",
+        ]
+        if self.samples:
+            shown += ["z_max_p5", "z_max_p95"]
+        columns = [header(n) for n in shown if header(n) in self.table.columns]
+        lines = [
+            f"touchdown trade: {len(self.table)} scenes"
+            + (f", {self.samples} Monte Carlo draws each (seed {self.seed})" if self.samples else "")
+            + f"; model {self.model}"
+        ]
+        lines.append(self.table[columns].head(max_rows).to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+        if len(self.table) > max_rows:
+            lines.append(f"... {len(self.table) - max_rows} more rows: write them all with --out FILE")
+        flagged = {flag: int(self.table[flag].sum()) for flag in FLAGS}
+        if any(flagged.values()):
+            lines.append("flags: " + ", ".join(f"{flag} {n}" for flag, n in flagged.items() if n))
+        if self.envelope is not None:
+            lines.append("design envelope:")
+            lines.append(self.envelope.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+        lines += [f"note: {note}" for note in self.notes]
+        return "\n".join(lines)
+
+    def to_dict(self) -> dict:
+        """JSON-ready: the table (and envelope) as column units plus row records, with the study's settings."""
+        out = {
+            "variable": self.variable,
+            "samples": self.samples,
+            "seed": self.seed,
+            "model": self.model,
+            "notes": list(self.notes),
+            "table": records(self.table),
+        }
+        if self.envelope is not None:
+            out["envelope"] = records(self.envelope)
+        return out
+
+
+def _labels(grid: Grid, attribute: str) -> pd.Categorical:
+    names = [getattr(g, attribute) for g in grid.groups]
+    categories = list(dict.fromkeys(names))
+    codes = np.array([categories.index(n) for n in names])[grid.group_index]
+    return pd.Categorical.from_codes(codes, categories=categories)
+
+
+def run_trade(
+    grid: Grid,
+    model: ModelConstants,
+    *,
+    chunk_size: int | None = None,
+    executor=None,
+    progress: Callable[[int, int], None] | None = None,
+) -> TradeResult:
+    """Evaluate every row of ``grid`` (and the envelope if the study sets limits).
+
+    Parameters
+    ----------
+    chunk_size : int, optional
+        Rows per chunk (default: about 2e5 scene evaluations per chunk, Monte Carlo draws included). Results do not
+        depend on it.
+    executor : object with ``map(fn, iterable)``, optional
+        E.g. a :class:`concurrent.futures.ThreadPoolExecutor`, or :class:`touchdown.workflows.distributed.DaskExecutor`;
+        chunks are sent to it in order and gathered in order. Default: serial.
+    progress : callable(done_rows, total_rows), optional
+        Called after each chunk.
+    """
+    study = grid.study
+    draws = group_draws(grid, model)
+    rows = len(grid)
+    size = chunk_size or max(1, EVALUATIONS_PER_CHUNK // max(1, study.samples))
+    if size < 1:
+        raise InputError(f"chunk size must be >= 1, got {size}")
+    fields = {name: np.array([getattr(g, name) for g in grid.groups]) for name in GROUP_FIELDS}
+
+    def tasks():
+        for part in _chunks(rows, size):
+            index = grid.group_index[part]
+            columns = {name: array[index] for name, array in fields.items()} | {"value": grid.values[part]}
+            chunk_draws = None if draws is None else {name: array[index] for name, array in draws.items()}
+            yield columns, model, study, chunk_draws
+
+    mapper = map if executor is None else executor.map
+    pieces, done = [], 0
+    for piece in mapper(_chunk_task, tasks()):
+        pieces.append(piece)
+        done += piece["z_max"].size
+        if progress is not None:
+            progress(done, rows)
+    merged = {name: np.concatenate([p[name] for p in pieces]) for name in pieces[0]}
+    table = _assemble(grid, merged)
+    envelope = design_envelope(grid, model, draws) if study.max_depth or study.max_deceleration else None
+    return TradeResult(table, envelope, study.variable, study.samples, study.seed, model.name, grid.notes)
+
+
+def _assemble(grid: Grid, values: dict[str, np.ndarray]) -> pd.DataFrame:
+    columns: dict[str, object] = {name: _labels(grid, name) for name in ("body", "gravity_case", "probe", "regolith")}
+    gravity = np.array([g.gravity for g in grid.groups])[grid.group_index]
+    if grid.study.variable == "drop_height":
+        columns["drop_height"] = grid.values
+    values = dict(values)
+    values["gravity"] = gravity
+    values["regime"] = pd.Categorical.from_codes(values.pop("fracture").astype(int), categories=["rigid", "fracture"])
+    values["flow_regime"] = pd.Categorical.from_codes(
+        values.pop("quasi_static").astype(int), categories=["inertial", "quasi-static"]
+    )
+    for name in UNITS:
+        if name in values and name not in columns:
+            columns[name] = values[name]
+    return pd.DataFrame({header(name): column for name, column in columns.items()})
