@@ -43,7 +43,7 @@ def root(
 
 
 def _register():
-    from . import bench, calibrate, catalog, invert, predict, reproduce, simulate  # noqa: F401  (commands attach themselves to `app`)
+    from . import bench, calibrate, catalog, invert, predict, reproduce, simulate, trade  # noqa: F401  (commands attach themselves to `app`)
 
 
 def main(argv: list[str] | None = None) -> int:

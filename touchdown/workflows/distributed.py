@@ -1,7 +1,7 @@
 """Optional Dask backend for trade studies larger than one machine (``pip install 'touchdown[dask]'``).
 
-:class:`DaskExecutor` has the one method :func:`touchdown.workflows.trade.run_trade` needs, ``map``: chunks go to
-the cluster's workers and come back in order, so the table is the one the serial path gives.
+:class:`DaskExecutor` has the one method :func:`touchdown.workflows.trade.run_trade` needs, ``submit``: chunks go
+to the cluster's workers and are gathered in order, so the table is the one the serial path gives.
 """
 
 from __future__ import annotations
@@ -27,13 +27,12 @@ class DaskExecutor:
         else:
             self.client = Client(scheduler)
 
-    def map(self, function, tasks):
-        """``function`` over ``tasks`` on the workers; results in the order of ``tasks``."""
-        futures = self.client.map(function, list(tasks), pure=False)
-        for future in futures:
-            yield future.result()
+    def submit(self, function, *args):
+        """Run ``function(*args)`` on a worker; returns a future (``.result()``)."""
+        return self.client.submit(function, *args, pure=False)
 
-    def close(self) -> None:
+    def shutdown(self) -> None:
+        """Close the client (and the local cluster), like :meth:`concurrent.futures.Executor.shutdown`."""
         self.client.close()
         if self._cluster is not None:
             self._cluster.close()
@@ -42,4 +41,4 @@ class DaskExecutor:
         return self
 
     def __exit__(self, *exc):
-        self.close()
+        self.shutdown()

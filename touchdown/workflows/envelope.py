@@ -8,7 +8,7 @@ from scipy.optimize import brentq
 
 from ..exceptions import ConvergenceError
 from ..physics.constants import ModelConstants
-from .study import CONSTANTS, DRAWN, Grid, contact_speed, outcome
+from .study import CONSTANTS, DRAWN, Grid, contact_speed, group_draws, outcome
 
 #: Upper end of the envelope search in contact speed [m/s] (40 times the seed experiments' fastest drop).
 ENVELOPE_SPEED_CAP = 100.0
@@ -19,7 +19,7 @@ ENVELOPE_MAX_ITERATIONS = 200
 _UNITS = {"contact_speed": "m/s", "drop_height": "m"}
 
 
-def design_envelope(grid: Grid, model: ModelConstants, draws=None) -> pd.DataFrame:
+def design_envelope(grid: Grid, model: ModelConstants) -> pd.DataFrame:
     """Per group, the largest contact speed (or drop height) whose z_max and peak deceleration stay within the
     study's limits at its percentile (the nominal values without Monte Carlo), solved by Brent's method.
 
@@ -31,12 +31,13 @@ def design_envelope(grid: Grid, model: ModelConstants, draws=None) -> pd.DataFra
     limits = {name: value for name, value in limits.items() if value is not None}
     records = []
     for i, group in enumerate(grid.groups):
+        draws = group_draws(grid, model, i)
         if draws is None:
             sample = {name: np.array([getattr(group, name)]) for name in DRAWN}
             constants = None
         else:
-            sample = {name: draws[name][i] for name in DRAWN}
-            constants = {name: draws[name][i] for name in CONSTANTS}
+            sample = {name: draws[name][0] for name in DRAWN}
+            constants = {name: draws[name][0] for name in CONSTANTS}
         level = study.percentile if draws is not None else 50.0  # the median of one value is the value
 
         def metrics(value, sample=sample, constants=constants, group=group, level=level):

@@ -9,8 +9,11 @@ monotonic in speed, as the envelope solve needs).
 
 from __future__ import annotations
 
+import tomllib
 from dataclasses import dataclass, field
+from pathlib import Path
 
+import astropy.units as u
 import numpy as np
 
 from ..catalogue import Catalog
@@ -18,7 +21,8 @@ from ..exceptions import InputError
 from ..kernels import penetration
 from ..physics.constants import ModelConstants
 from ..physics.drag import drag_parameters
-from .grid import HOME
+from ..physics.quantities import parse_quantity
+from .grid import ALL, HOME, parse_names, parse_values
 from .montecarlo import draw
 from .scene import Spread, spread_of
 
@@ -200,19 +204,22 @@ DRAWN = ("friction", "bulk_density", "grain_strength", "gravity")
 CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
 
 
-def group_draws(grid: Grid, model: ModelConstants) -> dict[str, np.ndarray] | None:
-    """Monte Carlo draws, (groups, samples) per input and model constant, each group from ``(seed, index)``."""
+def group_draws(grid: Grid, model: ModelConstants, groups) -> dict[str, np.ndarray] | None:
+    """Monte Carlo draws of the inputs and model constants for the group indices ``groups``: an array
+    (len(groups), samples) per name, each group's drawn from ``(seed, group index)`` alone; None without samples."""
     samples = grid.study.samples
     if samples == 0:
         return None
-    out = {name: np.empty((len(grid.groups), samples)) for name in DRAWN + CONSTANTS}
-    for i, group in enumerate(grid.groups):
-        rng = np.random.default_rng([grid.study.seed, i])
+    groups = np.atleast_1d(groups)
+    out = {name: np.empty((groups.size, samples)) for name in DRAWN + CONSTANTS}
+    for row, i in enumerate(groups):
+        group = grid.groups[int(i)]
+        rng = np.random.default_rng([grid.study.seed, int(i)])
         for name in DRAWN:
-            out[name][i] = draw(rng, getattr(group, name), group.spreads.get(name), samples)
+            out[name][row] = draw(rng, getattr(group, name), group.spreads.get(name), samples)
         for name in CONSTANTS:
             constant = getattr(model, name)
-            out[name][i] = draw(rng, constant.value, Spread(sigma=constant.sigma), samples)
+            out[name][row] = draw(rng, constant.value, Spread(sigma=constant.sigma), samples)
     return out
 
 
@@ -227,3 +234,78 @@ def outcome(model, mass, diameter, gravity, speed, friction, bulk_density, grain
         model, mass, diameter, gravity, speed, friction, bulk_density, grain_strength, **(constants or {})
     )
     return d1, k, ratio, pi_prime, penetration(mass, d1, k, gravity, speed)
+
+
+#: Keys of a trade file (TOML; also accepted under a [trade] table), the same as the command's options.
+STUDY_KEYS = (
+    "body",
+    "probe",
+    "regolith",
+    "speed",
+    "drop_height",
+    "separation_speed",
+    "gravity_case",
+    "samples",
+    "seed",
+    "max_depth",
+    "max_deceleration",
+    "percentile",
+)
+
+
+def read_study_file(path: str | Path) -> dict:
+    """The settings of a trade file (TOML), checked against :data:`STUDY_KEYS`."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise InputError(f"trade file {path} does not exist") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"trade file {path} is not valid TOML: {exc}") from None
+    data = data.get("trade", data)
+    unknown = sorted(set(data) - set(STUDY_KEYS))
+    if unknown:
+        raise InputError(f"trade file {path}: unknown key(s) {', '.join(unknown)}; known: {', '.join(STUDY_KEYS)}")
+    return data
+
+
+def _quantity(value, unit, name) -> float | None:
+    if value is None:
+        return None
+    text = value if isinstance(value, str) else repr(float(value))
+    return float(parse_quantity(text, unit, name).value)
+
+
+def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> TradeStudy:
+    """A :class:`TradeStudy` from a trade file and/or options (options win; None means not given).
+
+    Options are the :data:`STUDY_KEYS`, as strings in the grid syntax of :mod:`touchdown.workflows.grid` (or TOML
+    values): ``probe`` (default ``all``), ``body`` and ``regolith`` (default ``home``), ``speed`` (default: each
+    probe's nominal speed) or ``drop_height`` with ``separation_speed``, ``gravity_case`` (nominal, min, max, a
+    comma list, or all), ``samples``, ``seed``, ``max_depth``, ``max_deceleration`` (e.g. '5 g0'), ``percentile``.
+    """
+    unknown = sorted(set(options) - set(STUDY_KEYS))
+    if unknown:
+        raise InputError(f"unknown trade option(s) {', '.join(unknown)}")
+    settings = read_study_file(file) if file is not None else {}
+    settings.update({key: value for key, value in options.items() if value is not None})
+    cases = settings.get("gravity_case", "nominal")
+    cases = [c.strip().lower() for c in (cases.split(",") if isinstance(cases, str) else cases)]
+    speed = settings.get("speed")
+    nominal = isinstance(speed, str) and speed.strip().lower() == "nominal"
+    return TradeStudy(
+        probes=parse_names(catalog, "probes", settings.get("probe", ALL), "probe"),
+        bodies=parse_names(catalog, "bodies", settings.get("body", HOME), "body", keywords=(HOME,)),
+        regoliths=parse_names(catalog, "regolith", settings.get("regolith", HOME), "regolith", keywords=(HOME,)),
+        speeds=None if speed is None or nominal else parse_values(speed, u.m / u.s, "speed"),
+        drop_heights=None
+        if settings.get("drop_height") is None
+        else parse_values(settings["drop_height"], u.m, "drop height"),
+        separation_speed=_quantity(settings.get("separation_speed", 0.0), u.m / u.s, "separation speed"),
+        gravity_cases=GRAVITY_CASES if cases == [ALL] else tuple(cases),
+        samples=int(settings.get("samples", 0)),
+        seed=int(settings.get("seed", 0)),
+        max_depth=_quantity(settings.get("max_depth"), u.m, "max depth"),
+        max_deceleration=_quantity(settings.get("max_deceleration"), u.m / u.s**2, "max deceleration"),
+        percentile=float(settings.get("percentile", 95.0)),
+    )

@@ -6,7 +6,9 @@ or on a Dask cluster, with the same results) and solves the design envelope if t
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,6 +30,8 @@ PERCENTILE_LEVELS = (5, 50, 95)
 SAMPLED = ("z_max", "t_stop", "peak_deceleration")
 #: Scene evaluations per chunk (rows x Monte Carlo draws) unless a chunk size is given.
 EVALUATIONS_PER_CHUNK = 200_000
+#: Chunks pending per worker of an executor.
+IN_FLIGHT_PER_WORKER = 2
 #: Froude number below which penetration is quasi-static (as in predict).
 QUASI_STATIC_FROUDE = 1.5
 STANDARD_GRAVITY = g0.value
@@ -135,11 +139,6 @@ def _chunks(rows: int, size: int) -> list[slice]:
     return [slice(start, min(start + size, rows)) for start in range(0, rows, size)]
 
 
-def _chunk_task(args):
-    columns, model, study, draws = args
-    return evaluate_rows(columns, model, study, draws)
-
-
 @dataclass(frozen=True)
 class TradeResult:
     """A trade table (long layout: one row per scene, units in the headers), its envelope, and notes."""
@@ -226,7 +225,8 @@ def run_trade(
     model: ModelConstants,
     *,
     chunk_size: int | None = None,
-    executor=None,
+    workers: int = 1,
+    scheduler: str | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> TradeResult:
     """Evaluate every row of ``grid`` (and the envelope if the study sets limits).
@@ -235,39 +235,70 @@ def run_trade(
     ----------
     chunk_size : int, optional
         Rows per chunk (default: about 2e5 scene evaluations per chunk, Monte Carlo draws included). Results do not
-        depend on it.
-    executor : object with ``map(fn, iterable)``, optional
-        E.g. a :class:`concurrent.futures.ThreadPoolExecutor`, or :class:`touchdown.workflows.distributed.DaskExecutor`;
-        chunks are sent to it in order and gathered in order. Default: serial.
+        depend on it; memory grows with it.
+    workers : int
+        Threads evaluating chunks at once (the kernels release the GIL), or Dask workers with ``scheduler``
+        'local'. At most ``IN_FLIGHT_PER_WORKER`` chunks per worker are pending, so memory stays bounded.
+    scheduler : str, optional
+        'local' (a Dask LocalCluster on this machine) or a Dask scheduler's address; needs dask.distributed.
     progress : callable(done_rows, total_rows), optional
         Called after each chunk.
     """
     study = grid.study
-    draws = group_draws(grid, model)
     rows = len(grid)
+    if chunk_size is not None and chunk_size < 1:
+        raise InputError(f"chunk size must be >= 1, got {chunk_size}")
     size = chunk_size or max(1, EVALUATIONS_PER_CHUNK // max(1, study.samples))
-    if size < 1:
-        raise InputError(f"chunk size must be >= 1, got {size}")
     fields = {name: np.array([getattr(g, name) for g in grid.groups]) for name in GROUP_FIELDS}
 
     def tasks():
         for part in _chunks(rows, size):
             index = grid.group_index[part]
             columns = {name: array[index] for name, array in fields.items()} | {"value": grid.values[part]}
-            chunk_draws = None if draws is None else {name: array[index] for name, array in draws.items()}
+            chunk_draws = None
+            if study.samples:
+                present, inverse = np.unique(index, return_inverse=True)
+                drawn = group_draws(grid, model, present)
+                chunk_draws = {name: array[inverse] for name, array in drawn.items()}
             yield columns, model, study, chunk_draws
 
-    mapper = map if executor is None else executor.map
+    if workers < 1:
+        raise InputError(f"workers must be >= 1, got {workers}")
+    if scheduler is not None:
+        from .distributed import DaskExecutor
+
+        executor = DaskExecutor(scheduler, workers)
+    else:
+        executor = ThreadPoolExecutor(workers) if workers > 1 else None
     pieces, done = [], 0
-    for piece in mapper(_chunk_task, tasks()):
-        pieces.append(piece)
-        done += piece["z_max"].size
-        if progress is not None:
-            progress(done, rows)
+    try:
+        for piece in _ordered(executor, tasks(), IN_FLIGHT_PER_WORKER * workers):
+            pieces.append(piece)
+            done += piece["z_max"].size
+            if progress is not None:
+                progress(done, rows)
+    finally:
+        if executor is not None:
+            executor.shutdown()
     merged = {name: np.concatenate([p[name] for p in pieces]) for name in pieces[0]}
     table = _assemble(grid, merged)
-    envelope = design_envelope(grid, model, draws) if study.max_depth or study.max_deceleration else None
+    envelope = design_envelope(grid, model) if study.max_depth or study.max_deceleration else None
     return TradeResult(table, envelope, study.variable, study.samples, study.seed, model.name, grid.notes)
+
+
+def _ordered(executor, tasks, limit: int):
+    """Results of :func:`evaluate_rows` over ``tasks`` in order: serially, or with a bounded number pending."""
+    if executor is None:
+        for task in tasks:
+            yield evaluate_rows(*task)
+        return
+    pending: deque = deque()
+    for task in tasks:
+        pending.append(executor.submit(evaluate_rows, *task))
+        if len(pending) >= limit:
+            yield pending.popleft().result()
+    while pending:
+        yield pending.popleft().result()
 
 
 def _assemble(grid: Grid, values: dict[str, np.ndarray]) -> pd.DataFrame:

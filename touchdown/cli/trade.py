@@ -1,0 +1,135 @@
+"""`touchdown trade`: a mission trade table over bodies, probes, regolith, gravity cases and contact speeds."""
+
+from __future__ import annotations
+
+import json
+import sys
+from contextlib import nullcontext
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ..catalogue import load_catalog
+from ..physics import load_model
+from ..workflows.study import build_grid, load_study
+from ..workflows.tables import FORMATS, write_table
+from ..workflows.trade import run_trade
+from . import scene_options as so
+from .app import app
+
+Names = Annotated[str | None, typer.Option(help="Comma list of names, or 'all'.")]
+
+
+def _progress_bar(total: int):
+    """A rich progress bar on standard error for long interactive runs; None otherwise."""
+    if total < 50_000 or not sys.stderr.isatty():
+        return None
+    from rich.console import Console
+    from rich.progress import Progress
+
+    return Progress(console=Console(stderr=True), transient=True)
+
+
+@app.command("trade")
+def trade_command(
+    probe: Names = None,
+    body: Annotated[
+        str | None, typer.Option(help="Comma list, 'all', or 'home' (each probe's home body; the default).")
+    ] = None,
+    regolith: Annotated[
+        str | None, typer.Option(help="Comma list, 'all', or 'home' (each body's regolith analogue; the default).")
+    ] = None,
+    speed: Annotated[
+        str | None,
+        typer.Option(
+            help="Contact speeds: '0.05, 0.1 m/s', 'start:stop:num m/s' or 'log:start:stop:num m/s' "
+            "(default: each probe's nominal speed)."
+        ),
+    ] = None,
+    drop_height: Annotated[
+        str | None, typer.Option(help="Drop heights instead of speeds, same forms: v0 = sqrt(v_sep^2 + 2 g h).")
+    ] = None,
+    separation_speed: Annotated[str | None, typer.Option(help="Separation speed v_sep with --drop-height.")] = None,
+    gravity_case: Annotated[
+        str | None, typer.Option(help="nominal, min, max (the body's gravity range), a comma list, or all.")
+    ] = None,
+    file: Annotated[
+        Path | None, typer.Option("--file", help="Trade file (TOML) with the same keys; options override it.")
+    ] = None,
+    samples: Annotated[int | None, typer.Option(min=0, help="Monte Carlo draws per scene: 5/50/95 %.")] = None,
+    seed: Annotated[int | None, typer.Option(help="Seed of the Monte Carlo draws (default 0).")] = None,
+    max_depth: Annotated[str | None, typer.Option(help="Envelope: depth limit, e.g. '0.1 m'.")] = None,
+    max_deceleration: Annotated[
+        str | None, typer.Option(help="Envelope: peak-deceleration limit, e.g. '5 g0' or '40 m/s2'.")
+    ] = None,
+    percentile: Annotated[
+        float | None, typer.Option(help="Envelope percentile of the Monte Carlo (default 95).")
+    ] = None,
+    out: Annotated[Path | None, typer.Option(help="Write the table here (the envelope beside it).")] = None,
+    fmt: Annotated[str | None, typer.Option("--format", help=f"Table format: {', '.join(FORMATS)}.")] = None,
+    layout: Annotated[str, typer.Option(help="long (one row per scene) or wide (a pivot for people).")] = "long",
+    value: Annotated[str, typer.Option(help="Quantity of the wide layout's cells.")] = "z_max",
+    plot: Annotated[Path | None, typer.Option(help="Write a figure here (.png, .pdf, .svg).")] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite --out and its envelope file.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
+    chunk_size: Annotated[int | None, typer.Option(min=1, help="Rows per chunk (memory; not results).")] = None,
+    workers: Annotated[int, typer.Option(min=1, help="Threads (or Dask workers) evaluating chunks.")] = 1,
+    scheduler: Annotated[
+        str | None, typer.Option(help="Dask backend: 'local' or a scheduler address (needs touchdown[dask]).")
+    ] = None,
+    model: so.Model = None,
+    catalog: so.Catalogs = None,
+):
+    """Trade table of predicted penetration over bodies x probes x regolith x speeds, with optional envelope."""
+    if layout not in ("long", "wide"):
+        raise typer.BadParameter(f"--layout must be long or wide, got '{layout}'")
+    catalogue = load_catalog(catalog or [])
+    study = load_study(
+        catalogue,
+        file,
+        probe=probe,
+        body=body,
+        regolith=regolith,
+        speed=speed,
+        drop_height=drop_height,
+        separation_speed=separation_speed,
+        gravity_case=gravity_case,
+        samples=samples,
+        seed=seed,
+        max_depth=max_depth,
+        max_deceleration=max_deceleration,
+        percentile=percentile,
+    )
+    grid = build_grid(catalogue, study)
+    bar = _progress_bar(len(grid))
+    with bar or nullcontext():
+        task = bar.add_task("trade", total=len(grid)) if bar else None
+        result = run_trade(
+            grid,
+            load_model(model),
+            chunk_size=chunk_size,
+            workers=workers,
+            scheduler=scheduler,
+            progress=(lambda done, total: bar.update(task, completed=done)) if bar else None,
+        )
+    table = result.wide(value) if layout == "wide" else result.table
+    if out is not None:
+        meta = {"touchdown": "trade", "model": result.model, "samples": result.samples, "seed": result.seed}
+        written = write_table(table, out, fmt, force=force, meta=meta)
+        typer.echo(f"{len(table)} rows written to {out} ({written}, {layout})", err=True)
+        if result.envelope is not None:
+            beside = out.with_name(f"{out.stem}_envelope{out.suffix}")
+            write_table(result.envelope, beside, fmt, force=force, meta=meta)
+            typer.echo(f"design envelope written to {beside}", err=True)
+    if plot is not None:
+        from ..plots.trade import plot_trade
+
+        plot_trade(result, plot, study.max_depth, study.max_deceleration)
+    if as_json:
+        typer.echo(json.dumps(result.to_dict(), indent=1))
+    elif out is None:
+        typer.echo(result.report() if layout == "long" else table.to_string(index=False))
+    else:
+        for note in result.notes:
+            typer.echo(f"note: {note}", err=True)

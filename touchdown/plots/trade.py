@@ -1,0 +1,100 @@
+"""Figures of a trade study: z_max and peak deceleration against the swept speed (or height), or a heatmap."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+#: Most (body, probe) panels drawn side by side; a larger study is drawn for its first ones, and the title says so.
+MAX_PANELS = 6
+#: Heatmaps with more regolith columns than this are not annotated with their values (they would overlap).
+MAX_ANNOTATED_COLUMNS = 8
+_STYLES = {"nominal": "-", "min": ":", "max": "--"}
+
+
+def plot_trade(result, path: str | Path, max_depth: float | None = None, max_deceleration: float | None = None) -> Path:
+    """Write the figure of a :class:`~touchdown.workflows.trade.TradeResult` to ``path`` (format from the extension).
+
+    Several swept values: one column of panels per body and probe, z_max (top) and peak deceleration in g0 (bottom)
+    against the swept quantity, one line per regolith (line style: gravity case), the 5-95 % band with Monte Carlo,
+    and the limits as dashed lines. One swept value: heatmaps of z_max and peak deceleration, probe by regolith.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    table = result.table
+    swept = next(c for c in table.columns if c.startswith(result.variable + " ["))
+    if table[swept].nunique() > 1:
+        fig = _lines(plt, result, swept, max_depth, max_deceleration)
+    else:
+        fig = _heatmaps(plt, result)
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def _lines(plt, result, swept, max_depth, max_deceleration):
+    table = result.table
+    pairs = list(dict.fromkeys(zip(table["body"], table["probe"], strict=True)))
+    shown = pairs[:MAX_PANELS]
+    fig, axes = plt.subplots(2, len(shown), figsize=(4.2 * len(shown), 7), squeeze=False, constrained_layout=True)
+    regoliths = list(dict.fromkeys(table["regolith"]))
+    colors = {name: plt.cm.tab20(i % 20) for i, name in enumerate(regoliths)}
+    g0 = 9.80665
+    for column, (body, probe) in enumerate(shown):
+        part = table[(table["body"] == body) & (table["probe"] == probe)]
+        for (regolith, case), rows in part.groupby(["regolith", "gravity_case"], observed=True, sort=False):
+            x = rows[swept].to_numpy()
+            style = dict(color=colors[regolith], linestyle=_STYLES.get(case, "-"))
+            label = f"{regolith}" + (f" ({case} g)" if part["gravity_case"].nunique() > 1 else "")
+            for row, (name, scale) in enumerate((("z_max", 1.0), ("peak_deceleration", 1.0 / g0))):
+                ax = axes[row, column]
+                unit = "m" if name == "z_max" else "m/s2"
+                ax.plot(x, rows[f"{name} [{unit}]"].to_numpy() * scale, label=label, **style)
+                low, high = f"{name}_p5 [{unit}]", f"{name}_p95 [{unit}]"
+                if low in rows:
+                    ax.fill_between(x, rows[low] * scale, rows[high] * scale, color=colors[regolith], alpha=0.15)
+        axes[0, column].set(title=f"{probe} on {body}", ylabel="z_max [m]")
+        axes[1, column].set(xlabel=swept, ylabel="peak deceleration [g0]")
+        if max_depth is not None:
+            axes[0, column].axhline(max_depth, color="k", linestyle="--", linewidth=0.8)
+        if max_deceleration is not None:
+            axes[1, column].axhline(max_deceleration / g0, color="k", linestyle="--", linewidth=0.8)
+        for ax in axes[:, column]:
+            positive = part[swept].to_numpy() > 0
+            ax.set_xscale("log" if positive.all() else "linear")
+            ax.set_yscale("log")
+            ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    title = "touchdown trade" + (
+        f": first {MAX_PANELS} of {len(pairs)} body/probe pairs" if len(pairs) > len(shown) else ""
+    )
+    if result.samples:
+        title += f"; bands: 5-95 % of {result.samples} Monte Carlo draws"
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def _heatmaps(plt, result):
+    table = result.table[result.table["gravity_case"] == result.table["gravity_case"].iloc[0]]
+    fig, axes = plt.subplots(1, 2, figsize=(12, 1.5 + 0.45 * table["probe"].nunique()), constrained_layout=True)
+    for ax, (name, label, scale) in zip(
+        axes,
+        (("z_max [m]", "z_max [m]", 1.0), ("peak_deceleration [m/s2]", "peak deceleration [g0]", 1 / 9.80665)),
+        strict=True,
+    ):
+        grid = table.pivot_table(index="probe", columns="regolith", values=name, observed=True, sort=False) * scale
+        image = ax.imshow(np.log10(grid.to_numpy(float)), aspect="auto", cmap="viridis")
+        ax.set_xticks(range(grid.shape[1]), grid.columns, rotation=45, ha="right")
+        ax.set_yticks(range(grid.shape[0]), grid.index)
+        for (i, j), value in np.ndenumerate(grid.to_numpy(float)):
+            if np.isfinite(value) and grid.shape[1] <= MAX_ANNOTATED_COLUMNS:
+                ax.text(j, i, f"{value:.3g}", ha="center", va="center", fontsize=7, color="w")
+        fig.colorbar(image, ax=ax, label=f"log10 {label}")
+        ax.set_title(label + (" (mean over bodies)" if table["body"].nunique() > 1 else ""))
+    fig.suptitle(f"touchdown trade at one {result.variable.replace('_', ' ')}", fontsize=10)
+    return fig
