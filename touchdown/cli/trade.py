@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import sys
 from contextlib import nullcontext
 from pathlib import Path
@@ -74,7 +75,9 @@ def trade_command(
     force: Annotated[bool, typer.Option(help="Overwrite --out and its envelope file.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
     chunk_size: Annotated[int | None, typer.Option(min=1, help="Rows per chunk (memory; not results).")] = None,
-    workers: Annotated[int, typer.Option(min=1, help="Threads (or Dask workers) evaluating chunks.")] = 1,
+    workers: Annotated[
+        int | None, typer.Option(min=1, help="Threads (or Dask workers) evaluating chunks (default: one per core).")
+    ] = None,
     scheduler: Annotated[
         str | None, typer.Option(help="Dask backend: 'local' or a scheduler address (needs touchdown[dask]).")
     ] = None,
@@ -109,7 +112,7 @@ def trade_command(
             grid,
             load_model(model),
             chunk_size=chunk_size,
-            workers=workers,
+            workers=workers or os.cpu_count() or 1,
             scheduler=scheduler,
             progress=(lambda done, total: bar.update(task, completed=done)) if bar else None,
         )

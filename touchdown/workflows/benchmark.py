@@ -124,11 +124,93 @@ def inversion_speed(rate: float = 600.0, seed: int = 0) -> tuple[int, float]:
     return record.time.size, time.perf_counter() - start
 
 
+#: The trade benchmarks of the trade-table issue: (label, command arguments, goal in seconds).
+TRADE_CASES = (
+    (
+        "10^6 scenes, no Monte Carlo, to CSV",
+        [
+            "--probe",
+            "all",
+            "--body",
+            "ryugu,bennu,itokawa,phobos,moon",
+            "--regolith",
+            "all",
+            "--speed",
+            "log:0.01:3:1112 m/s",
+        ],
+        10.0,
+    ),
+    (
+        "10^5 scenes x 200 Monte Carlo draws, to CSV",
+        [
+            "--probe",
+            "all",
+            "--body",
+            "ryugu,bennu,itokawa,phobos,moon",
+            "--regolith",
+            "all",
+            "--speed",
+            "log:0.01:3:111 m/s",
+            "--samples",
+            "200",
+        ],
+        60.0,
+    ),
+)
+
+
+def trade_speed(folder, workers: int | None = None) -> list[tuple[str, int, float, float, float]]:
+    """Run each of :data:`TRADE_CASES` end to end as ``touchdown trade ... --out FILE.csv`` in a fresh process
+    (start-up, catalogue, evaluation and writing included); returns (label, rows, seconds, peak MB, goal)."""
+    import resource
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    workers = workers or os.cpu_count() or 1
+    results = []
+    for i, (label, args, goal) in enumerate(TRADE_CASES):
+        out = Path(folder) / f"trade_{i}.csv"
+        command = [
+            sys.executable,
+            "-m",
+            "touchdown",
+            "trade",
+            *args,
+            "--out",
+            str(out),
+            "--force",
+            "--workers",
+            str(workers),
+        ]
+        start = time.perf_counter()
+        subprocess.run(command, check=True, capture_output=True)
+        seconds = time.perf_counter() - start
+        peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024  # kB -> MB, largest child so far
+        with open(out) as handle:
+            rows = sum(1 for _ in handle) - 1
+        out.unlink()
+        results.append((label, rows, seconds, peak, goal))
+    return results
+
+
+def trade_markdown(results) -> str:
+    lines = [
+        "| trade benchmark | rows | time [s] | goal [s] | peak memory [MB] (goal 2048) |",
+        "|---|---|---|---|---|",
+    ]
+    for label, rows, seconds, peak, goal in results:
+        lines.append(f"| {label} | {rows} | {seconds:.1f} | {goal:.0f} | {peak:.0f} |")
+    lines.append(f"\nEnd to end (`touchdown trade ... --out FILE.csv` in a fresh process), {os.cpu_count()} workers.")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenes", type=int, default=10**6)
     parser.add_argument("--ivp-scenes", type=int, default=200)
     parser.add_argument("--out", default=None, help="write the Markdown table here")
+    parser.add_argument("--trade", action="store_true", help="also run the trade-table benchmarks (about a minute)")
     options = parser.parse_args(argv)
     table = forward_speed(options.scenes, options.ivp_scenes).markdown()
     import warnings
@@ -137,6 +219,11 @@ def main(argv=None) -> None:
         warnings.simplefilter("ignore")
         samples, seconds = inversion_speed()
     table += f"\n\nInversion (`invert`, method auto, with its uncertainty) of a {samples}-sample depth record: {seconds:.3f} s."
+    if options.trade:
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as folder:
+            table += "\n\n" + trade_markdown(trade_speed(folder))
     if options.out:
         with open(options.out, "w") as handle:
             handle.write(table + "\n")
