@@ -37,8 +37,12 @@ def plot_bench(result, directory: str | Path) -> list[Path]:
 
     names = [k for k in result.grid if k != "axes"]
     gravity_axis, depth_axis = result.grid["axes"]
-    fig, axes = plt.subplots(1, len(names), figsize=(4.5 * len(names), 4), constrained_layout=True)
-    for ax, name in zip(np.atleast_1d(axes), names, strict=True):
+    columns = min(4, len(names))
+    rows = -(-len(names) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.6 * rows), squeeze=False, constrained_layout=True)
+    for ax in axes.ravel()[len(names) :]:
+        ax.set_axis_off()
+    for ax, name in zip(axes.ravel(), names, strict=False):
         ax.imshow(
             result.grid[name].T,
             origin="lower",
@@ -48,7 +52,9 @@ def plot_bench(result, directory: str | Path) -> list[Path]:
             vmax=1,
             extent=(gravity_axis[0], gravity_axis[-1], depth_axis[0], depth_axis[-1]),
         )
-        ax.set(xlabel="log10 g d1 / v0^2", ylabel="log10 k d1^2 / (2 m v0^2)", title=f"{name}: failures in red")
+        share = float(np.mean(result.grid[name]))
+        ax.set(xlabel="log10 g d1 / v0^2", ylabel="log10 k d1^2 / (2 m v0^2)")
+        ax.set_title(f"{name}: {share:.0%} failed (red)", fontsize=9)
     paths.append(directory / "bench_stability.png")
     fig.savefig(paths[-1], dpi=120)
     plt.close(fig)

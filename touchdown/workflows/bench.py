@@ -3,7 +3,7 @@
 Forward: the default kernel, the seed's Eq. 2 solved naively (scipy lambertw; brentq), and scipy solve_ivp (RK45,
 DOP853, LSODA, Radau at several tolerances), timed in one run on the same seeded scenes (beta, gamma drawn
 log-uniformly over the kernel's domain) and scored against the mpmath oracle. The stability map scores them on a grid
-of (g d1/v0^2, k d1^2/(2 m v0^2)) against the kernel, itself within 1e-15 of mpmath there (tests). Inverse: the three
+of (g d1/v0^2, k d1^2/(2 m v0^2)) against mpmath too, the kernel included. Inverse: the three
 fitting methods on seeded synthetic camera tracks across noise levels and frame rates, at low gravity and on records
 cut before the stop, scored on the grain strength.
 """
@@ -119,24 +119,35 @@ def forward(scenes: int, seed: int, quick: bool) -> list[MethodScore]:
     return scores
 
 
+#: Methods drawn on the stability map (each solve_ivp method at one tolerance, so that the map shows where the method
+#: family fails rather than how tight a tolerance is).
+MAPPED = (
+    "kernel",
+    "naive lambertw",
+    "naive brentq",
+    "solve_ivp RK45 rtol 1e-09",
+    "solve_ivp DOP853 rtol 1e-09",
+    "solve_ivp LSODA rtol 1e-09",
+    "solve_ivp Radau rtol 1e-09",
+)
+
+
 def stability(cells: tuple[int, int], quick: bool) -> dict:
+    """Failure maps over (log10 g d1/v0^2, log10 k d1^2/(2 m v0^2)), every method scored against mpmath."""
+    from .oracle import stop_reference
+
     gravity_axis = np.linspace(-12, 3, cells[0])  # log10 g d1 / v0^2
     depth_axis = np.linspace(-12, 12, cells[1])  # log10 k d1^2 / (2 m v0^2) = -log10 beta
     gg, dd = np.meshgrid(gravity_axis, depth_axis, indexing="ij")
     beta = 10.0 ** (-dd.ravel())
     gamma = beta * 10.0 ** gg.ravel()
-    x_ref = stop_depth_dimensionless(beta, gamma)
-    tau_ref = stop_time_dimensionless(beta, gamma, x_ref)
+    x_ref, tau_ref = np.array([stop_reference(b, g) for b, g in zip(beta, gamma, strict=True)]).T
     maps = {"axes": (gravity_axis, depth_axis)}
-    chosen = [
-        ("naive lambertw", methods.naive_lambert),
-        ("naive brentq", methods.naive_brentq),
-        ("solve_ivp DOP853 rtol 1e-09", lambda b, g: methods.ode(b, g, "DOP853", 1e-9)),
-    ]
-    for name, method in chosen:
+    candidates = dict(_candidates(quick=False))
+    for name in MAPPED:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            x, tau = method(beta, gamma)
+            x, tau = candidates[name](beta, gamma)
         error = _errors(np.asarray(x, float), np.asarray(tau, float), beta, gamma, x_ref, tau_ref)
         maps[name] = (error > FAIL_RTOL).reshape(gg.shape)
     return maps

@@ -194,13 +194,17 @@ def trade_speed(folder, workers: int | None = None) -> list[tuple[str, int, floa
     return results
 
 
-def trade_markdown(results) -> str:
+def trade_markdown(results, kernel_per_scene: float) -> str:
+    """The trade benchmarks as a table, each also as a ratio to the bare kernel (one thread) on as many scene
+    evaluations, measured in the same run."""
     lines = [
-        "| trade benchmark | rows | time [s] | goal [s] | peak memory [MB] (goal 2048) |",
-        "|---|---|---|---|---|",
+        "| trade benchmark | rows | time [s] | goal [s] | ratio to the bare kernel | peak memory [MB] (goal 2048) |",
+        "|---|---|---|---|---|---|",
     ]
-    for label, rows, seconds, peak, goal in results:
-        lines.append(f"| {label} | {rows} | {seconds:.1f} | {goal:.0f} | {peak:.0f} |")
+    for (label, rows, seconds, peak, goal), (_, args, _) in zip(results, TRADE_CASES, strict=True):
+        draws = int(args[args.index("--samples") + 1]) if "--samples" in args else 1
+        ratio = seconds / (rows * draws * kernel_per_scene)
+        lines.append(f"| {label} | {rows} | {seconds:.1f} | {goal:.0f} | {ratio:.2f} | {peak:.0f} |")
     lines.append(f"\nEnd to end (`touchdown trade ... --out FILE.csv` in a fresh process), {os.cpu_count()} workers.")
     return "\n".join(lines)
 
@@ -212,7 +216,8 @@ def main(argv=None) -> None:
     parser.add_argument("--out", default=None, help="write the Markdown table here")
     parser.add_argument("--trade", action="store_true", help="also run the trade-table benchmarks (about a minute)")
     options = parser.parse_args(argv)
-    table = forward_speed(options.scenes, options.ivp_scenes).markdown()
+    speed = forward_speed(options.scenes, options.ivp_scenes)
+    table = speed.markdown()
     import warnings
 
     with warnings.catch_warnings():
@@ -223,7 +228,7 @@ def main(argv=None) -> None:
         import tempfile
 
         with tempfile.TemporaryDirectory() as folder:
-            table += "\n\n" + trade_markdown(trade_speed(folder))
+            table += "\n\n" + trade_markdown(trade_speed(folder), speed.kernel_per_scene)
     if options.out:
         with open(options.out, "w") as handle:
             handle.write(table + "\n")
