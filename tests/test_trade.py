@@ -9,10 +9,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from touchdown.catalogue import load_catalog
 from touchdown.cli import main
 from touchdown.exceptions import InputError
-from touchdown.physics import load_model
 from touchdown.workflows import build_scene, predict
 from touchdown.workflows.study import TradeStudy, build_grid, load_study
 from touchdown.workflows.trade import run_trade
@@ -21,16 +19,6 @@ from touchdown.workflows.trade import run_trade
 SAME_KERNEL_RTOL = 1e-12
 #: The envelope root is solved to 1e-10; the brute-force scan brackets it to its step.
 SCAN_POINTS = 400
-
-
-@pytest.fixture(scope="module")
-def catalog():
-    return load_catalog()
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model()
 
 
 def trade(catalog, model, **options):

@@ -50,6 +50,18 @@ class ModelConstants:
         }
 
 
+def read_toml(path: str | Path, what: str) -> dict:
+    """The TOML document at ``path``; :class:`InputError` names ``what`` (e.g. 'model file') if it is missing or
+    malformed."""
+    path = Path(path)
+    try:
+        return tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise InputError(f"{what} {path} does not exist") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{what} {path} is not valid TOML: {exc}") from None
+
+
 _REQUIRED = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor", "reference_pressure")
 
 
@@ -62,12 +74,7 @@ def load_model(path: str | Path | None = None) -> ModelConstants:
         If the file is missing, not TOML, or lacks a constant, or a constant is not a finite positive number.
     """
     source = Path(path) if path is not None else catalog_dir() / "models" / DEFAULT_MODEL
-    try:
-        data = tomllib.loads(source.read_text())
-    except FileNotFoundError:
-        raise InputError(f"model file {source} does not exist") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"model file {source} is not valid TOML: {exc}") from None
+    data = read_toml(source, "model file")
     table = data.get("constants", {})
     constants = {}
     for key in _REQUIRED:

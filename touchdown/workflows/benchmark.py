@@ -124,36 +124,14 @@ def inversion_speed(rate: float = 600.0, seed: int = 0) -> tuple[int, float]:
     return record.time.size, time.perf_counter() - start
 
 
+#: The trade grid of the benchmarks: 12 probes x 5 bodies x 15 regoliths = 900 groups.
+_TRADE_GRID = ["--probe", "all", "--body", "ryugu,bennu,itokawa,phobos,moon", "--regolith", "all"]
 #: The trade benchmarks of the trade-table issue: (label, command arguments, goal in seconds).
 TRADE_CASES = (
-    (
-        "10^6 scenes, no Monte Carlo, to CSV",
-        [
-            "--probe",
-            "all",
-            "--body",
-            "ryugu,bennu,itokawa,phobos,moon",
-            "--regolith",
-            "all",
-            "--speed",
-            "log:0.01:3:1112 m/s",
-        ],
-        10.0,
-    ),
+    ("10^6 scenes, no Monte Carlo, to CSV", [*_TRADE_GRID, "--speed", "log:0.01:3:1112 m/s"], 10.0),
     (
         "10^5 scenes x 200 Monte Carlo draws, to CSV",
-        [
-            "--probe",
-            "all",
-            "--body",
-            "ryugu,bennu,itokawa,phobos,moon",
-            "--regolith",
-            "all",
-            "--speed",
-            "log:0.01:3:111 m/s",
-            "--samples",
-            "200",
-        ],
+        [*_TRADE_GRID, "--speed", "log:0.01:3:111 m/s", "--samples", "200"],
         60.0,
     ),
 )

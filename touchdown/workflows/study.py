@@ -9,7 +9,6 @@ monotonic in speed, as the envelope solve needs).
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,7 +18,7 @@ import numpy as np
 from ..catalogue import Catalog
 from ..exceptions import InputError
 from ..kernels import penetration
-from ..physics.constants import ModelConstants
+from ..physics.constants import ModelConstants, read_toml
 from ..physics.drag import drag_parameters
 from ..physics.quantities import parse_quantity
 from .grid import ALL, HOME, parse_names, parse_values
@@ -255,13 +254,7 @@ STUDY_KEYS = (
 
 def read_study_file(path: str | Path) -> dict:
     """The settings of a trade file (TOML), checked against :data:`STUDY_KEYS`."""
-    path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise InputError(f"trade file {path} does not exist") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"trade file {path} is not valid TOML: {exc}") from None
+    data = read_toml(path, "trade file")
     data = data.get("trade", data)
     unknown = sorted(set(data) - set(STUDY_KEYS))
     if unknown:
