@@ -51,6 +51,9 @@ _WG = np.array(
     ]
 )
 
+#: Relative tolerance of the Newton polish of the stopping depth, and most steps allowed (also for Lambert W).
+ROOT_RTOL = 4.0 * _EPS
+ROOT_MAX_STEPS = 12
 TRANSIENT_EFOLDS = 36.0  # e-folds after which an exp(-x) transient is below double precision
 MAX_GRADED_EDGES = 40
 MAX_PANELS = 4000
@@ -114,24 +117,24 @@ def depth_to_u(fraction):
 
 
 @_jit
-def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar):
-    """Kronrod estimate and QUADPACK error estimate of the integral on [lo, hi]."""
+def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar, scratch):
+    """Kronrod estimate and QUADPACK error estimate of the integral on [lo, hi]; ``scratch`` holds >= 14 values."""
     center, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    values = np.empty(15)
+    middle = integrand_scalar(center, beta, gamma, x_star, exp_neg_xstar)
+    kronrod = _WGK[7] * middle
+    gauss = _WG[3] * middle
+    left = scratch[:7]
+    right = scratch[7:14]
     for i in range(7):
-        values[i] = integrand_scalar(center - half * _XGK[i], beta, gamma, x_star, exp_neg_xstar)
-        values[14 - i] = integrand_scalar(center + half * _XGK[i], beta, gamma, x_star, exp_neg_xstar)
-    values[7] = integrand_scalar(center, beta, gamma, x_star, exp_neg_xstar)
-    kronrod = _WGK[7] * values[7]
-    gauss = _WG[3] * values[7]
-    for i in range(7):
-        kronrod += _WGK[i] * (values[i] + values[14 - i])
+        left[i] = integrand_scalar(center - half * _XGK[i], beta, gamma, x_star, exp_neg_xstar)
+        right[i] = integrand_scalar(center + half * _XGK[i], beta, gamma, x_star, exp_neg_xstar)
+        kronrod += _WGK[i] * (left[i] + right[i])
         if i % 2 == 1:
-            gauss += _WG[i // 2] * (values[i] + values[14 - i])
+            gauss += _WG[i // 2] * (left[i] + right[i])
     mean = 0.5 * kronrod
-    resasc = _WGK[7] * abs(values[7] - mean)
+    resasc = _WGK[7] * abs(middle - mean)
     for i in range(7):
-        resasc += _WGK[i] * (abs(values[i] - mean) + abs(values[14 - i] - mean))
+        resasc += _WGK[i] * (abs(left[i] - mean) + abs(right[i] - mean))
     kronrod *= half
     gauss *= half
     resasc *= half
@@ -142,8 +145,9 @@ def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar):
 
 
 @_jit
-def feature_edges(beta, gamma, x_star):
-    r"""Sorted panel edges in u at the scales of the integrand's start features (see stopping.py)."""
+def feature_edges_into(beta, gamma, x_star, edges):
+    r"""Write the sorted, distinct panel edges in u at the scales of the integrand's start features (see
+    stopping.py) into ``edges`` (length >= MAX_GRADED_EDGES + 4); returns how many."""
     slow = beta / gamma if beta < gamma else math.inf
     terminal = 1.0 if gamma > 1.0 else math.inf
     inertial = 1.0 + math.log(beta / gamma) if beta > gamma > 0.0 else math.inf
@@ -151,7 +155,6 @@ def feature_edges(beta, gamma, x_star):
     levels = 0
     if smallest > 0 and smallest < math.inf and x_star > 0:
         levels = int(min(max(math.ceil(math.log(0.5 * x_star / smallest) / math.log(4.0)), 0.0), MAX_GRADED_EDGES))
-    edges = np.empty(levels + 4)
     edges[0], edges[1] = 0.0, 1.0
     count = 2
     for j in range(1, levels + 1):
@@ -161,26 +164,121 @@ def feature_edges(beta, gamma, x_star):
         if x_star > 0 and end / x_star < 0.5:
             edges[count] = depth_to_u(end / x_star)
             count += 1
-    return np.unique(edges[:count])
+    # insertion sort (a few edges), then drop repeats
+    for i in range(1, count):
+        value, j = edges[i], i - 1
+        while j >= 0 and edges[j] > value:
+            edges[j + 1] = edges[j]
+            j -= 1
+        edges[j + 1] = value
+    distinct = 1
+    for i in range(1, count):
+        if edges[i] != edges[distinct - 1]:
+            edges[distinct] = edges[i]
+            distinct += 1
+    return distinct
 
 
 @_jit
-def stop_time_scalar(beta, gamma, x_star, rtol):
-    """Adaptive (QAG-style: bisect the worst panel) Gauss-Kronrod integral; returns (tau, converged)."""
+def feature_edges(beta, gamma, x_star):
+    r"""Sorted panel edges in u at the scales of the integrand's start features (see stopping.py), as an array."""
+    edges = np.empty(MAX_GRADED_EDGES + 4)
+    return edges[: feature_edges_into(beta, gamma, x_star, edges)].copy()
+
+
+_BRANCH_P = 0.05  # below this branch-point distance p, omega = 1 + W0 comes from its series
+_INV_E = math.exp(-1.0)
+
+
+@_jit
+def _lambert_w0(q):
+    """Principal Lambert W for q >= -1/e: a starting guess refined by Halley steps to double precision."""
+    if q == 0.0:
+        return 0.0
+    if q < 0.0:
+        p = math.sqrt(max(2.0 * (1.0 + math.e * q), 0.0))
+        w = -1.0 + p * (1.0 - p * (1.0 / 3.0 - p * 11.0 / 72.0))
+    elif q < math.e:
+        w = math.log1p(q) * (1.0 - 0.2 * math.log1p(q) / (1.0 + math.log1p(q)))
+    else:
+        big = math.log(q)
+        small = math.log(big)
+        w = big - small + small / big
+    for _ in range(ROOT_MAX_STEPS):
+        ew = math.exp(w)
+        f = w * ew - q
+        if w == -1.0 or f == 0.0:
+            break
+        step = f / (ew * (w + 1.0) - (w + 2.0) * f / (2.0 * w + 2.0))
+        w -= step
+        if abs(step) <= 4.0 * _EPS * (1.0 + abs(w)):
+            break
+    return w
+
+
+@_jit
+def stop_depth_scalar(beta, gamma):
+    r"""Dimensionless stopping depth :math:`x_* = \gamma + \omega`, :math:`\omega = 1 + W_0(q)`, polished by Newton
+    steps on a cancellation-free residual (see stopping.py); returns (x_star, converged)."""
+    if beta == 0.0 and gamma == 0.0:
+        return 0.0, True
+    p = math.inf
+    if gamma < 1.0:
+        p = math.sqrt(2.0 * math.exp(-gamma) * (chi_scalar(gamma) + beta))
+    if p < _BRANCH_P:
+        omega = p * (1 - p * (1 / 3 - p * (11 / 72 - p * (43 / 540 - p * (769 / 17280)))))
+    else:
+        r = 1.0 + gamma
+        q = (beta - r) * math.exp(-r)
+        omega = 1.0 + _lambert_w0(max(q, -_INV_E))
+    x = gamma + omega
+    for _ in range(ROOT_MAX_STEPS):
+        if x <= 1.0:
+            ex = math.exp(x)
+            f = ex * chi_scalar(-x) - gamma * math.expm1(x) - beta
+            d = ex * (x - gamma)
+        else:
+            emx = math.exp(-x)
+            f = x - 1.0 - gamma + (1.0 + gamma - beta) * emx
+            d = 1.0 - (1.0 + gamma - beta) * emx
+        step = f / d if d != 0.0 else 0.0
+        if not math.isfinite(step):
+            step = 0.0
+        # Newton from the closed form approaches from either side; never step below the turning point gamma
+        x_new = max(x - step, 0.5 * (x + gamma))
+        if abs(x_new - x) <= ROOT_RTOL * abs(x_new):
+            return x_new, True
+        x = x_new
+    return x, False
+
+
+@numba.njit(cache=True, nogil=True)
+def stop_depths(beta, gamma):
+    """:func:`stop_depth_scalar` over 1-d arrays; returns (x_star, converged)."""
+    x = np.empty(beta.size)
+    ok = np.empty(beta.size, np.bool_)
+    for i in range(beta.size):
+        x[i], ok[i] = stop_depth_scalar(beta[i], gamma[i])
+    return x, ok
+
+
+@_jit
+def stop_time_scalar(beta, gamma, x_star, rtol, work):
+    """Adaptive (QAG-style: bisect the worst panel) Gauss-Kronrod integral; returns (tau, converged).
+
+    ``work`` is a (6, MAX_PANELS) scratch array (panel ends, values, errors, edges, node values), reused across
+    scenes so that no scene allocates.
+    """
     if x_star == 0.0:
         return 0.0, True
-    edges = feature_edges(beta, gamma, x_star)
+    lo, hi, val, err, edges, scratch = work[0], work[1], work[2], work[3], work[4], work[5]
+    n = feature_edges_into(beta, gamma, x_star, edges) - 1
     exp_neg_xstar = math.exp(-x_star)
-    n = edges.size - 1
-    lo = np.empty(MAX_PANELS)
-    hi = np.empty(MAX_PANELS)
-    val = np.empty(MAX_PANELS)
-    err = np.empty(MAX_PANELS)
     total = 0.0
     total_err = 0.0
     for i in range(n):
         lo[i], hi[i] = edges[i], edges[i + 1]
-        val[i], err[i] = _gauss_kronrod(lo[i], hi[i], beta, gamma, x_star, exp_neg_xstar)
+        val[i], err[i] = _gauss_kronrod(lo[i], hi[i], beta, gamma, x_star, exp_neg_xstar, scratch)
         total += val[i]
         total_err += err[i]
     while total_err > rtol * abs(total):
@@ -192,8 +290,8 @@ def stop_time_scalar(beta, gamma, x_star, rtol):
                 worst = i
         a, b = lo[worst], hi[worst]
         mid = 0.5 * (a + b)
-        left, left_err = _gauss_kronrod(a, mid, beta, gamma, x_star, exp_neg_xstar)
-        right, right_err = _gauss_kronrod(mid, b, beta, gamma, x_star, exp_neg_xstar)
+        left, left_err = _gauss_kronrod(a, mid, beta, gamma, x_star, exp_neg_xstar, scratch)
+        right, right_err = _gauss_kronrod(mid, b, beta, gamma, x_star, exp_neg_xstar, scratch)
         total += left + right - val[worst]
         total_err += left_err + right_err - err[worst]
         hi[worst], val[worst], err[worst] = mid, left, left_err
@@ -208,11 +306,12 @@ def stop_time_scalar(beta, gamma, x_star, rtol):
 
 @numba.njit(cache=True, nogil=True)
 def stop_times(beta, gamma, x_star, rtol):
-    """:func:`stop_time_scalar` over 1-d arrays; returns (tau, converged)."""
+    """:func:`stop_time_scalar` over 1-d arrays, with one scratch array for all scenes; returns (tau, converged)."""
     tau = np.empty(beta.size)
     ok = np.empty(beta.size, np.bool_)
+    work = np.empty((6, MAX_PANELS))
     for i in range(beta.size):
-        tau[i], ok[i] = stop_time_scalar(beta[i], gamma[i], x_star[i], rtol)
+        tau[i], ok[i] = stop_time_scalar(beta[i], gamma[i], x_star[i], rtol, work)
     return tau, ok
 
 

@@ -16,8 +16,8 @@ The stop :math:`H(x_*) = 0` is, after multiplying by :math:`e^{x}`,
 whose positive root is :math:`x_* = 1 + \gamma + W_0\big((\beta - 1 - \gamma) e^{-1-\gamma}\big)`
 (Lambert W, principal branch). Written as :math:`x_* = \gamma + \omega` with :math:`\omega = 1 + W_0`, the sum has
 no cancellation; :math:`\omega` is taken from the branch-point series where the argument nears :math:`-1/e`
-(shallow penetration, :math:`z_* \ll d_1`) and from :func:`scipy.special.lambertw` elsewhere, then polished by
-Newton steps on a cancellation-free residual. The stopping time is
+(shallow penetration, :math:`z_* \ll d_1`) and from a Lambert W refined by Halley steps elsewhere, then polished
+by Newton steps on a cancellation-free residual, per scene in compiled code. The stopping time is
 :math:`t_* = (2k/m)^{-1/2}\int_0^{x_*} H^{-1/2}\,dx`, integrated after :math:`x = x_* u^2(3-2u)`, which removes
 the inverse-square-root singularity at the stop (and at the start when :math:`v_0 = 0`), by adaptive Gauss-Kronrod
 panels. The deceleration :math:`D(z) = \dot z^2/d_1 + kz/m - g` obeys :math:`dD/dz = k/m - 2D/d_1`, so it is
@@ -29,19 +29,15 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from scipy.special import lambertw
 
 from ..exceptions import ConvergenceError
 from . import _compiled
 
-#: Relative tolerance of the Newton polish of the stopping depth.
-ROOT_RTOL = 4.0 * np.finfo(float).eps
-#: Most Newton steps allowed after the closed-form start.
-ROOT_MAX_STEPS = 12
+#: Relative tolerance of the Newton polish of the stopping depth, and most Newton (and Halley) steps allowed.
+ROOT_RTOL = _compiled.ROOT_RTOL
+ROOT_MAX_STEPS = _compiled.ROOT_MAX_STEPS
 #: Relative tolerance (QUADPACK error estimate) of the stopping-time quadrature.
 TIME_RTOL = 1e-12
-
-_BRANCH_P = 0.05  # below this branch-point distance p, omega = 1 + W0 comes from its series
 
 
 class Penetration(NamedTuple):
@@ -67,33 +63,6 @@ def _chi(x):
 def _phi(x):
     r""":math:`\varphi(x) = x + \mathrm{expm1}(-x) = \chi(-x) \ge 0`."""
     return _chi(-np.asarray(x, float))
-
-
-def _psi(x):
-    r""":math:`\psi(x) = 1 + (x-1)e^x = e^x\chi(-x)`."""
-    x = np.asarray(x, float)
-    with np.errstate(over="ignore"):
-        return np.exp(x) * _chi(-x)
-
-
-def _omega_guess(beta, gamma):
-    r"""Closed-form :math:`\omega = 1 + W_0(q)`, :math:`q = (\beta - 1 - \gamma)e^{-1-\gamma}`.
-
-    Near the branch point :math:`q \to -1/e` the distance
-    :math:`p^2 = 2(1 + eq) = 2e^{-\gamma}(\chi(\gamma) + \beta)` is formed without cancellation and
-    :math:`\omega = p - p^2/3 + 11p^3/72 - 43p^4/540 + 769p^5/17280` (Corless et al. 1996).
-    """
-    r = 1.0 + gamma
-    with np.errstate(under="ignore", over="ignore"):
-        small_gamma = np.where(gamma < 1.0, gamma, 0.0)
-        p = np.where(gamma < 1.0, np.sqrt(2.0 * np.exp(-small_gamma) * (_chi(small_gamma) + beta)), np.inf)
-        q = (beta - r) * np.exp(-r)
-    near = p < _BRANCH_P
-    pn = np.where(near, p, 0.0)
-    series = pn * (1 - pn * (1 / 3 - pn * (11 / 72 - pn * (43 / 540 - pn * (769 / 17280)))))
-    qf = np.where(near, 0.0, np.maximum(q, -np.exp(-1.0)))
-    principal = 1.0 + lambertw(qf, 0).real
-    return np.where(near, series, principal)
 
 
 def stop_depth_dimensionless(beta, gamma):
@@ -126,31 +95,13 @@ def stop_depth_dimensionless(beta, gamma):
     for :math:`x > 1` it is :math:`G = x - 1 - \gamma + (1 + \gamma - \beta)e^{-x}`, which cannot overflow.
     """
     beta, gamma = np.broadcast_arrays(np.asarray(beta, float), np.asarray(gamma, float))
-    omega = _omega_guess(beta, gamma)
-    x = gamma + omega
-    trivial = (beta == 0) & (gamma == 0)
-    for _ in range(ROOT_MAX_STEPS):
-        with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
-            low = x <= 1.0
-            xl = np.where(low, x, 0.0)
-            ex = np.exp(xl)
-            f_low = _psi(xl) - gamma * np.expm1(xl) - beta
-            d_low = ex * (xl - gamma)
-            emx = np.exp(-x)
-            f_high = x - 1.0 - gamma + (1.0 + gamma - beta) * emx
-            d_high = 1.0 - (1.0 + gamma - beta) * emx
-            step = np.where(low, f_low / d_low, f_high / d_high)
-        step = np.where(trivial | ~np.isfinite(step), 0.0, step)
-        # Newton from the closed form approaches from either side; never step below the turning point gamma.
-        x_new = np.maximum(x - step, 0.5 * (x + gamma))
-        done = np.abs(x_new - x) <= ROOT_RTOL * np.abs(x_new)
-        x = x_new
-        if np.all(done | trivial):
-            return np.where(trivial, 0.0, x)
-    bad = int(np.count_nonzero(~(done | trivial)))
-    raise ConvergenceError(
-        f"stopping depth did not converge to rtol={ROOT_RTOL:.1e} in {ROOT_MAX_STEPS} Newton steps for {bad} scene(s)"
-    )
+    x_star, ok = _compiled.stop_depths(beta.ravel(), gamma.ravel())
+    if not np.all(ok):
+        raise ConvergenceError(
+            f"stopping depth did not converge to rtol={ROOT_RTOL:.1e} in {ROOT_MAX_STEPS} Newton steps "
+            f"for {int(np.count_nonzero(~ok))} scene(s)"
+        )
+    return x_star.reshape(beta.shape)
 
 
 def stop_time_dimensionless(beta, gamma, x_star):
