@@ -47,3 +47,13 @@ def test_unresolved_k_is_unidentifiable_with_no_number(catalog, model, k, err):
     estimate = invert_strength(scene, model, k, err)
     assert estimate.regime == "unidentifiable" and "not resolved" in estimate.reason
     assert set(estimate.to_dict()) == {"regime", "reason"}
+
+
+def test_a_record_on_the_plateau_is_rigid_whatever_its_last_digit(catalog, model):
+    """A rigid record's k is R k_s exactly: the decision must not turn on rounding (it once flipped with 1 ulp)."""
+    scene, truth = _truth(catalog, model, "glass", 1.0)
+    k = truth.k.value
+    for fitted in (k * (1 - 1e-15), k, k * (1 + 1e-15), k * 1.01):
+        estimate = invert_strength(scene, model, fitted, 1e-6 * k, seed=2)
+        assert estimate.regime == "rigid" and estimate.median is None, fitted / k
+        assert 0.4 < estimate.rigid_share < 0.6

@@ -91,10 +91,13 @@ class Inversion:
                 f"{b.correlation:+.2f} ({b.resamples} refits)"
             )
         if s.regime == "fracture":
-            high = "unbounded" if s.high95 is None else f"{s.high95:.3g}"
+
+            def bound(value):
+                return "unbounded" if value is None else f"{value:.3g}"
+
             lines.append(
-                f"  grain strength     {s.median:.3g} Pa (68 %: {s.low68:.3g}-{s.high68:.3g}; 95 %: "
-                f"{s.low95:.3g}-{high}) [fracture]"
+                f"  grain strength     {s.median:.3g} Pa (68 %: {s.low68:.3g}-{bound(s.high68)}; 95 %: "
+                f"{s.low95:.3g}-{bound(s.high95)}) [fracture]"
             )
         elif s.regime == "rigid":
             lines.append(f"  grain strength     >= {s.lower_bound:.3g} Pa [rigid: {s.reason}]")

@@ -23,6 +23,10 @@ from .scene import Scene, Spread
 UNRESOLVED_SHARE = 0.5
 #: A strength interval is given only when fewer than this share of the draws fall in the rigid regime.
 RIGID_DRAW_LIMIT = 0.025
+#: From this share of rigid draws on, the record does not show fracture (k/k_s is within about one sigma of the
+#: plateau R) and only a lower bound is given. A rigid record sits on the plateau itself, where about half of the
+#: draws are rigid; deciding on the nominal k/k_s alone would flip with the last digit of the fit.
+RIGID_EVIDENCE_SHARE = 0.16
 
 
 @dataclass(frozen=True)
@@ -94,15 +98,20 @@ def invert_strength(
     nominal_ks = float(
         scaling.depth_drag_rigid(scene.friction, scene.bulk_density, rho_p, scene.mass, scene.gravity, scene.diameter)
     )
-    if k / nominal_ks <= model.rigid_ratio.value:
+    with np.errstate(divide="ignore", over="ignore"):
+        fractured = (ratio / coefficient) ** (-1 / exponent) * pressure
+    if rigid_share >= RIGID_EVIDENCE_SHARE or k / nominal_ks <= model.rigid_ratio.value:
+        # each draw's smallest Y_g: its crossover if rigid (Y_g >= crossover), its strength if not
+        least = np.where(rigid, crossover, np.minimum(fractured, crossover))
         return StrengthEstimate(
             "rigid",
-            lower_bound=float(np.percentile(crossover, 5)),
+            lower_bound=float(np.percentile(least, 5)),
             rigid_share=rigid_share,
-            reason=f"k/k_s = {k / nominal_ks:.3g} is not above the rigid plateau R = {model.rigid_ratio.value:g}: "
-            "grains did not fracture, so only a lower bound (5th percentile at the crossover) follows",
+            reason=f"k/k_s = {k / nominal_ks:.3g} is not clearly above the rigid plateau R = "
+            f"{model.rigid_ratio.value:g} ({rigid_share:.0%} of the draws are rigid): the record does not show "
+            "fracture, so only a lower bound (5th percentile over the draws) follows",
         )
-    strength = np.where(rigid, np.inf, (ratio / coefficient) ** (-1 / exponent) * pressure)
+    strength = np.where(rigid, np.inf, fractured)
     levels = np.percentile(strength, [2.5, 16, 50, 84, 97.5])
     finite = [float(v) if np.isfinite(v) else None for v in levels]
     return StrengthEstimate(
