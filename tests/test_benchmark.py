@@ -19,3 +19,14 @@ def test_stability_map_scores_every_method_against_mpmath():
     assert not maps["kernel"].any()  # the kernel is within 1e-6 of mpmath everywhere, the shallow corner included
     # shallow corner: g d1/v0^2 = 1e-12, k d1^2/(2 m v0^2) = 1e12 (z_max << d1): the naive closed form loses it
     assert maps["naive lambertw"][0, -1]
+
+
+def test_forward_scores_each_quantity_against_mpmath():
+    from touchdown.workflows.bench import BenchResult, forward
+
+    scores = {m.name: m for m in forward(scenes=3, seed=5, quick=True)}
+    kernel = scores["kernel"]
+    assert kernel.failed_share == 0 and max(kernel.max_errors) <= 1e-12 and kernel.max_error == max(kernel.max_errors)
+    assert {"naive lambertw", "naive brentq", "solve_ivp RK45 rtol 1e-06", "solve_ivp Radau rtol 1e-09"} <= set(scores)
+    table = BenchResult(list(scores.values()), "solve_ivp DOP853 rtol 1e-09").markdown()
+    assert "max error t_stop" in table and table.count("| solve_ivp") == 8

@@ -30,6 +30,7 @@ class MethodScore:
     max_error: float  # largest relative error over z_max, t_stop, peak deceleration
     median_error: float
     failed_share: float
+    max_errors: tuple[float, float, float] = (np.nan, np.nan, np.nan)  # each of z_max, t_stop, peak deceleration
 
 
 @dataclass(frozen=True)
@@ -44,13 +45,15 @@ class BenchResult:
         base = next(m for m in self.forward if m.name == self.baseline).seconds_per_scene
         rows = [
             "| forward method | time per scene [us] | speed-up vs " + self.baseline + " | max rel. error | "
-            "median rel. error | failed |",
-            "|---|---|---|---|---|---|",
+            "median rel. error | max error z_max | max error t_stop | max error peak | failed |",
+            "|---|---|---|---|---|---|---|---|---|",
         ]
         for m in sorted(self.forward, key=lambda m: m.seconds_per_scene):
             rows.append(
                 f"| {m.name} | {1e6 * m.seconds_per_scene:.3g} | {base / m.seconds_per_scene:.3g}x | "
-                f"{m.max_error:.1e} | {m.median_error:.1e} | {m.failed_share:.0%} |"
+                f"{m.max_error:.1e} | {m.median_error:.1e} | "
+                + " | ".join(f"{e:.1e}" for e in m.max_errors)
+                + f" | {m.failed_share:.0%} |"
             )
         rows += [
             "",
@@ -66,13 +69,15 @@ class BenchResult:
         return "\n".join(rows)
 
 
-def _errors(x, tau, beta, gamma, x_ref, tau_ref):
+def _errors(x, tau, beta, gamma, x_ref, tau_ref, each: bool = False):
+    """Relative errors of z_max, t_stop and the peak deceleration (rows, with ``each``), or their largest per scene;
+    NaN and inf count as infinite."""
     peak = np.maximum(beta - gamma, x - gamma)
     peak_ref = np.maximum(beta - gamma, x_ref - gamma)
     with np.errstate(all="ignore"):
         errors = np.stack([np.abs(x / x_ref - 1), np.abs(tau / tau_ref - 1), np.abs(peak / peak_ref - 1)])
     errors = np.where(np.isfinite(errors), errors, np.inf)
-    return errors.max(axis=0)
+    return errors if each else errors.max(axis=0)
 
 
 def _candidates(quick: bool):
@@ -112,9 +117,17 @@ def forward(scenes: int, seed: int, quick: bool) -> list[MethodScore]:
                 start = time.perf_counter()
                 method(tiled_b, tiled_g)
                 seconds = (time.perf_counter() - start) / tiled_b.size
-        error = _errors(np.asarray(x, float), np.asarray(tau, float), beta, gamma, *reference)
+        each = _errors(np.asarray(x, float), np.asarray(tau, float), beta, gamma, *reference, each=True)
+        error = each.max(axis=0)
         scores.append(
-            MethodScore(name, seconds, float(np.max(error)), float(np.median(error)), float(np.mean(error > FAIL_RTOL)))
+            MethodScore(
+                name,
+                seconds,
+                float(np.max(error)),
+                float(np.median(error)),
+                float(np.mean(error > FAIL_RTOL)),
+                tuple(float(v) for v in each.max(axis=1)),
+            )
         )
     return scores
 
