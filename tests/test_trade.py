@@ -59,6 +59,8 @@ def test_home_pairing_and_nominal_speeds(catalog, model):
     speeds = {p: catalog.probes[p].contact_speed.quantity.si.value for p in table["probe"]}
     np.testing.assert_allclose(table["contact_speed [m/s]"], [speeds[p] for p in table["probe"]])
     assert any("okubo2022_sphere" in note and "no regolith analogue" in note for note in result.notes)
+    assert "regolith ryugu: friction is an assumption" in result.notes  # as predict warns
+    assert "probe philae: contact_diameter is a placeholder" in result.notes
 
 
 def test_rows_match_predict(catalog, model):

@@ -34,11 +34,16 @@ def drag_parameters(
     )
 
 
+def fractured(model: ModelConstants, pi_prime):
+    """True where C Pi'^-alpha exceeds the rigid plateau R: the grains fracture (array of bool, or bool)."""
+    with np.errstate(divide="ignore"):
+        law = model.strength_coefficient.value * np.asarray(pi_prime, float) ** (-model.strength_exponent.value)
+    return law > model.rigid_ratio.value
+
+
 def strength_regime(model: ModelConstants, pi_prime):
     """'fracture' where C Pi'^-alpha exceeds the rigid plateau R, else 'rigid' (array of str, or str)."""
-    with np.errstate(divide="ignore"):
-        fracture = model.strength_coefficient.value * np.asarray(pi_prime, float) ** (-model.strength_exponent.value)
-    regime = np.where(fracture > model.rigid_ratio.value, "fracture", "rigid")
+    regime = np.where(fractured(model, pi_prime), "fracture", "rigid")
     return str(regime) if regime.ndim == 0 else regime.astype(object)
 
 

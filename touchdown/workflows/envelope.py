@@ -78,14 +78,14 @@ def design_envelope(grid: Grid, model: ModelConstants) -> pd.DataFrame:
                 cap,
                 xtol=1e-14 * cap,
                 rtol=ENVELOPE_RTOL,
-                maxiter=200,
+                maxiter=ENVELOPE_MAX_ITERATIONS,
                 full_output=True,
                 disp=False,
             )
             if not info.converged:
                 raise ConvergenceError(
                     f"envelope of {group.probe} on {group.body} ({group.regolith}) did not "
-                    f"converge to rtol={ENVELOPE_RTOL:g} in 200 iterations"
+                    f"converge to rtol={ENVELOPE_RTOL:g} in {ENVELOPE_MAX_ITERATIONS} iterations"
                 )
             if root < best:
                 best, binding, status = root, name, "solved"

@@ -156,6 +156,9 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
             if note and note not in notes:
                 notes.append(note)
             for regolith in regoliths:
+                caveats = [f"probe {probe.name}: {n} is a placeholder" for n in probe.placeholders]
+                caveats += [f"regolith {regolith.name}: {n} is an assumption" for n in regolith.assumed_inputs]
+                notes += [c for c in caveats if c not in notes]
                 spreads = {n: spread_of(getattr(regolith, n)) for n in ("friction", "bulk_density", "grain_strength")}
                 if gravity_spread is not None:
                     spreads["gravity"] = gravity_spread

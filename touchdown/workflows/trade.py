@@ -19,8 +19,9 @@ from ..exceptions import InputError
 from ..kernels.energy import energy_budget
 from ..kernels.scaling import equivalent_density, froude_number
 from ..physics.constants import ModelConstants
-from ..physics.drag import outside_calibration
+from ..physics.drag import fractured, outside_calibration
 from .envelope import design_envelope
+from .predict import QUASI_STATIC_FROUDE
 from .study import CONSTANTS, GROUP_FIELDS, Grid, TradeStudy, contact_speed, group_draws, outcome
 from .tables import records
 
@@ -32,8 +33,6 @@ SAMPLED = ("z_max", "t_stop", "peak_deceleration")
 EVALUATIONS_PER_CHUNK = 200_000
 #: Chunks pending per worker of an executor.
 IN_FLIGHT_PER_WORKER = 2
-#: Froude number below which penetration is quasi-static (as in predict).
-QUASI_STATIC_FROUDE = 1.5
 STANDARD_GRAVITY = g0.value
 
 #: Output columns and their units ('' for dimensionless, None for labels and flags), in table order.
@@ -99,8 +98,7 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
         "k": k,
         "k_over_ks": ratio,
         "pi_prime": pi_prime,
-        "fracture": model.strength_coefficient.value * pi_prime ** (-model.strength_exponent.value)
-        > model.rigid_ratio.value,
+        "fracture": fractured(model, pi_prime),
         "quasi_static": froude_number(speed, c["gravity"], c["diameter"]) < QUASI_STATIC_FROUDE,
         "z_max": result.z_max,
         "t_stop": result.t_stop,
@@ -215,9 +213,9 @@ class TradeResult:
 
 def _labels(grid: Grid, attribute: str) -> pd.Categorical:
     names = [getattr(g, attribute) for g in grid.groups]
-    categories = list(dict.fromkeys(names))
-    codes = np.array([categories.index(n) for n in names])[grid.group_index]
-    return pd.Categorical.from_codes(codes, categories=categories)
+    code_of = {name: code for code, name in enumerate(dict.fromkeys(names))}
+    codes = np.array([code_of[n] for n in names])[grid.group_index]
+    return pd.Categorical.from_codes(codes, categories=list(code_of))
 
 
 def run_trade(
