@@ -40,8 +40,10 @@ def test_grid_size_and_order(catalog, model):
     keys = ["body", "gravity_case", "probe", "regolith"]
     assert list(dict.fromkeys(table["body"])) == ["ryugu", "bennu"]
     assert list(dict.fromkeys(table["gravity_case"])) == ["min", "nominal", "max"]
-    first = table.iloc[:12]
-    assert (first["probe"] == "mascot").all() and list(first["regolith"].iloc[::4]) == ["ryugu", "glass_beads", "moon"]
+    first = table.iloc[:24]  # ryugu, min gravity: mascot then philae, each over the three regoliths and four speeds
+    assert (first["body"] == "ryugu").all() and (first["gravity_case"] == "min").all()
+    assert list(first["probe"].iloc[::12]) == ["mascot", "philae"]
+    assert list(first["regolith"].iloc[:12:4]) == ["ryugu", "glass_beads", "moon"]
     np.testing.assert_allclose(first["contact_speed [m/s]"].iloc[:4], [0.01, 0.1 ** (4 / 3), 0.1 ** (2 / 3), 1.0])
     assert table.groupby(keys, observed=True).size().eq(4).all()
     bodies = catalog.bodies
@@ -126,6 +128,22 @@ def test_monte_carlo_percentiles(catalog, model):
     pd.testing.assert_frame_equal(table, again)
     other = trade(catalog, model, **options, seed=4).table
     assert not np.allclose(table["z_max_p95 [m]"], other["z_max_p95 [m]"])
+    # a group draws the same values whatever else is in the study
+    larger = trade(
+        catalog,
+        model,
+        **{**options, "probe": "minerva_ii_1,mascot,philae", "regolith": "moon,ryugu,glass_beads"},
+        seed=3,
+    ).table
+    keys = ["probe", "regolith", "contact_speed [m/s]"]
+    pd.testing.assert_frame_equal(
+        larger.set_index(keys)
+        .loc[table.set_index(keys).index]
+        .reset_index()[table.columns]
+        .astype(table.dtypes.to_dict()),
+        table,
+        check_categorical=False,
+    )
 
 
 def test_chunks_and_threads_do_not_change_results(catalog, model):

@@ -1,14 +1,15 @@
 """A trade study and its grid: which bodies, gravity cases, probes, regoliths and speeds (or drop heights).
 
 :func:`build_grid` expands a :class:`TradeStudy` into groups (one body, gravity case, probe and regolith each) and
-rows (a group at one contact speed or drop height). Monte Carlo draws are made per group from ``(seed, group
-index)`` (:func:`group_draws`), so a row's percentiles depend neither on the chunking, nor on the executor, nor on
-the other rows, and every speed of a group sees the same draws (common random numbers: percentile curves are
+rows (a group at one contact speed or drop height). Monte Carlo draws are made per group from the seed and the
+group's names (:func:`group_draws`), so a row's percentiles depend neither on the chunking, nor on the executor, nor
+on the rest of the grid, and every speed of a group sees the same draws (common random numbers: percentile curves are
 monotonic in speed, as the envelope solve needs).
 """
 
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -121,6 +122,28 @@ def _si(value) -> float:
     return float("nan") if value is None else float(value.si.value)
 
 
+def _group(body, case, gravity, gravity_spread, probe, regolith, values) -> Group:
+    spreads = {n: spread_of(getattr(regolith, n)) for n in ("friction", "bulk_density", "grain_strength")}
+    if gravity_spread is not None:
+        spreads["gravity"] = gravity_spread
+    return Group(
+        body=body.name,
+        gravity_case=case,
+        probe=probe.name,
+        regolith=regolith.name,
+        mass=_si(probe.mass.quantity),
+        diameter=_si(probe.contact_diameter.quantity),
+        gravity=gravity,
+        friction=_si(regolith.friction.quantity),
+        bulk_density=_si(regolith.bulk_density.quantity),
+        grain_strength=_si(regolith.grain_strength.quantity),
+        grain_size=_si(regolith.grain_size_min),
+        layer_thickness=_si(regolith.layer_thickness),
+        values=values,
+        spreads=spreads,
+    )
+
+
 def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
     """Expand ``study`` into groups and rows, ordered body, gravity case, probe, regolith, then the swept value.
 
@@ -135,7 +158,7 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
         pairs.sort(key=lambda pair: order[pair[0].name])
     else:
         pairs = [(catalog.get("bodies", b), p) for b in study.bodies for p in probes]
-    groups: list[Group] = []
+    usable: list[tuple] = []  # (body, probe, regoliths, swept values), in pair order
     for body, probe in pairs:
         if study.regoliths == (HOME,):
             if body.name not in catalog.regolith:
@@ -151,35 +174,20 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
             values = (float(probe.contact_speed.quantity.si.value),)
         else:
             values = tuple(study.speeds if study.drop_heights is None else study.drop_heights)
+        usable.append((body, probe, regoliths, values))
+    groups: list[Group] = []
+    bodies = list(dict.fromkeys(body.name for body, *_ in usable))
+    for body_name in bodies:
         for case in study.gravity_cases:
-            gravity, gravity_spread, note = _gravity(body, case)
-            if note and note not in notes:
-                notes.append(note)
-            for regolith in regoliths:
-                caveats = [f"probe {probe.name}: {n} is a placeholder" for n in probe.placeholders]
-                caveats += [f"regolith {regolith.name}: {n} is an assumption" for n in regolith.assumed_inputs]
-                notes += [c for c in caveats if c not in notes]
-                spreads = {n: spread_of(getattr(regolith, n)) for n in ("friction", "bulk_density", "grain_strength")}
-                if gravity_spread is not None:
-                    spreads["gravity"] = gravity_spread
-                groups.append(
-                    Group(
-                        body=body.name,
-                        gravity_case=case,
-                        probe=probe.name,
-                        regolith=regolith.name,
-                        mass=_si(probe.mass.quantity),
-                        diameter=_si(probe.contact_diameter.quantity),
-                        gravity=gravity,
-                        friction=_si(regolith.friction.quantity),
-                        bulk_density=_si(regolith.bulk_density.quantity),
-                        grain_strength=_si(regolith.grain_strength.quantity),
-                        grain_size=_si(regolith.grain_size_min),
-                        layer_thickness=_si(regolith.layer_thickness),
-                        values=values,
-                        spreads=spreads,
-                    )
-                )
+            for body, probe, regoliths, values in (entry for entry in usable if entry[0].name == body_name):
+                gravity, gravity_spread, note = _gravity(body, case)
+                if note and note not in notes:
+                    notes.append(note)
+                for regolith in regoliths:
+                    caveats = [f"probe {probe.name}: {n} is a placeholder" for n in probe.placeholders]
+                    caveats += [f"regolith {regolith.name}: {n} is an assumption" for n in regolith.assumed_inputs]
+                    notes += [c for c in caveats if c not in notes]
+                    groups.append(_group(body, case, gravity, gravity_spread, probe, regolith, values))
     if not groups:
         raise InputError("the trade grid is empty: " + ("; ".join(notes) if notes else "nothing to combine"))
     sizes = np.array([len(g.values) for g in groups])
@@ -206,9 +214,15 @@ DRAWN = ("friction", "bulk_density", "grain_strength", "gravity")
 CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
 
 
+def group_key(group: Group) -> int:
+    """A stable 32-bit key of a group's body, gravity case, probe and regolith (CRC-32; not Python's salted hash)."""
+    return zlib.crc32(f"{group.body}|{group.gravity_case}|{group.probe}|{group.regolith}".encode())
+
+
 def group_draws(grid: Grid, model: ModelConstants, groups) -> dict[str, np.ndarray] | None:
     """Monte Carlo draws of the inputs and model constants for the group indices ``groups``: an array
-    (len(groups), samples) per name, each group's drawn from ``(seed, group index)`` alone; None without samples."""
+    (len(groups), samples) per name; None without samples. Each group's draws come from the seed and the group's
+    names alone (:func:`group_key`), so the same group draws the same values in any study."""
     samples = grid.study.samples
     if samples == 0:
         return None
@@ -216,7 +230,7 @@ def group_draws(grid: Grid, model: ModelConstants, groups) -> dict[str, np.ndarr
     out = {name: np.empty((groups.size, samples)) for name in DRAWN + CONSTANTS}
     for row, i in enumerate(groups):
         group = grid.groups[int(i)]
-        rng = np.random.default_rng([grid.study.seed, int(i)])
+        rng = np.random.default_rng([grid.study.seed, group_key(group)])
         for name in DRAWN:
             out[name][row] = draw(rng, getattr(group, name), group.spreads.get(name), samples)
         for name in CONSTANTS:
