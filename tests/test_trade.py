@@ -312,7 +312,9 @@ def test_cli_out_plot_and_json(capsys, tmp_path):
         capsys,
         "trade",
         "--probe",
-        "mascot",
+        "mascot,philae",
+        "--body",
+        "ryugu,bennu",
         "--regolith",
         "all",
         "--speed",
@@ -322,4 +324,5 @@ def test_cli_out_plot_and_json(capsys, tmp_path):
         "--layout",
         "wide",
     )
-    assert code == 0 and "z_max [m] at contact_speed = 0.2 m/s" in text
+    assert code == 0 and "z_max [m] at contact_speed = 0.2 m/s" in text and "bennu" in text
+    assert plot.stat().st_size > 10_000  # heatmaps, a row per body

@@ -80,21 +80,25 @@ def _lines(plt, result, swept, max_depth, max_deceleration):
 
 
 def _heatmaps(plt, result):
+    """Heatmaps by probe and regolith, a row per body (first gravity case), z_max and peak deceleration."""
     table = result.table[result.table["gravity_case"] == result.table["gravity_case"].iloc[0]]
-    fig, axes = plt.subplots(1, 2, figsize=(12, 1.5 + 0.45 * table["probe"].nunique()), constrained_layout=True)
-    for ax, (name, label, scale) in zip(
-        axes,
-        (("z_max [m]", "z_max [m]", 1.0), ("peak_deceleration [m/s2]", "peak deceleration [g0]", 1 / 9.80665)),
-        strict=True,
-    ):
-        grid = table.pivot_table(index="probe", columns="regolith", values=name, observed=True, sort=False) * scale
-        image = ax.imshow(np.log10(grid.to_numpy(float)), aspect="auto", cmap="viridis")
-        ax.set_xticks(range(grid.shape[1]), grid.columns, rotation=45, ha="right")
-        ax.set_yticks(range(grid.shape[0]), grid.index)
-        for (i, j), value in np.ndenumerate(grid.to_numpy(float)):
-            if np.isfinite(value) and grid.shape[1] <= MAX_ANNOTATED_COLUMNS:
-                ax.text(j, i, f"{value:.3g}", ha="center", va="center", fontsize=7, color="w")
-        fig.colorbar(image, ax=ax, label=f"log10 {label}")
-        ax.set_title(label + (" (mean over bodies)" if table["body"].nunique() > 1 else ""))
+    bodies = list(dict.fromkeys(table["body"]))[:MAX_PANELS]
+    height = 1.5 + 0.45 * table["probe"].nunique()
+    fig, axes = plt.subplots(len(bodies), 2, figsize=(12, height * len(bodies)), squeeze=False, constrained_layout=True)
+    quantities = (("z_max [m]", "z_max [m]", 1.0), ("peak_deceleration [m/s2]", "peak deceleration [g0]", 1 / 9.80665))
+    for row, body in enumerate(bodies):
+        part = table[table["body"] == body]
+        for ax, (name, label, scale) in zip(axes[row], quantities, strict=True):
+            grid = part.pivot_table(index="probe", columns="regolith", values=name, observed=True, sort=False) * scale
+            values = grid.to_numpy(float)
+            image = ax.imshow(np.log10(values), aspect="auto", cmap="viridis")
+            ax.set_xticks(range(grid.shape[1]), grid.columns, rotation=45, ha="right")
+            ax.set_yticks(range(grid.shape[0]), grid.index)
+            if grid.shape[1] <= MAX_ANNOTATED_COLUMNS:
+                for (i, j), value in np.ndenumerate(values):
+                    if np.isfinite(value):
+                        ax.text(j, i, f"{value:.3g}", ha="center", va="center", fontsize=7, color="w")
+            fig.colorbar(image, ax=ax, label=f"log10 {label}")
+            ax.set_title(f"{label} on {body}")
     fig.suptitle(f"touchdown trade at one {result.variable.replace('_', ' ')}", fontsize=10)
     return fig
