@@ -1,13 +1,15 @@
 r"""Compiled scalar cores of the stopping-time integral (numba), and their numpy ufuncs.
 
-The functions here evaluate one scene at a time; :func:`_stop_times` loops over scenes in machine code. Each scalar
-function is also exposed as a numpy ufunc (``numba.vectorize``) so that array code elsewhere uses the very same
-formulas. See :mod:`touchdown.kernels.stopping` for the mathematics.
+The functions here evaluate one scene at a time; :func:`stop_times` and :func:`stop_depths` loop over scenes in
+machine code. The scalar formulas are also exposed as numpy ufuncs (``numba.vectorize``, through :func:`ufuncs`) so
+that array code elsewhere uses the very same formulas. See :mod:`touchdown.kernels.stopping` for the mathematics.
 """
 
 from __future__ import annotations
 
+import functools
 import math
+from types import SimpleNamespace
 
 import numba
 import numpy as np
@@ -315,13 +317,20 @@ def stop_times(beta, gamma, x_star, rtol):
     return tau, ok
 
 
-chi = numba.vectorize(["float64(float64)"], cache=True)(chi_scalar.py_func)
-time_integrand = numba.vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)(
-    integrand_scalar.py_func
-)
-h_function = numba.vectorize(["float64(float64, float64, float64, float64, float64, float64)"], cache=True)(
-    h_scalar.py_func
-)
+@functools.cache
+def ufuncs() -> SimpleNamespace:
+    """numpy ufuncs of :func:`chi_scalar`, :func:`integrand_scalar` and :func:`h_scalar` (``chi``,
+    ``time_integrand``, ``h_function``), built on first use rather than at import."""
+    return SimpleNamespace(
+        chi=numba.vectorize(["float64(float64)"], cache=True)(chi_scalar.py_func),
+        time_integrand=numba.vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)(
+            integrand_scalar.py_func
+        ),
+        h_function=numba.vectorize(["float64(float64, float64, float64, float64, float64, float64)"], cache=True)(
+            h_scalar.py_func
+        ),
+    )
+
 
 #: Gauss-Kronrod 15 nodes on [-1, 1] and their weights, full (for array code).
 GK_NODES = np.concatenate([-_XGK[:-1], [0.0], _XGK[-2::-1]])

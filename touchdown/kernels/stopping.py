@@ -57,7 +57,7 @@ class Penetration(NamedTuple):
 
 def _chi(x):
     r""":math:`\chi(x) = \mathrm{expm1}(x) - x = \sum_{n\ge2} x^n/n!`, to full precision at any x (ufunc)."""
-    return _compiled.chi(np.asarray(x, float))
+    return _compiled.ufuncs().chi(np.asarray(x, float))
 
 
 def _phi(x):

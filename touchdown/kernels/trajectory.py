@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._compiled import GK_NODES, GK_WEIGHTS, feature_edges, h_function, time_integrand
+from ._compiled import GK_NODES, GK_WEIGHTS, feature_edges, ufuncs
 from .stopping import penetration, stop_depth_dimensionless
 
 
@@ -51,11 +51,11 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400) -> Trajectory:
     lo, hi = grid[:-1], grid[1:]
     mid, rad = 0.5 * (lo + hi), 0.5 * (hi - lo)
     nodes = mid[:, None] + rad[:, None] * GK_NODES
-    steps = rad * (time_integrand(nodes, beta, gamma, x_star, exp_neg_xstar) @ GK_WEIGHTS)
+    steps = rad * (ufuncs().time_integrand(nodes, beta, gamma, x_star, exp_neg_xstar) @ GK_WEIGHTS)
     tau = np.concatenate([[0.0], np.cumsum(steps)])
     x = x_star * grid**2 * (3.0 - 2.0 * grid)
     s = x_star * (1.0 - grid) ** 2 * (1.0 + 2.0 * grid)
-    h = h_function(x, s, beta, gamma, x_star, exp_neg_xstar)
+    h = ufuncs().h_function(x, s, beta, gamma, x_star, exp_neg_xstar)
     z = 0.5 * d1 * x
     v = np.sqrt(b * np.maximum(h, 0.0))
     v[-1] = 0.0
