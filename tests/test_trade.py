@@ -8,6 +8,8 @@ import astropy.units as u
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from touchdown.cli import main
 from touchdown.exceptions import InputError
@@ -326,3 +328,18 @@ def test_cli_out_plot_and_json(capsys, tmp_path):
     )
     assert code == 0 and "z_max [m] at contact_speed = 0.2 m/s" in text and "bennu" in text
     assert plot.stat().st_size > 10_000  # heatmaps, a row per body
+
+
+@settings(max_examples=25, derandomize=True, deadline=None)
+@given(st.floats(0.09, 0.3), st.floats(1.05, 3.0), st.sampled_from(["glass_beads", "moon", "ryugu", "S650C02h"]))
+def test_envelope_grows_with_the_limit(catalog, model, depth, factor, regolith):
+    """A looser depth limit never allows a slower contact; at a solved envelope the depth equals the limit."""
+    options = dict(probe="mascot", body="ryugu", regolith=regolith, speed="0.1")
+    tight = trade(catalog, model, max_depth=depth, **options).envelope.iloc[0]
+    loose = trade(catalog, model, max_depth=depth * factor, **options).envelope.iloc[0]
+    assert loose["max_contact_speed [m/s]"] >= tight["max_contact_speed [m/s]"]
+    for row, limit in ((tight, depth), (loose, depth * factor)):
+        if row["status"] == "solved":
+            assert row["z_max_at_limit [m]"] == pytest.approx(limit, rel=1e-8)
+        elif row["max_contact_speed [m/s]"] == 0:
+            assert row["z_max_at_limit [m]"] > limit  # sinks past the limit under its own weight
