@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from touchdown.kernels import penetration, stop_depth_dimensionless, stop_time_dimensionless
+from touchdown.kernels import penetration, stop_depth_dimensionless, stop_time_dimensionless, stopping
 from touchdown.workflows.oracle import stop_reference
 
 #: Tolerances required by the forward-model issue: z_max to 1e-12, t_stop to 1e-10 (relative).
@@ -109,3 +109,15 @@ def test_ode_cross_check(m, d1, k, g, v0):
     a_stop = k / m * sol.y_events[0][0][0] - g
     a_contact = v0**2 / d1 - g
     assert result.peak_deceleration == pytest.approx(max(a_stop, a_contact), rel=1e-8)
+
+
+@pytest.mark.parametrize(
+    ("beta", "gamma"), [(4373.572057357453, 8.017318531337335), (83.50551125057368, 9.48681369163398)]
+)
+def test_stopping_time_through_the_terminal_transient(beta, gamma):
+    """Mission-like scenes where the QUADPACK estimate once passed a 1.1e-10 error (the transient to the terminal
+    speed needs its own panel edges)."""
+    x_star = stop_depth_dimensionless(beta, gamma)
+    tau = stop_time_dimensionless(beta, gamma, x_star)
+    _, reference = stop_reference(beta, gamma)
+    assert abs(tau / reference - 1) <= stopping.TIME_RTOL  # the quadrature's own tolerance, 1e-12

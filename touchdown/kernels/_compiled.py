@@ -149,7 +149,7 @@ def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar, scratch):
 @_jit
 def feature_edges_into(beta, gamma, x_star, edges):
     r"""Write the sorted, distinct panel edges in u at the scales of the integrand's start features (see
-    stopping.py) into ``edges`` (length >= MAX_GRADED_EDGES + 4); returns how many."""
+    stopping.py) into ``edges`` (length >= MAX_GRADED_EDGES + 16); returns how many."""
     slow = beta / gamma if beta < gamma else math.inf
     terminal = 1.0 if gamma > 1.0 else math.inf
     inertial = 1.0 + math.log(beta / gamma) if beta > gamma > 0.0 else math.inf
@@ -162,7 +162,17 @@ def feature_edges_into(beta, gamma, x_star, edges):
     for j in range(1, levels + 1):
         edges[count] = depth_to_u(0.5 * 4.0 ** (-j))
         count += 1
-    for end in (terminal + TRANSIENT_EFOLDS, inertial + TRANSIENT_EFOLDS):
+    for start in (terminal, inertial):
+        if start == math.inf:
+            continue
+        offset = 1.0
+        while offset <= TRANSIENT_EFOLDS:  # e-folds 1, 2, 4, ... 32 of the transient, then its end
+            end = start + offset
+            if x_star > 0 and end / x_star < 0.5:
+                edges[count] = depth_to_u(end / x_star)
+                count += 1
+            offset *= 2.0
+        end = start + TRANSIENT_EFOLDS
         if x_star > 0 and end / x_star < 0.5:
             edges[count] = depth_to_u(end / x_star)
             count += 1
@@ -184,7 +194,7 @@ def feature_edges_into(beta, gamma, x_star, edges):
 @_jit
 def feature_edges(beta, gamma, x_star):
     r"""Sorted panel edges in u at the scales of the integrand's start features (see stopping.py), as an array."""
-    edges = np.empty(MAX_GRADED_EDGES + 4)
+    edges = np.empty(MAX_GRADED_EDGES + 16)
     return edges[: feature_edges_into(beta, gamma, x_star, edges)].copy()
 
 

@@ -136,7 +136,9 @@ def stop_time_dimensionless(beta, gamma, x_star):
     (:math:`\gamma > 1`, :math:`\ell = 1`); the inertial transient :math:`H \approx \beta e^{-x} + \gamma`
     (:math:`\beta > \gamma`, :math:`\ell = 1 + \ln(\beta/\gamma)`), the exponential ones lasting 36 more e-folds.
     A feature narrower than the node spacing is invisible to any error estimate, so the edges are graded geometrically
-    (ratio 4 in x) from :math:`x_*/2` down to the smallest :math:`\ell` rather than found by bisection.
+    (ratio 4 in x) from :math:`x_*/2` down to the smallest :math:`\ell`, and each exponential transient gets edges
+    at :math:`\ell` + 1, 2, 4, ..., 32 and 36 e-folds, rather than found by bisection: with only its end marked, the
+    QUADPACK estimate passed errors up to 1.1e-10 on a few mission-like scenes (e.g. beta = 4374, gamma = 8.02).
     """
     beta, gamma, x_star = np.broadcast_arrays(*(np.asarray(a, float) for a in (beta, gamma, x_star)))
     shape = beta.shape
