@@ -29,6 +29,20 @@ def _check(cases):
         assert tau[i] == pytest.approx(tau_ref, rel=TIME_RTOL, abs=0), (b, g)
 
 
+def _mission_like(n: int, seed: int):
+    """(beta, gamma) of seeded mission-like scenes (the benchmark's distribution: catalogue-like probes, regolith,
+    gravity 1e-5-10 m/s2, contact speed 1 cm/s-3 m/s), where the grid above is sparse."""
+    from touchdown.workflows.benchmark import mission_like_scenes
+
+    m, d1, k, g, v0 = mission_like_scenes(n, seed)
+    scale = k * d1**2 / (2 * m)
+    return list(zip(v0**2 / scale, g * d1 / scale, strict=True))
+
+
+def test_mission_like_scenes_against_mpmath():
+    _check(_mission_like(120, seed=11))
+
+
 def test_whole_domain_against_mpmath():
     _check(GRID)
 
