@@ -302,6 +302,10 @@ def test_cli_out_plot_and_json(capsys, tmp_path):
     assert len(pd.read_csv(out)) == 20 and len(pd.read_csv(tmp_path / "t_envelope.csv")) == 4
     code, _, err = run(capsys, *args, "--out", str(out))
     assert code == 1 and "--force" in err
+    other = tmp_path / "u.csv"
+    (tmp_path / "u_envelope.csv").write_text("keep")
+    code, _, err = run(capsys, *args, "--out", str(other))
+    assert code == 1 and "u_envelope.csv exists" in err and not other.exists()  # neither file written
     assert run(capsys, *args, "--out", str(out), "--force")[0] == 0
     code, text, _ = run(capsys, *args, "--json")
     data = json.loads(text)

@@ -12,6 +12,7 @@ from typing import Annotated
 import typer
 
 from ..catalogue import load_catalog
+from ..exceptions import InputError
 from ..physics import load_model
 from ..workflows.study import build_grid, load_study
 from ..workflows.tables import FORMATS, write_table
@@ -118,11 +119,14 @@ def trade_command(
         )
     table = result.wide(value) if layout == "wide" else result.table
     if out is not None:
+        beside = out.with_name(f"{out.stem}_envelope{out.suffix}")
+        for target in (out, beside) if result.envelope is not None else (out,):
+            if target.exists() and not force:  # refuse before writing either file
+                raise InputError(f"{target} exists: give --force to overwrite it")
         meta = {"touchdown": "trade", "model": result.model, "samples": result.samples, "seed": result.seed}
         written = write_table(table, out, fmt, force=force, meta=meta)
         typer.echo(f"{len(table)} rows written to {out} ({written}, {layout})", err=True)
         if result.envelope is not None:
-            beside = out.with_name(f"{out.stem}_envelope{out.suffix}")
             write_table(result.envelope, beside, fmt, force=force, meta=meta)
             typer.echo(f"design envelope written to {beside}", err=True)
     if plot is not None:
