@@ -36,6 +36,16 @@ class EnergyBudget(NamedTuple):
     inertial_drag: np.ndarray
     depth_drag: np.ndarray
 
+    def shares(self) -> dict[str, np.ndarray]:
+        """Each energy as a share of the energy supplied (kinetic at contact plus gravity work): the inertial and
+        depth drag shares add up to 1; NaN where nothing is supplied."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            supplied = np.asarray(self.kinetic + self.gravity_work, float)
+            return {
+                name: np.asarray(getattr(self, name)) / supplied
+                for name in ("inertial_drag", "depth_drag", "gravity_work", "kinetic")
+            }
+
 
 def energy_budget(mass, d1, k, gravity, contact_speed, z_max) -> EnergyBudget:
     """Kinetic energy at contact, gravity work, and the work of the inertial and depth drags up to ``z_max``.

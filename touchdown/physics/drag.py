@@ -47,18 +47,26 @@ def strength_regime(model: ModelConstants, pi_prime):
     return str(regime) if regime.ndim == 0 else regime.astype(object)
 
 
-def outside_calibration(model: ModelConstants, pi_prime, density_ratio, contact_speed):
-    """True where Pi', rho_p/rho_g or the contact speed lies more than the domain's ``outside_factor`` beyond the
-    range of the calibration experiments (the same test as the warnings of a single prediction)."""
+#: The quantities checked against the calibration experiments' ranges, by their key in the model's [domain] table.
+DOMAIN_KEYS = ("strength_number", "density_ratio", "contact_speed")
+
+
+def outside_by_quantity(model: ModelConstants, **values) -> dict[str, np.ndarray]:
+    """For each domain key given (``strength_number`` Pi', ``density_ratio`` rho_p/rho_g, ``contact_speed`` [m/s]),
+    True where the value lies more than the domain's ``outside_factor`` beyond the calibration experiments' range;
+    NaN and keys without a range are never outside."""
     domain, factor = model.domain, float(model.domain.get("outside_factor", 10.0))
-    outside = np.zeros(np.broadcast(pi_prime, density_ratio, contact_speed).shape, bool)
-    for key, value in (
-        ("strength_number", pi_prime),
-        ("density_ratio", density_ratio),
-        ("contact_speed", contact_speed),
-    ):
+    out = {}
+    for key, value in values.items():
         low, high = domain.get(key, (None, None))
-        if low is not None:
-            value = np.asarray(value, float)
-            outside |= (value < low / factor) | (value > high * factor)
-    return outside
+        value = np.asarray(value, float)
+        out[key] = np.zeros(value.shape, bool) if low is None else (value < low / factor) | (value > high * factor)
+    return out
+
+
+def outside_calibration(model: ModelConstants, pi_prime, density_ratio, contact_speed):
+    """True where Pi', rho_p/rho_g or the contact speed is outside the calibrated domain (:func:`outside_by_quantity`)."""
+    flags = outside_by_quantity(
+        model, strength_number=pi_prime, density_ratio=density_ratio, contact_speed=contact_speed
+    )
+    return np.logical_or.reduce(list(flags.values()))

@@ -11,10 +11,10 @@ import numpy as np
 from ..exceptions import AssumedValueWarning, DomainWarning
 from ..kernels import penetration
 from ..kernels.energy import energy_budget
-from ..kernels.scaling import froude_number
+from ..kernels.scaling import equivalent_density, froude_number
 from ..kernels.trajectory import Trajectory, trajectory
 from ..physics.constants import ModelConstants
-from ..physics.drag import drag_parameters, strength_regime
+from ..physics.drag import drag_parameters, outside_by_quantity, strength_regime
 from .montecarlo import draw, percentiles
 from .scene import Scene, Spread
 
@@ -190,22 +190,23 @@ def _parameters(scene: Scene, model: ModelConstants, gravity=None, constants=Non
 
 def _domain_warnings(scene: Scene, model: ModelConstants, pi_prime, z_max) -> list[str]:
     out = list(scene.notes)
-    dom, factor = model.domain, float(model.domain.get("outside_factor", 10.0))
-
-    def outside(name, value, key, unit=""):
-        lo, hi = dom.get(key, (None, None))
-        if lo is not None and (value < lo / factor or value > hi * factor):
+    values = {"contact_speed": scene.contact_speed}
+    if pi_prime is not None and np.isfinite(pi_prime):
+        values["strength_number"] = pi_prime
+    if scene.bulk_density is not None:
+        values["density_ratio"] = float(equivalent_density(scene.mass, scene.diameter)) / scene.bulk_density
+    labels = {
+        "strength_number": ("Pi'", ""),
+        "density_ratio": ("rho_p/rho_g", ""),
+        "contact_speed": ("contact speed", " m/s"),
+    }
+    for key, outside in outside_by_quantity(model, **values).items():
+        if outside:
+            (low, high), (name, unit) = model.domain[key], labels[key]
             out.append(
-                f"{name} = {value:.3g}{unit} is far outside the calibrated range {lo:g}-{hi:g}{unit} "
+                f"{name} = {values[key]:.3g}{unit} is far outside the calibrated range {low:g}-{high:g}{unit} "
                 f"(Okubo & Katsuragi 2022)"
             )
-
-    if pi_prime is not None and np.isfinite(pi_prime):
-        outside("Pi'", pi_prime, "strength_number")
-    rho_p = 6 * scene.mass / (np.pi * scene.diameter**3)
-    if scene.bulk_density is not None:
-        outside("rho_p/rho_g", rho_p / scene.bulk_density, "density_ratio")
-    outside("contact speed", scene.contact_speed, "contact_speed", " m/s")
     if not np.isfinite(z_max):
         out.append("k = 0: the depth drag vanishes and the probe never stops in this model")
         return out
@@ -252,13 +253,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
     if result.stops and z_max > 0:
         budget = energy_budget(scene.mass, d1, k, scene.gravity, scene.contact_speed, z_max)
         energy = {name: float(getattr(budget, name)) * u.J for name in budget._fields}
-        supplied = float(budget.kinetic + budget.gravity_work)
-        shares = {
-            "inertial_drag": float(budget.inertial_drag) / supplied,
-            "depth_drag": float(budget.depth_drag) / supplied,
-            "gravity_work": float(budget.gravity_work) / supplied,
-            "kinetic": float(budget.kinetic) / supplied,
-        }
+        shares = {name: float(share) for name, share in budget.shares().items()}
 
     messages = _domain_warnings(scene, model, None if pi_prime is None else float(pi_prime), z_max)
     for message in messages:

@@ -84,13 +84,7 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
         model, c["mass"], c["diameter"], c["gravity"], speed, c["friction"], c["bulk_density"], c["grain_strength"]
     )
     budget = energy_budget(c["mass"], d1, k, c["gravity"], speed, np.where(result.stops, result.z_max, 0.0))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        supplied = budget.kinetic + budget.gravity_work
-        shares = {
-            "inertial_drag_share": budget.inertial_drag / supplied,
-            "depth_drag_share": budget.depth_drag / supplied,
-            "gravity_work_share": budget.gravity_work / supplied,
-        }
+    shares = {f"{name}_share": share for name, share in budget.shares().items() if name != "kinetic"}
     density_ratio = equivalent_density(c["mass"], c["diameter"]) / c["bulk_density"]
     out = {
         "contact_speed": speed,
