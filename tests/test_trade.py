@@ -191,10 +191,12 @@ def test_envelope_against_brute_force(catalog, model, samples):
     assert low <= found <= high and envelope["limited_by"].iloc[0] == "depth"
     assert envelope["z_max_at_limit [m]"].iloc[0] == pytest.approx(0.12, rel=1e-8)
     low, high = _scan_bracket(catalog, model, "deceleration", 3.0, speeds, decel_column, **options)
-    both = trade(catalog, model, speed="0.1", max_depth="12 cm", max_deceleration="3 m/s2", **options).envelope
-    assert both["max_contact_speed [m/s]"].iloc[0] == pytest.approx(min(found, both["max_contact_speed [m/s]"].iloc[0]))
     decel_only = trade(catalog, model, speed="0.1", max_deceleration="3 m/s2", **options).envelope
-    assert low <= decel_only["max_contact_speed [m/s]"].iloc[0] <= high
+    by_deceleration = decel_only["max_contact_speed [m/s]"].iloc[0]
+    assert low <= by_deceleration <= high
+    both = trade(catalog, model, speed="0.1", max_depth="12 cm", max_deceleration="3 m/s2", **options).envelope
+    assert both["max_contact_speed [m/s]"].iloc[0] == pytest.approx(min(found, by_deceleration), rel=1e-12)
+    assert both["limited_by"].iloc[0] == ("depth" if found < by_deceleration else "deceleration")
 
 
 def test_envelope_edges(catalog, model):

@@ -41,6 +41,11 @@ class Contact:
         }
 
 
+def _head(n: int) -> int:
+    """How many leading samples estimate the free-fall segment and its noise: 5 %, at least 8."""
+    return min(max(8, n // 20), n)
+
+
 def _noise(values) -> float:
     """Robust noise sigma of a sequence from its second differences (MAD)."""
     if values.size < 4:
@@ -66,7 +71,7 @@ def _crossing(t, y, i):
 
 def _free_fall_start(t, v, g) -> tuple[int, str]:
     """Index of the first sample after contact in a velocity-like record, by departure from v = v_c + g t."""
-    head = min(max(8, t.size // 20), t.size)
+    head = _head(t.size)
     offset = np.median(v[:head] - g * t[:head])
     residual = v - (offset + g * t)
     sigma = _noise(v[:head])
@@ -134,7 +139,7 @@ def detect_contact(
     if impact_time is not None:
         tc, how = impact_time, "given (--impact-time)"
     else:
-        head = min(max(8, t.size // 20), t.size)
+        head = _head(t.size)
         j = _first_departure(y - free, _noise(y[:head]))
         if j is None:
             raise InputError(f"{record.source}: the record never shows contact (acceleration stays at free fall)")

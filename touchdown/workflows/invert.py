@@ -152,8 +152,9 @@ def invert(
     strength = invert_strength(scene, model, fit.k, k_stderr, samples=samples, seed=seed)
     consistency = None
     if fit.d1 > 0 and scene.friction is not None:
+        # d1 = f d1s with d1s proportional to 1/(mu rho_g): d1s at mu = rho_g = 1 over d1 is the implied product
         rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
-        implied = model.d1_factor.value * 0.25 * rho_p * scene.diameter / fit.d1
+        implied = model.d1_factor.value * float(scaling.inertial_length_rigid(1.0, 1.0, rho_p, scene.diameter)) / fit.d1
         consistency = float(implied / (scene.friction * scene.bulk_density))
         spread = model.d1_factor.sigma / model.d1_factor.value
         if not (1 - 2 * spread) < consistency < (1 + 2 * spread) / max(1 - 2 * spread, 0.1):

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import warnings as _warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import astropy.units as u
 import numpy as np
@@ -63,7 +63,12 @@ class Prediction:
     percentiles: dict[str, dict[str, float]] | None = None
     samples: int = 0
     seed: int | None = None
-    _trajectory_inputs: tuple = field(default=(), repr=False)
+
+    @property
+    def kernel_inputs(self) -> tuple[float, float, float, float, float]:
+        """(m, d1, k, g, v0) in SI, as :func:`touchdown.kernels.penetration` takes them."""
+        s = self.scene
+        return s.mass, self.d1.to_value(u.m), self.k.to_value(u.kg / u.s**2), s.gravity, s.contact_speed
 
     @property
     def regime(self) -> str:
@@ -74,7 +79,7 @@ class Prediction:
         """z(t), v(t), a(t) from contact to the stop, as Quantities (empty when the probe never stops)."""
         if not np.isfinite(self.z_max.value):
             return {}
-        path: Trajectory = trajectory(*self._trajectory_inputs, samples=samples)
+        path: Trajectory = trajectory(*self.kernel_inputs, samples=samples)
         return {
             "time": path.time * u.s,
             "depth": path.depth * u.m,
@@ -290,7 +295,6 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
         percentiles=table,
         samples=samples,
         seed=seed,
-        _trajectory_inputs=(scene.mass, float(d1), float(k), scene.gravity, scene.contact_speed),
     )
 
 

@@ -77,7 +77,7 @@ def simulate(
         raise InputError("noise and pre_contact must be >= 0")
     if not np.isfinite(prediction.t_stop.value):
         raise InputError("the scene never stops (k = 0): no finite record to simulate")
-    m, d1, k, g, v0 = prediction._trajectory_inputs
+    m, d1, k, g, v0 = prediction.kernel_inputs
     t_stop = float(prediction.t_stop.value)
     step = 1.0 / rate
     first, last = -int(np.floor(pre_contact * rate + 1e-9)), int(np.ceil(t_stop * (1 + REST_SHARE) * rate))
