@@ -62,15 +62,16 @@ def design_envelope(grid: Grid, model: ModelConstants) -> pd.DataFrame:
         if study.variable == "drop_height":
             cap = ENVELOPE_SPEED_CAP**2 / (2.0 * group.gravity)
         best, binding, status = np.inf, "none", f"limits not reached below {cap:.4g} {_UNITS[study.variable]}"
+        at_zero, at_cap = metrics(0.0), metrics(cap)
         for name, limit in limits.items():
-            if metrics(0.0)[name] > limit:
+            if at_zero[name] > limit:
                 best, binding, status = (
                     0.0,
                     name,
                     f"{name} limit exceeded even at zero {study.variable.replace('_', ' ')}",
                 )
                 break
-            if metrics(cap)[name] <= limit:
+            if at_cap[name] <= limit:
                 continue
             root, info = brentq(
                 lambda q, name=name, limit=limit: metrics(q)[name] - limit,
