@@ -126,11 +126,16 @@ def test_ode_cross_check(m, d1, k, g, v0):
 
 
 @pytest.mark.parametrize(
-    ("beta", "gamma"), [(4373.572057357453, 8.017318531337335), (83.50551125057368, 9.48681369163398)]
+    ("beta", "gamma"),
+    [
+        (4373.572057357453, 8.017318531337335),  # the transient to the terminal speed: 1.1e-10 without its edges
+        (83.50551125057368, 9.48681369163398),
+        (11233318074997.283, 3.895782243790184e-08),  # an inertial stop: 6.6e-11 without the edges before the stop
+    ],
 )
-def test_stopping_time_through_the_terminal_transient(beta, gamma):
-    """Mission-like scenes where the QUADPACK estimate once passed a 1.1e-10 error (the transient to the terminal
-    speed needs its own panel edges)."""
+def test_stopping_time_through_each_transient(beta, gamma):
+    """Scenes where the QUADPACK estimate once passed errors far above its tolerance, because a feature narrower
+    than the node spacing had no panel edges of its own."""
     x_star = stop_depth_dimensionless(beta, gamma)
     tau = stop_time_dimensionless(beta, gamma, x_star)
     _, reference = stop_reference(beta, gamma)

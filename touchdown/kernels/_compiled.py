@@ -15,7 +15,7 @@ import numba
 import numpy as np
 
 _SERIES_SMALL = 0.5  # below this |x|, chi comes from its Taylor series
-_CHI_COEFFS = np.array([1.0 / math.factorial(n) for n in range(2, 19)])  # 1/n!, n = 2..18
+_CHI_COEFFS = np.array([1.0 / math.factorial(n) for n in range(2, 16)])  # 1/n!, n = 2..15: x^16/16! < 6e-18 x^2/2
 _TINY = np.finfo(float).tiny
 _EPS = np.finfo(float).eps
 
@@ -56,8 +56,17 @@ _WG = np.array(
 #: Relative tolerance of the Newton polish of the stopping depth, and most steps allowed (also for Lambert W).
 ROOT_RTOL = 4.0 * _EPS
 ROOT_MAX_STEPS = 12
-TRANSIENT_EFOLDS = 36.0  # e-folds after which an exp(-x) transient is below double precision
+#: Offsets in x of the edges after the start of an exponential transient: e-folds 1, 2, 4, ... 32, then 36, after
+#: which exp(-x) is below double precision.
+TRANSIENT_OFFSETS = (1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 36.0)
+#: Offsets in s = x_* - x of the edges before an inertial stop, where the integrand falls as exp(-s/2) away from
+#: the stop: 1, 2, 4, ... 64, then 72 (36 e-folds of the integrand).
+STOP_OFFSETS = (1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 72.0)
+#: The stop is inertial when a = x_* - 1 - gamma exceeds this: H = s + a expm1(s) is then dominated by its
+#: exponential within two units of the stop, and no transient from the start marks where.
+INERTIAL_STOP_A = math.exp(-2.0)
 MAX_GRADED_EDGES = 40
+MAX_EDGES = 3 + MAX_GRADED_EDGES + 2 * len(TRANSIENT_OFFSETS) + len(STOP_OFFSETS)
 MAX_PANELS = 4000
 
 _jit = numba.njit(cache=True, nogil=True)
@@ -65,12 +74,18 @@ _jit = numba.njit(cache=True, nogil=True)
 
 @_jit
 def chi_scalar(x):
-    r""":math:`\chi(x) = \mathrm{expm1}(x) - x = \sum_{n\ge2} x^n/n!` to full precision (series below 1/2)."""
+    r""":math:`\chi(x) = \mathrm{expm1}(x) - x = \sum_{n\ge2} x^n/n!` to full precision (series below 1/2).
+
+    The series (n = 2..15) is summed by Estrin's scheme, pairs of terms combined in a tree, so that its
+    multiply-adds do not wait on one another as Horner's do.
+    """
     if abs(x) < _SERIES_SMALL:
-        acc = 0.0
-        for i in range(_CHI_COEFFS.size - 1, -1, -1):
-            acc = _CHI_COEFFS[i] + x * acc
-        return x * x * acc
+        c = _CHI_COEFFS
+        x2 = x * x
+        x4 = x2 * x2
+        low = (c[0] + c[1] * x) + (c[2] + c[3] * x) * x2 + ((c[4] + c[5] * x) + (c[6] + c[7] * x) * x2) * x4
+        high = (c[8] + c[9] * x) + (c[10] + c[11] * x) * x2 + (c[12] + c[13] * x) * x4
+        return x2 * (low + high * (x4 * x4))
     return math.expm1(x) - x
 
 
@@ -148,34 +163,30 @@ def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar, scratch):
 
 @_jit
 def feature_edges_into(beta, gamma, x_star, edges):
-    r"""Write the sorted, distinct panel edges in u at the scales of the integrand's start features (see
-    stopping.py) into ``edges`` (length >= MAX_GRADED_EDGES + 16); returns how many."""
+    r"""Write the sorted, distinct panel edges in u at the scales of the integrand's features (see stopping.py)
+    into ``edges`` (length >= MAX_EDGES); returns how many."""
+    edges[0], edges[1], edges[2] = 0.0, 0.5, 1.0  # the ends, and x_*/2 where H is taken about the stop
+    count = 3
+    if x_star <= 0.0:
+        return count
     slow = beta / gamma if beta < gamma else math.inf
+    if 0.0 < slow < math.inf:  # grade geometrically (ratio 4 in x) from x_*/2 down to the slow start
+        levels = int(min(max(math.ceil(math.log(0.5 * x_star / slow) / math.log(4.0)), 0.0), MAX_GRADED_EDGES))
+        for j in range(1, levels + 1):
+            edges[count] = depth_to_u(0.5 * 4.0 ** (-j))
+            count += 1
     terminal = 1.0 if gamma > 1.0 else math.inf
     inertial = 1.0 + math.log(beta / gamma) if beta > gamma > 0.0 else math.inf
-    smallest = min(slow, terminal, inertial)
-    levels = 0
-    if smallest > 0 and smallest < math.inf and x_star > 0:
-        levels = int(min(max(math.ceil(math.log(0.5 * x_star / smallest) / math.log(4.0)), 0.0), MAX_GRADED_EDGES))
-    edges[0], edges[1] = 0.0, 1.0
-    count = 2
-    for j in range(1, levels + 1):
-        edges[count] = depth_to_u(0.5 * 4.0 ** (-j))
-        count += 1
     for start in (terminal, inertial):
-        if start == math.inf:
-            continue
-        offset = 1.0
-        while offset <= TRANSIENT_EFOLDS:  # e-folds 1, 2, 4, ... 32 of the transient, then its end
-            end = start + offset
-            if x_star > 0 and end / x_star < 0.5:
-                edges[count] = depth_to_u(end / x_star)
+        for offset in TRANSIENT_OFFSETS:
+            if (start + offset) / x_star < 0.5:
+                edges[count] = depth_to_u((start + offset) / x_star)
                 count += 1
-            offset *= 2.0
-        end = start + TRANSIENT_EFOLDS
-        if x_star > 0 and end / x_star < 0.5:
-            edges[count] = depth_to_u(end / x_star)
-            count += 1
+    if x_star - 1.0 - gamma > INERTIAL_STOP_A:
+        for offset in STOP_OFFSETS:
+            if offset / x_star < 0.5:
+                edges[count] = depth_to_u(1.0 - offset / x_star)
+                count += 1
     # insertion sort (a few edges), then drop repeats
     for i in range(1, count):
         value, j = edges[i], i - 1
@@ -194,7 +205,7 @@ def feature_edges_into(beta, gamma, x_star, edges):
 @_jit
 def feature_edges(beta, gamma, x_star):
     r"""Sorted panel edges in u at the scales of the integrand's start features (see stopping.py), as an array."""
-    edges = np.empty(MAX_GRADED_EDGES + 16)
+    edges = np.empty(MAX_EDGES)
     return edges[: feature_edges_into(beta, gamma, x_star, edges)].copy()
 
 

@@ -130,15 +130,22 @@ def stop_time_dimensionless(beta, gamma, x_star):
     the start when :math:`\beta = 0`) into a smooth integrand on :math:`[0, 1]`; :math:`H` is evaluated about the
     start for :math:`x < x_*/2` and about the stop beyond, each without cancellation. The integral is then taken per
     scene by adaptive Gauss-Kronrod 7/15 quadrature (QUADPACK error estimate; the worst panel is bisected until the
-    total meets the tolerance), compiled with numba. The first panels are graded to the integrand's start features,
-    each beginning at a depth :math:`x = \ell`: a slow start under gravity, :math:`H \approx \beta + \gamma x`
-    (:math:`\beta < \gamma`, :math:`\ell = \beta/\gamma`); the approach to the terminal speed :math:`\sqrt{g d_1}`
-    (:math:`\gamma > 1`, :math:`\ell = 1`); the inertial transient :math:`H \approx \beta e^{-x} + \gamma`
-    (:math:`\beta > \gamma`, :math:`\ell = 1 + \ln(\beta/\gamma)`), the exponential ones lasting 36 more e-folds.
-    A feature narrower than the node spacing is invisible to any error estimate, so the edges are graded geometrically
-    (ratio 4 in x) from :math:`x_*/2` down to the smallest :math:`\ell`, and each exponential transient gets edges
-    at :math:`\ell` + 1, 2, 4, ..., 32 and 36 e-folds, rather than found by bisection: with only its end marked, the
-    QUADPACK estimate passed errors up to 1.1e-10 on a few mission-like scenes (e.g. beta = 4374, gamma = 8.02).
+    total meets the tolerance), compiled with numba. The first panels are cut at the integrand's features, since a
+    feature narrower than the node spacing is invisible to any error estimate:
+
+    - always at :math:`x_*/2`, where :math:`H` switches from its form about the start to its form about the stop;
+    - a slow start under gravity, :math:`H \approx \beta + \gamma x` (:math:`\beta < \gamma`): edges graded
+      geometrically (ratio 4 in x) from :math:`x_*/2` down to :math:`\ell = \beta/\gamma`;
+    - exponential transients from the start, at :math:`\ell` + 1, 2, 4, ..., 32 and 36 e-folds: the approach to
+      the terminal speed :math:`\sqrt{g d_1}` (:math:`\gamma > 1`, :math:`\ell = 1`) and the inertial transient
+      :math:`H \approx \beta e^{-x} + \gamma` (:math:`\beta > \gamma`, :math:`\ell = 1 + \ln(\beta/\gamma)`);
+    - an inertial stop: with :math:`s = x_* - x` and :math:`a = x_* - 1 - \gamma`, :math:`H = s + a\,
+      \mathrm{expm1}(s)`, and for :math:`a > e^{-2}` the integrand falls as :math:`e^{-s/2}` away from the stop,
+      so edges at :math:`s` = 1, 2, 4, ..., 64 and 72.
+
+    Each family keeps to its own half of the interval (x or s below :math:`x_*/2`). Each of these was found by a scene whose QUADPACK estimate passed an error far above the tolerance without its
+    edges: 1.1e-10 at beta = 4374, gamma = 8.02 (terminal transient), 6.6e-11 at beta = 1.12e13, gamma = 3.9e-8
+    (inertial stop).
     """
     beta, gamma, x_star = np.broadcast_arrays(*(np.asarray(a, float) for a in (beta, gamma, x_star)))
     shape = beta.shape
