@@ -131,6 +131,7 @@ def test_ode_cross_check(m, d1, k, g, v0):
         (4373.572057357453, 8.017318531337335),  # the transient to the terminal speed: 1.1e-10 without its edges
         (83.50551125057368, 9.48681369163398),
         (11233318074997.283, 3.895782243790184e-08),  # an inertial stop: 6.6e-11 without the edges before the stop
+        (10526134.639000045, 171.38465940662985),  # inertial to terminal: 3.2e-8 with a trial edge set
     ],
 )
 def test_stopping_time_through_each_transient(beta, gamma):

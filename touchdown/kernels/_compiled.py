@@ -56,17 +56,17 @@ _WG = np.array(
 #: Relative tolerance of the Newton polish of the stopping depth, and most steps allowed (also for Lambert W).
 ROOT_RTOL = 4.0 * _EPS
 ROOT_MAX_STEPS = 12
-#: Offsets in x of the edges after the start of an exponential transient: e-folds 1, 2, 4, ... 32, then 36, after
-#: which exp(-x) is below double precision.
+#: Offsets of the edges after the crossover where the exponential part of H gives way to its linear part: e-folds
+#: 1, 2, 4, ... 32 of the exponential, then 36, after which it is below double precision.
 TRANSIENT_OFFSETS = (1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 36.0)
-#: Offsets in s = x_* - x of the edges before an inertial stop, where the integrand falls as exp(-s/2) away from
-#: the stop: 1, 2, 4, ... 64, then 72 (36 e-folds of the integrand).
-STOP_OFFSETS = (1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 72.0)
+#: Offsets of the edges on the side of a crossover where the exponential dominates H, so that the integrand falls as
+#: exp(-y/2) with the distance y from it: 1, 2, 4, ... 64, then 72 (36 e-folds of the integrand).
+EXPONENTIAL_OFFSETS = (1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 72.0)
 #: The stop is inertial when a = x_* - 1 - gamma exceeds this: H = s + a expm1(s) is then dominated by its
-#: exponential within two units of the stop, and no transient from the start marks where.
+#: exponential within two units of the stop.
 INERTIAL_STOP_A = math.exp(-2.0)
 MAX_GRADED_EDGES = 40
-MAX_EDGES = 3 + MAX_GRADED_EDGES + 2 * len(TRANSIENT_OFFSETS) + len(STOP_OFFSETS)
+MAX_EDGES = 4 + MAX_GRADED_EDGES + len(TRANSIENT_OFFSETS) + 2 * len(EXPONENTIAL_OFFSETS)
 MAX_PANELS = 4000
 
 _jit = numba.njit(cache=True, nogil=True)
@@ -175,16 +175,24 @@ def feature_edges_into(beta, gamma, x_star, edges):
         for j in range(1, levels + 1):
             edges[count] = depth_to_u(0.5 * 4.0 ** (-j))
             count += 1
-    terminal = 1.0 if gamma > 1.0 else math.inf
-    inertial = 1.0 + math.log(beta / gamma) if beta > gamma > 0.0 else math.inf
-    for start in (terminal, inertial):
+    if gamma > 1.0:  # the exponential part of H = A e^-x + c - x, c = 1 + gamma, against its linear part
+        c = 1.0 + gamma
+        ratio = abs(beta - c) / c
+        cross = math.log(ratio) if ratio > 1.0 else 0.0  # where they cross (from the start when |A| <= c)
+        if 0.0 < cross < 0.5 * x_star:
+            edges[count] = depth_to_u(cross / x_star)
+            count += 1
         for offset in TRANSIENT_OFFSETS:
-            if (start + offset) / x_star < 0.5:
-                edges[count] = depth_to_u((start + offset) / x_star)
+            if cross + offset < 0.5 * x_star:
+                edges[count] = depth_to_u((cross + offset) / x_star)
+                count += 1
+        for offset in EXPONENTIAL_OFFSETS:
+            if 0.0 < cross - offset < 0.5 * x_star:
+                edges[count] = depth_to_u((cross - offset) / x_star)
                 count += 1
     if x_star - 1.0 - gamma > INERTIAL_STOP_A:
-        for offset in STOP_OFFSETS:
-            if offset / x_star < 0.5:
+        for offset in EXPONENTIAL_OFFSETS:
+            if offset < 0.5 * x_star:
                 edges[count] = depth_to_u(1.0 - offset / x_star)
                 count += 1
     # insertion sort (a few edges), then drop repeats
@@ -336,6 +344,51 @@ def stop_times(beta, gamma, x_star, rtol):
     for i in range(beta.size):
         tau[i], ok[i] = stop_time_scalar(beta[i], gamma[i], x_star[i], rtol, work)
     return tau, ok
+
+
+@numba.njit(cache=True, nogil=True)
+def penetrations(mass, d1, k, gravity, contact_speed, rtol):
+    """Every scene of :func:`touchdown.kernels.stopping.penetration` in one compiled pass over 1-d arrays (SI).
+
+    Returns (z_max, t_stop, peak_deceleration, peak_at_contact, stops, depth_converged, time_converged), with the
+    special cases of ``penetration`` in their closed forms and the general one through :func:`stop_depth_scalar`
+    and :func:`stop_time_scalar`.
+    """
+    n = mass.size
+    z_max, t_stop, peak = np.empty(n), np.empty(n), np.empty(n)
+    at_contact, stops = np.empty(n, np.bool_), np.empty(n, np.bool_)
+    depth_ok, time_ok = np.ones(n, np.bool_), np.ones(n, np.bool_)
+    work = np.empty((6, MAX_PANELS))
+    for i in range(n):
+        m, drag_length, spring, g, v0 = mass[i], d1[i], k[i], gravity[i], contact_speed[i]
+        kappa = spring / m
+        still = v0 == 0.0 and g == 0.0
+        stops[i] = still or spring != 0.0
+        if still:
+            z_max[i], t_stop[i] = 0.0, 0.0
+        elif not stops[i]:
+            z_max[i], t_stop[i] = math.inf, math.inf
+        elif math.isinf(drag_length):  # the harmonic oscillator
+            root = math.sqrt(kappa)
+            z_max[i] = (g + math.sqrt(g * g + kappa * v0 * v0)) / kappa
+            t_stop[i] = (math.pi - math.atan2(v0 * root, g)) / root
+        else:
+            scale = spring * drag_length * drag_length / (2.0 * m)
+            beta, gamma = v0 * v0 / scale, g * drag_length / scale
+            x_star, depth_ok[i] = stop_depth_scalar(beta, gamma)
+            tau, time_ok[i] = stop_time_scalar(beta, gamma, x_star, rtol, work)
+            z_max[i] = 0.5 * drag_length * x_star
+            t_stop[i] = tau / math.sqrt(2.0 * spring / m)
+        contact = (0.0 if math.isinf(drag_length) else v0 * v0 / drag_length) - g
+        if still:
+            at_stop = -g
+        elif not stops[i]:
+            at_stop = -math.inf
+        else:
+            at_stop = kappa * z_max[i] - g
+        at_contact[i] = contact >= at_stop
+        peak[i] = contact if at_contact[i] else at_stop
+    return z_max, t_stop, peak, at_contact, stops, depth_ok, time_ok
 
 
 @functools.cache

@@ -65,6 +65,24 @@ def _phi(x):
     return _chi(-np.asarray(x, float))
 
 
+def _require_depth_converged(ok):
+    """Raise ConvergenceError naming how many scenes' stopping depths missed ROOT_RTOL."""
+    if not np.all(ok):
+        raise ConvergenceError(
+            f"stopping depth did not converge to rtol={ROOT_RTOL:.1e} in {ROOT_MAX_STEPS} Newton steps "
+            f"for {int(np.count_nonzero(~ok))} scene(s)"
+        )
+
+
+def _require_time_converged(ok):
+    """Raise ConvergenceError naming how many scenes' stopping times missed TIME_RTOL."""
+    if not np.all(ok):
+        raise ConvergenceError(
+            f"stopping time did not converge to rtol={TIME_RTOL:.0e} within {_compiled.MAX_PANELS} panels "
+            f"for {int(np.count_nonzero(~ok))} scene(s)"
+        )
+
+
 def stop_depth_dimensionless(beta, gamma):
     r"""Dimensionless stopping depth :math:`x_* = 2 z_{max}/d_1` of the drag law.
 
@@ -96,11 +114,7 @@ def stop_depth_dimensionless(beta, gamma):
     """
     beta, gamma = np.broadcast_arrays(np.asarray(beta, float), np.asarray(gamma, float))
     x_star, ok = _compiled.stop_depths(beta.ravel(), gamma.ravel())
-    if not np.all(ok):
-        raise ConvergenceError(
-            f"stopping depth did not converge to rtol={ROOT_RTOL:.1e} in {ROOT_MAX_STEPS} Newton steps "
-            f"for {int(np.count_nonzero(~ok))} scene(s)"
-        )
+    _require_depth_converged(ok)
     return x_star.reshape(beta.shape)
 
 
@@ -136,25 +150,24 @@ def stop_time_dimensionless(beta, gamma, x_star):
     - always at :math:`x_*/2`, where :math:`H` switches from its form about the start to its form about the stop;
     - a slow start under gravity, :math:`H \approx \beta + \gamma x` (:math:`\beta < \gamma`): edges graded
       geometrically (ratio 4 in x) from :math:`x_*/2` down to :math:`\ell = \beta/\gamma`;
-    - exponential transients from the start, at :math:`\ell` + 1, 2, 4, ..., 32 and 36 e-folds: the approach to
-      the terminal speed :math:`\sqrt{g d_1}` (:math:`\gamma > 1`, :math:`\ell = 1`) and the inertial transient
-      :math:`H \approx \beta e^{-x} + \gamma` (:math:`\beta > \gamma`, :math:`\ell = 1 + \ln(\beta/\gamma)`);
+    - under strong gravity (:math:`\gamma > 1`), the crossover between the exponential and the linear parts of
+      :math:`H = A e^{-x} + c - x` (:math:`c = 1 + \gamma`, :math:`A = \beta - c`), at
+      :math:`x_c = \ln(|A|/c)` (0 when :math:`|A| \le c`: the approach to the terminal speed
+      :math:`\sqrt{g d_1}` from the start): edges at :math:`x_c`, at :math:`x_c` + 1, 2, 4, ..., 32 and 36 e-folds
+      of the decaying exponential, and at :math:`x_c` - 1, 2, 4, ..., 64 and 72 on the inertial side, where the
+      integrand grows as :math:`e^{x/2}`;
     - an inertial stop: with :math:`s = x_* - x` and :math:`a = x_* - 1 - \gamma`, :math:`H = s + a\,
       \mathrm{expm1}(s)`, and for :math:`a > e^{-2}` the integrand falls as :math:`e^{-s/2}` away from the stop,
       so edges at :math:`s` = 1, 2, 4, ..., 64 and 72.
 
-    Each family keeps to its own half of the interval (x or s below :math:`x_*/2`). Each of these was found by a scene whose QUADPACK estimate passed an error far above the tolerance without its
-    edges: 1.1e-10 at beta = 4374, gamma = 8.02 (terminal transient), 6.6e-11 at beta = 1.12e13, gamma = 3.9e-8
-    (inertial stop).
+    Each family keeps to its own half of the interval (x or s below :math:`x_*/2`). Each was found by a scene whose
+    QUADPACK estimate passed an error far above the tolerance without its edges: 1.1e-10 at beta = 4374, gamma = 8.02 (terminal transient), 6.6e-11 at beta = 1.12e13, gamma = 3.9e-8
+    (inertial stop), 3.2e-8 at beta = 1.05e7, gamma = 171 with a trial set of edges only after the crossover.
     """
     beta, gamma, x_star = np.broadcast_arrays(*(np.asarray(a, float) for a in (beta, gamma, x_star)))
     shape = beta.shape
     tau, ok = _compiled.stop_times(beta.ravel(), gamma.ravel(), x_star.ravel(), TIME_RTOL)
-    if not np.all(ok):
-        raise ConvergenceError(
-            f"stopping time did not converge to rtol={TIME_RTOL:.0e} within {_compiled.MAX_PANELS} panels "
-            f"for {int(np.count_nonzero(~ok))} scene(s)"
-        )
+    _require_time_converged(ok)
     return tau.reshape(shape)
 
 
@@ -190,34 +203,11 @@ def penetration(mass, d1, k, gravity, contact_speed) -> Penetration:
     :math:`t_{stop} = (\pi - \operatorname{atan2}(v_0\sqrt{\kappa}, g))/\sqrt{\kappa}`, :math:`\kappa = k/m`.
     Inputs are not validated here; :mod:`touchdown.physics` does that.
     """
-    m, d1, k, g, v0 = np.broadcast_arrays(*(np.asarray(a, float) for a in (mass, d1, k, gravity, contact_speed)))
-    kappa = k / m
-    still = (v0 == 0) & (g == 0)
-    never = (k == 0) & ~still
-    no_inertia = np.isinf(d1) & ~never & ~still
-    general = ~(still | never | no_inertia)
-
-    z_max = np.zeros(m.shape)
-    t_stop = np.zeros(m.shape)
-    if np.any(general):
-        mg, d1g, kg_, gg, vg = (a[general] for a in (m, d1, k, g, v0))
-        bscale = kg_ * d1g**2 / (2.0 * mg)
-        beta, gamma = vg**2 / bscale, gg * d1g / bscale
-        x_star = stop_depth_dimensionless(beta, gamma)
-        z_max[general] = 0.5 * d1g * x_star
-        t_stop[general] = stop_time_dimensionless(beta, gamma, x_star) / np.sqrt(2.0 * kg_ / mg)
-    if np.any(no_inertia):
-        kap, gg, vg = kappa[no_inertia], g[no_inertia], v0[no_inertia]
-        root = np.sqrt(kap)
-        z_max[no_inertia] = (gg + np.sqrt(gg**2 + kap * vg**2)) / kap
-        t_stop[no_inertia] = (np.pi - np.arctan2(vg * root, gg)) / root
-    z_max[never] = np.inf
-    t_stop[never] = np.inf
-
-    with np.errstate(invalid="ignore", divide="ignore"):
-        at_contact = np.where(np.isinf(d1), 0.0, v0**2 / d1) - g
-        at_stop = np.where(never, -np.inf, kappa * z_max - g)
-    at_stop = np.where(still, -g, at_stop)
-    peak_at_contact = at_contact >= at_stop
-    peak = np.where(peak_at_contact, at_contact, at_stop)
-    return Penetration(z_max, t_stop, peak, peak_at_contact, ~never)
+    arrays = np.broadcast_arrays(*(np.asarray(a, float) for a in (mass, d1, k, gravity, contact_speed)))
+    shape = arrays[0].shape
+    z_max, t_stop, peak, at_contact, stops, depth_ok, time_ok = _compiled.penetrations(
+        *(np.ascontiguousarray(a).ravel() for a in arrays), TIME_RTOL
+    )
+    _require_depth_converged(depth_ok)
+    _require_time_converged(time_ok)
+    return Penetration(*(a.reshape(shape) for a in (z_max, t_stop, peak, at_contact, stops)))
