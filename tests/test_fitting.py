@@ -98,3 +98,33 @@ def test_irregular_sampling_is_handled(truth):
     contact = detect_contact(irregular, truth.scene.gravity)
     fit = fit_trajectory(irregular, contact, truth.scene.mass, truth.scene.gravity, False)
     assert fit.k == pytest.approx(truth.k.value, rel=5e-3)  # contact interpolated between uneven samples
+
+
+def test_an_unconstrained_parameter_has_an_infinite_error_not_none():
+    """A jacobian column of zeros (k with no effect on the record) must give k an infinite standard error; the
+    pseudo-inverse once gave it none, and fits collapsed to k ~ 1e-12 were reported as tightly known."""
+    from touchdown.workflows.fitting import _errors
+
+    jacobian = np.column_stack([np.linspace(1.0, 2.0, 50), np.zeros(50)])
+    residual = np.random.default_rng(0).normal(0.0, 1e-3, 50)
+    (se_log_d1, se_log_k), correlation = _errors(jacobian, residual, np.ones(2))
+    assert np.isfinite(se_log_d1) and se_log_d1 > 0
+    assert se_log_k == np.inf
+    assert correlation == 0.0
+
+
+def test_nonlinear_fit_stays_within_its_log_range():
+    """Levenberg-Marquardt along a flat valley: no trial may leave FIT_LOG_RANGE of the start (k underflowed to 0,
+    a probe that never stops, was once tried)."""
+    from touchdown.workflows.fitting import FIT_LOG_RANGE, _nonlinear
+
+    start = np.array([0.0, 0.0])
+    tried = []
+
+    def residual(p):
+        tried.append(np.max(np.abs(p - start)))
+        return np.array([p[0] - 1.0, np.exp(0.01 * p[1]), 0.0])  # p[1] -> -inf lowers the cost without end
+
+    fit = _nonlinear("test", residual, start, 3)
+    assert max(tried) <= FIT_LOG_RANGE
+    assert np.log(fit.k) >= -FIT_LOG_RANGE

@@ -31,6 +31,13 @@ START_SAMPLES = 400
 #: Tolerances of the nonlinear fits (scipy least_squares xtol and ftol).
 FIT_XTOL = 1e-10
 FIT_FTOL = 1e-12
+#: Largest change of log d1 or log k from their starting values that a fit may try (a factor of 1e16). A trial
+#: beyond it gets REFUSED_RESIDUAL, which no step accepts, so that Levenberg-Marquardt steps along a flat valley
+#: (k barely constrained by a short record) cannot underflow k to 0, a probe that never stops.
+FIT_LOG_RANGE = float(np.log(1e16))
+REFUSED_RESIDUAL = 1e100
+#: Singular values of a fit's jacobian below this share of the largest mark a direction the data do not constrain.
+RANK_RTOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -96,12 +103,26 @@ def kinematics(record: Record, contact: Contact, gravity: float, accelerometer: 
 
 
 def _errors(jacobian, residual, scale):
-    """Standard errors and correlation from a least-squares jacobian, scaled by the residual variance."""
+    r"""Standard errors and correlation from a least-squares jacobian, scaled by the residual variance.
+
+    The covariance is :math:`\sigma^2 (J^T J)^{-1}` from the singular values of J: a direction the data do not
+    constrain (a singular value below ``RANK_RTOL`` times the largest) has infinite variance, so that a parameter
+    along it gets an infinite standard error (a pseudo-inverse would give it none).
+    """
     dof = max(residual.size - 2, 1)
     variance = float(residual @ residual) / dof
-    cov = np.linalg.pinv(jacobian.T @ jacobian) * variance
+    _, singular, directions = np.linalg.svd(jacobian, full_matrices=False)
+    cov = np.zeros((directions.shape[1],) * 2)
+    for value, direction in zip(singular, directions, strict=True):
+        outer = np.outer(direction, direction)
+        if value > RANK_RTOL * singular.max():
+            cov += outer / value**2
+        else:
+            cov += np.where(outer == 0.0, 0.0, np.inf)
+    cov *= variance
     se = np.sqrt(np.diag(cov)) * scale
-    corr = float(cov[0, 1] / np.sqrt(cov[0, 0] * cov[1, 1])) if cov[0, 0] > 0 and cov[1, 1] > 0 else 0.0
+    finite = np.all(np.isfinite(cov)) and cov[0, 0] > 0 and cov[1, 1] > 0
+    corr = float(cov[0, 1] / np.sqrt(cov[0, 0] * cov[1, 1])) if finite else 0.0
     return se, corr
 
 
@@ -183,7 +204,12 @@ def model_quantity(record: Record, contact: Contact, mass, gravity, acceleromete
 
 
 def _nonlinear(method, residual, start, samples) -> Fit:
-    result = least_squares(residual, start, xtol=FIT_XTOL, ftol=FIT_FTOL, method="lm" if samples > 2 else "trf")
+    refused = np.full(samples, REFUSED_RESIDUAL)
+
+    def within_range(p):
+        return refused if np.any(np.abs(p - start) > FIT_LOG_RANGE) else residual(p)
+
+    result = least_squares(within_range, start, xtol=FIT_XTOL, ftol=FIT_FTOL, method="lm" if samples > 2 else "trf")
     if not result.success:
         raise ConvergenceError(f"{method} fit did not converge: {result.message}")
     d1, k = np.exp(result.x)
