@@ -57,11 +57,11 @@ _WG = np.array(
 ROOT_RTOL = 4.0 * _EPS
 ROOT_MAX_STEPS = 12
 #: Offsets of the edges after the crossover where the exponential part of H gives way to its linear part: e-folds
-#: 1, 2, 4, ... 32 of the exponential, then 36, after which it is below double precision.
-TRANSIENT_OFFSETS = (1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 36.0)
+#: 1, 4 and 16 of the exponential, then 36, after which it is below double precision.
+TRANSIENT_OFFSETS = (1.0, 4.0, 16.0, 36.0)
 #: Offsets of the edges on the side of a crossover where the exponential dominates H, so that the integrand falls as
-#: exp(-y/2) with the distance y from it: 1, 2, 4, ... 64, then 72 (36 e-folds of the integrand).
-EXPONENTIAL_OFFSETS = (1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 72.0)
+#: exp(-y/2) with the distance y from it: 2, 8, 32, then 72 (36 e-folds of the integrand).
+EXPONENTIAL_OFFSETS = (2.0, 8.0, 32.0, 72.0)
 #: The stop is inertial when a = x_* - 1 - gamma exceeds this: H = s + a expm1(s) is then dominated by its
 #: exponential within two units of the stop.
 INERTIAL_STOP_A = math.exp(-2.0)
@@ -129,8 +129,18 @@ def integrand_scalar(u, beta, gamma, x_star, exp_neg_xstar):
 
 @_jit
 def depth_to_u(fraction):
-    """Inverse of the smoothstep map: u with u^2 (3 - 2u) = fraction, for fraction in [0, 1]."""
-    return 0.5 - math.sin(math.asin(1.0 - 2.0 * fraction) / 3.0)
+    """Inverse of the smoothstep map: u with u^2 (3 - 2u) = fraction, for fraction in [0, 1], to about 1e-6.
+
+    A panel edge need not be exact, only shared by the panels either side, so two Newton steps from the asymptote
+    u = sqrt(fraction/3) (or its mirror about 1/2) replace the closed form's asin and sin.
+    """
+    small = min(fraction, 1.0 - fraction)
+    if small <= 0.0:
+        return 0.0 if fraction <= 0.5 else 1.0
+    u = math.sqrt(small / 3.0)
+    for _ in range(2):
+        u -= (u * u * (3.0 - 2.0 * u) - small) / (6.0 * u * (1.0 - u))
+    return u if fraction <= 0.5 else 1.0 - u
 
 
 @_jit
@@ -157,7 +167,8 @@ def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar, scratch):
     resasc *= half
     error = abs(kronrod - gauss)
     if resasc > 0 and error > 0:
-        error = resasc * min(1.0, (200.0 * error / resasc) ** 1.5)
+        ratio = 200.0 * error / resasc
+        error = resasc * min(1.0, ratio * math.sqrt(ratio))  # ratio**1.5 without pow
     return kronrod, max(error, 50.0 * _EPS * abs(kronrod))
 
 

@@ -37,7 +37,7 @@ from . import _compiled
 ROOT_RTOL = _compiled.ROOT_RTOL
 ROOT_MAX_STEPS = _compiled.ROOT_MAX_STEPS
 #: Relative tolerance (QUADPACK error estimate) of the stopping-time quadrature.
-TIME_RTOL = 1e-12
+TIME_RTOL = 1e-11
 
 
 class Penetration(NamedTuple):
