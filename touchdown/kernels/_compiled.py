@@ -60,8 +60,8 @@ ROOT_MAX_STEPS = 12
 #: 1, 4 and 16 of the exponential, then 36, after which it is below double precision.
 TRANSIENT_OFFSETS = (1.0, 4.0, 16.0, 36.0)
 #: Offsets of the edges on the side of a crossover where the exponential dominates H, so that the integrand falls as
-#: exp(-y/2) with the distance y from it: 2, 8, 32, then 72 (36 e-folds of the integrand).
-EXPONENTIAL_OFFSETS = (2.0, 8.0, 32.0, 72.0)
+#: exp(-y/2) with the distance y from it: 2, 5, 12, 32, then 72 (36 e-folds of the integrand).
+EXPONENTIAL_OFFSETS = (2.0, 5.0, 12.0, 32.0, 72.0)
 #: The stop is inertial when a = x_* - 1 - gamma exceeds this: H = s + a expm1(s) is then dominated by its
 #: exponential within two units of the stop.
 INERTIAL_STOP_A = math.exp(-2.0)
@@ -69,7 +69,7 @@ MAX_GRADED_EDGES = 40
 MAX_EDGES = 4 + MAX_GRADED_EDGES + len(TRANSIENT_OFFSETS) + 2 * len(EXPONENTIAL_OFFSETS)
 MAX_PANELS = 4000
 
-_jit = numba.njit(cache=True, nogil=True)
+_jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 
 @_jit
@@ -193,8 +193,8 @@ def feature_edges_into(beta, gamma, x_star, edges):
         if 0.0 < cross < 0.5 * x_star:
             edges[count] = depth_to_u(cross / x_star)
             count += 1
-        for offset in TRANSIENT_OFFSETS:
-            if cross + offset < 0.5 * x_star:
+        for offset in TRANSIENT_OFFSETS:  # the decay may reach into the stop half
+            if cross + offset < x_star:
                 edges[count] = depth_to_u((cross + offset) / x_star)
                 count += 1
         for offset in EXPONENTIAL_OFFSETS:
@@ -294,7 +294,7 @@ def stop_depth_scalar(beta, gamma):
     return x, False
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def stop_depths(beta, gamma):
     """:func:`stop_depth_scalar` over 1-d arrays; returns (x_star, converged)."""
     x = np.empty(beta.size)
@@ -346,7 +346,7 @@ def stop_time_scalar(beta, gamma, x_star, rtol, work):
     return total, True
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def stop_times(beta, gamma, x_star, rtol):
     """:func:`stop_time_scalar` over 1-d arrays, with one scratch array for all scenes; returns (tau, converged)."""
     tau = np.empty(beta.size)
@@ -357,7 +357,7 @@ def stop_times(beta, gamma, x_star, rtol):
     return tau, ok
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def penetrations(mass, d1, k, gravity, contact_speed, rtol):
     """Every scene of :func:`touchdown.kernels.stopping.penetration` in one compiled pass over 1-d arrays (SI).
 

@@ -153,16 +153,17 @@ def stop_time_dimensionless(beta, gamma, x_star):
     - under strong gravity (:math:`\gamma > 1`), the crossover between the exponential and the linear parts of
       :math:`H = A e^{-x} + c - x` (:math:`c = 1 + \gamma`, :math:`A = \beta - c`), at
       :math:`x_c = \ln(|A|/c)` (0 when :math:`|A| \le c`: the approach to the terminal speed
-      :math:`\sqrt{g d_1}` from the start): edges at :math:`x_c`, at :math:`x_c` + 1, 2, 4, ..., 32 and 36 e-folds
-      of the decaying exponential, and at :math:`x_c` - 1, 2, 4, ..., 64 and 72 on the inertial side, where the
-      integrand grows as :math:`e^{x/2}`;
+      :math:`\sqrt{g d_1}` from the start): edges at :math:`x_c`, at :math:`x_c` + 1, 4, 16 and 36 e-folds of the
+      decaying exponential (into the stop half too), and at :math:`x_c` - 2, 5, 12, 32 and 72 on the inertial side,
+      where the integrand grows as :math:`e^{x/2}`;
     - an inertial stop: with :math:`s = x_* - x` and :math:`a = x_* - 1 - \gamma`, :math:`H = s + a\,
       \mathrm{expm1}(s)`, and for :math:`a > e^{-2}` the integrand falls as :math:`e^{-s/2}` away from the stop,
-      so edges at :math:`s` = 1, 2, 4, ..., 64 and 72.
+      so edges at :math:`s` = 2, 5, 12, 32 and 72.
 
-    Each family keeps to its own half of the interval (x or s below :math:`x_*/2`). Each was found by a scene whose
-    QUADPACK estimate passed an error far above the tolerance without its edges: 1.1e-10 at beta = 4374, gamma = 8.02 (terminal transient), 6.6e-11 at beta = 1.12e13, gamma = 3.9e-8
-    (inertial stop), 3.2e-8 at beta = 1.05e7, gamma = 171 with a trial set of edges only after the crossover.
+    The slow-start and inertial-side families keep to the start half, the inertial stop to the stop half. Each family
+    was found by a scene whose QUADPACK estimate passed an error far above the tolerance without its edges: 1.1e-10
+    at beta = 4374, gamma = 8.02 (terminal transient), 6.6e-11 at beta = 1.12e13, gamma = 3.9e-8 (inertial stop),
+    3.2e-8 at beta = 1.05e7, gamma = 171 with a trial set of edges only after the crossover.
     """
     beta, gamma, x_star = np.broadcast_arrays(*(np.asarray(a, float) for a in (beta, gamma, x_star)))
     shape = beta.shape
