@@ -132,6 +132,7 @@ def test_ode_cross_check(m, d1, k, g, v0):
         (83.50551125057368, 9.48681369163398),
         (11233318074997.283, 3.895782243790184e-08),  # an inertial stop: 6.6e-11 without the edges before the stop
         (10526134.639000045, 171.38465940662985),  # inertial to terminal: 3.2e-8 with a trial edge set
+        (8.43e-14, 2.56e-4),  # a slow start: 9e-11 with the map's shift at beta/(gamma - beta), not at the zero of H
     ],
 )
 def test_stopping_time_through_each_transient(beta, gamma):
@@ -141,3 +142,16 @@ def test_stopping_time_through_each_transient(beta, gamma):
     tau = stop_time_dimensionless(beta, gamma, x_star)
     _, reference = stop_reference(beta, gamma)
     assert abs(tau / reference - 1) <= stopping.TIME_RTOL  # the quadrature's own tolerance, 1e-12
+
+
+@pytest.mark.parametrize(("beta", "gamma"), [(1e-12, 1e-3), (1e-6, 0.5), (0.2, 0.9), (3.0, 40.0), (1e-9, 1e4)])
+def test_slow_start_shift_is_the_zero_of_h(beta, gamma):
+    """The smoothstep map's shift puts the zero of H continued to negative depths at u = 0 (see
+    stop_time_dimensionless); H there must vanish to rounding, relative to H(0) = beta."""
+    from touchdown.kernels import _compiled
+
+    x_star = float(stop_depth_dimensionless(beta, gamma))
+    shift = _compiled.start_shift(beta, gamma, x_star)
+    assert 0.0 < shift < min(0.5 * x_star, 1.0)
+    h = _compiled.h_scalar(-shift, x_star + shift, beta, gamma, x_star, np.exp(-x_star))
+    assert abs(h) <= 8 * np.finfo(float).eps * beta

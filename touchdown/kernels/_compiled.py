@@ -65,8 +65,7 @@ EXPONENTIAL_OFFSETS = (2.0, 5.0, 12.0, 32.0, 72.0)
 #: The stop is inertial when a = x_* - 1 - gamma exceeds this: H = s + a expm1(s) is then dominated by its
 #: exponential within two units of the stop.
 INERTIAL_STOP_A = math.exp(-2.0)
-MAX_GRADED_EDGES = 40
-MAX_EDGES = 4 + MAX_GRADED_EDGES + len(TRANSIENT_OFFSETS) + 2 * len(EXPONENTIAL_OFFSETS)
+MAX_EDGES = 4 + len(TRANSIENT_OFFSETS) + 2 * len(EXPONENTIAL_OFFSETS)
 MAX_PANELS = 4000
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -114,47 +113,91 @@ def h_scalar(x, s, beta, gamma, x_star, exp_neg_xstar):
 
 
 @_jit
-def integrand_scalar(u, beta, gamma, x_star, exp_neg_xstar):
-    r"""Stopping-time integrand in :math:`u \in [0, 1]`, :math:`x = x_* u^2(3 - 2u)`: :math:`6x_*u(1-u)/\sqrt{H}`.
+def integrand_scalar(u, beta, gamma, x_star, exp_neg_xstar, shift):
+    r"""Stopping-time integrand :math:`6Lu(1-u)/\sqrt{H}` at u, where :math:`x + \ell = L u^2(3 - 2u)`,
+    :math:`L = x_* + \ell` and :math:`\ell` is ``shift`` (see :func:`start_shift`).
 
-    The smoothstep map has :math:`dx/du = 6x_*u(1-u)`, which cancels the inverse square roots of :math:`H` at the
-    stop (and at the start when :math:`\beta = 0`) with polynomials only.
+    The smoothstep map has :math:`dx/du = 6Lu(1-u)`, which cancels the inverse square roots of :math:`H` at the
+    stop (and at the start when :math:`\beta = 0`) with polynomials only; the shift places the slow start's
+    near-zero of :math:`H`, at :math:`x \approx -\ell`, where the map cancels it too.
     """
     v = 1.0 - u
-    x = x_star * u * u * (3.0 - 2.0 * u)
-    s = x_star * v * v * (1.0 + 2.0 * u)
+    span = x_star + shift
+    x = span * u * u * (3.0 - 2.0 * u) - shift
+    s = span * v * v * (1.0 + 2.0 * u)
     h = h_scalar(x, s, beta, gamma, x_star, exp_neg_xstar)
-    return 6.0 * x_star * u * v / math.sqrt(max(h, _TINY))
+    return 6.0 * span * u * v / math.sqrt(max(h, _TINY))
+
+
+@_jit
+def start_shift(beta, gamma, x_star):
+    r"""Shift :math:`\ell` of the smoothstep map: under a slow start (:math:`\beta < \gamma`), H continued to
+    negative depths vanishes at :math:`x = -\ell`, close to :math:`\beta/(\gamma - \beta)`, an inverse square
+    root just before the start; used while :math:`\beta/(\gamma - \beta) < \min(x_*/2, 1)`, else 0 (a zero
+    further off is no near singularity, or lies within the terminal transient's edges).
+
+    H is concave and increasing there, so Newton steps from :math:`-\beta/(\gamma - \beta)`, where
+    :math:`H < 0`, approach the root from below without overshoot.
+    """
+    if not beta < gamma:
+        return 0.0
+    x = -beta / (gamma - beta)
+    if -x >= min(0.5 * x_star, 1.0):
+        return 0.0
+    for _ in range(ROOT_MAX_STEPS):
+        c = chi_scalar(-x)
+        h = beta * (1.0 - x + c) + gamma * (x - c) - c
+        slope = (gamma - beta) + (1.0 + gamma - beta) * math.expm1(-x)
+        step = h / slope
+        x -= step
+        if abs(step) <= ROOT_RTOL * abs(x):
+            break
+    return -x
+
+
+@_jit
+def start_u(x_star, shift):
+    """u of the start x = 0 under the shifted map, to double precision (Newton from the small-u asymptote)."""
+    if shift <= 0.0:
+        return 0.0
+    fraction = shift / (x_star + shift)
+    u = math.sqrt(fraction / 3.0)
+    for _ in range(ROOT_MAX_STEPS):
+        step = (u * u * (3.0 - 2.0 * u) - fraction) / (6.0 * u * (1.0 - u))
+        u -= step
+        if abs(step) <= ROOT_RTOL * u:
+            break
+    return u
 
 
 @_jit
 def depth_to_u(fraction):
-    """Inverse of the smoothstep map: u with u^2 (3 - 2u) = fraction, for fraction in [0, 1], to about 1e-6.
+    """Inverse of the smoothstep map: u with u^2 (3 - 2u) = fraction, for fraction in [0, 1], to about 1e-12.
 
-    A panel edge need not be exact, only shared by the panels either side, so two Newton steps from the asymptote
+    A panel edge need not be exact, only shared by the panels either side, so three Newton steps from the asymptote
     u = sqrt(fraction/3) (or its mirror about 1/2) replace the closed form's asin and sin.
     """
     small = min(fraction, 1.0 - fraction)
     if small <= 0.0:
         return 0.0 if fraction <= 0.5 else 1.0
     u = math.sqrt(small / 3.0)
-    for _ in range(2):
+    for _ in range(3):
         u -= (u * u * (3.0 - 2.0 * u) - small) / (6.0 * u * (1.0 - u))
     return u if fraction <= 0.5 else 1.0 - u
 
 
 @_jit
-def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar, scratch):
+def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar, shift, scratch):
     """Kronrod estimate and QUADPACK error estimate of the integral on [lo, hi]; ``scratch`` holds >= 14 values."""
     center, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    middle = integrand_scalar(center, beta, gamma, x_star, exp_neg_xstar)
+    middle = integrand_scalar(center, beta, gamma, x_star, exp_neg_xstar, shift)
     kronrod = _WGK[7] * middle
     gauss = _WG[3] * middle
     left = scratch[:7]
     right = scratch[7:14]
     for i in range(7):
-        left[i] = integrand_scalar(center - half * _XGK[i], beta, gamma, x_star, exp_neg_xstar)
-        right[i] = integrand_scalar(center + half * _XGK[i], beta, gamma, x_star, exp_neg_xstar)
+        left[i] = integrand_scalar(center - half * _XGK[i], beta, gamma, x_star, exp_neg_xstar, shift)
+        right[i] = integrand_scalar(center + half * _XGK[i], beta, gamma, x_star, exp_neg_xstar, shift)
         kronrod += _WGK[i] * (left[i] + right[i])
         if i % 2 == 1:
             gauss += _WG[i // 2] * (left[i] + right[i])
@@ -173,38 +216,35 @@ def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar, scratch):
 
 
 @_jit
-def feature_edges_into(beta, gamma, x_star, edges):
+def feature_edges_into(beta, gamma, x_star, shift, edges):
     r"""Write the sorted, distinct panel edges in u at the scales of the integrand's features (see stopping.py)
     into ``edges`` (length >= MAX_EDGES); returns how many."""
-    edges[0], edges[1], edges[2] = 0.0, 0.5, 1.0  # the ends, and x_*/2 where H is taken about the stop
-    count = 3
     if x_star <= 0.0:
-        return count
-    slow = beta / gamma if beta < gamma else math.inf
-    if 0.0 < slow < math.inf:  # grade geometrically (ratio 4 in x) from x_*/2 down to the slow start
-        levels = int(min(max(math.ceil(math.log(0.5 * x_star / slow) / math.log(4.0)), 0.0), MAX_GRADED_EDGES))
-        for j in range(1, levels + 1):
-            edges[count] = depth_to_u(0.5 * 4.0 ** (-j))
-            count += 1
+        edges[0], edges[1], edges[2] = 0.0, 0.5, 1.0
+        return 3
+    span = x_star + shift
+    # the ends, and x_*/2 where H is taken about the stop
+    edges[0], edges[1], edges[2] = start_u(x_star, shift), 1.0 - depth_to_u(0.5 * x_star / span), 1.0
+    count = 3
     if gamma > 1.0:  # the exponential part of H = A e^-x + c - x, c = 1 + gamma, against its linear part
         c = 1.0 + gamma
         ratio = abs(beta - c) / c
         cross = math.log(ratio) if ratio > 1.0 else 0.0  # where they cross (from the start when |A| <= c)
         if 0.0 < cross < 0.5 * x_star:
-            edges[count] = depth_to_u(cross / x_star)
+            edges[count] = depth_to_u((cross + shift) / span)
             count += 1
         for offset in TRANSIENT_OFFSETS:  # the decay may reach into the stop half
             if cross + offset < x_star:
-                edges[count] = depth_to_u((cross + offset) / x_star)
+                edges[count] = depth_to_u((cross + offset + shift) / span)
                 count += 1
         for offset in EXPONENTIAL_OFFSETS:
             if 0.0 < cross - offset < 0.5 * x_star:
-                edges[count] = depth_to_u((cross - offset) / x_star)
+                edges[count] = depth_to_u((cross - offset + shift) / span)
                 count += 1
     if x_star - 1.0 - gamma > INERTIAL_STOP_A:
         for offset in EXPONENTIAL_OFFSETS:
             if offset < 0.5 * x_star:
-                edges[count] = depth_to_u(1.0 - offset / x_star)
+                edges[count] = 1.0 - depth_to_u(offset / span)
                 count += 1
     # insertion sort (a few edges), then drop repeats
     for i in range(1, count):
@@ -222,10 +262,10 @@ def feature_edges_into(beta, gamma, x_star, edges):
 
 
 @_jit
-def feature_edges(beta, gamma, x_star):
+def feature_edges(beta, gamma, x_star, shift):
     r"""Sorted panel edges in u at the scales of the integrand's start features (see stopping.py), as an array."""
     edges = np.empty(MAX_EDGES)
-    return edges[: feature_edges_into(beta, gamma, x_star, edges)].copy()
+    return edges[: feature_edges_into(beta, gamma, x_star, shift, edges)].copy()
 
 
 _BRANCH_P = 0.05  # below this branch-point distance p, omega = 1 + W0 comes from its series
@@ -314,13 +354,14 @@ def stop_time_scalar(beta, gamma, x_star, rtol, work):
     if x_star == 0.0:
         return 0.0, True
     lo, hi, val, err, edges, scratch = work[0], work[1], work[2], work[3], work[4], work[5]
-    n = feature_edges_into(beta, gamma, x_star, edges) - 1
+    shift = start_shift(beta, gamma, x_star)
+    n = feature_edges_into(beta, gamma, x_star, shift, edges) - 1
     exp_neg_xstar = math.exp(-x_star)
     total = 0.0
     total_err = 0.0
     for i in range(n):
         lo[i], hi[i] = edges[i], edges[i + 1]
-        val[i], err[i] = _gauss_kronrod(lo[i], hi[i], beta, gamma, x_star, exp_neg_xstar, scratch)
+        val[i], err[i] = _gauss_kronrod(lo[i], hi[i], beta, gamma, x_star, exp_neg_xstar, shift, scratch)
         total += val[i]
         total_err += err[i]
     while total_err > rtol * abs(total):
@@ -332,8 +373,8 @@ def stop_time_scalar(beta, gamma, x_star, rtol, work):
                 worst = i
         a, b = lo[worst], hi[worst]
         mid = 0.5 * (a + b)
-        left, left_err = _gauss_kronrod(a, mid, beta, gamma, x_star, exp_neg_xstar, scratch)
-        right, right_err = _gauss_kronrod(mid, b, beta, gamma, x_star, exp_neg_xstar, scratch)
+        left, left_err = _gauss_kronrod(a, mid, beta, gamma, x_star, exp_neg_xstar, shift, scratch)
+        right, right_err = _gauss_kronrod(mid, b, beta, gamma, x_star, exp_neg_xstar, shift, scratch)
         total += left + right - val[worst]
         total_err += left_err + right_err - err[worst]
         hi[worst], val[worst], err[worst] = mid, left, left_err
@@ -408,7 +449,7 @@ def ufuncs() -> SimpleNamespace:
     ``time_integrand``, ``h_function``), built on first use rather than at import."""
     return SimpleNamespace(
         chi=numba.vectorize(["float64(float64)"], cache=True)(chi_scalar.py_func),
-        time_integrand=numba.vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)(
+        time_integrand=numba.vectorize(["float64(float64, float64, float64, float64, float64, float64)"], cache=True)(
             integrand_scalar.py_func
         ),
         h_function=numba.vectorize(["float64(float64, float64, float64, float64, float64, float64)"], cache=True)(

@@ -140,16 +140,20 @@ def stop_time_dimensionless(beta, gamma, x_star):
 
     Notes
     -----
-    The substitution :math:`x = x_* u^2(3 - 2u)` turns the inverse-square-root singularities at the stop (and at
-    the start when :math:`\beta = 0`) into a smooth integrand on :math:`[0, 1]`; :math:`H` is evaluated about the
-    start for :math:`x < x_*/2` and about the stop beyond, each without cancellation. The integral is then taken per
-    scene by adaptive Gauss-Kronrod 7/15 quadrature (QUADPACK error estimate; the worst panel is bisected until the
-    total meets the tolerance), compiled with numba. The first panels are cut at the integrand's features, since a
-    feature narrower than the node spacing is invisible to any error estimate:
+    The substitution :math:`x + \ell = (x_* + \ell)\,u^2(3 - 2u)` turns the inverse-square-root singularities at
+    the stop (and at the start when :math:`\beta = 0`) into a smooth integrand; :math:`H` is evaluated about the
+    start for :math:`x < x_*/2` and about the stop beyond, each without cancellation. The shift :math:`\ell` is
+    0 except under a slow start (:math:`\beta < \gamma`, :math:`H \approx \beta + (\gamma - \beta) x`), where
+    it is the distance to the zero of :math:`H` continued to negative depths (Newton steps from
+    :math:`\beta/(\gamma - \beta)`, used while that is below :math:`\min(x_*/2, 1)`): the near-singularity just
+    before the start then falls where the map cancels it too, and u runs from :math:`u_0` (x = 0) to 1. The zero
+    must be exact: at :math:`\beta/(\gamma - \beta)` itself, a branch point stays a distance :math:`u_0` from the
+    first panel and the QUADPACK estimate passed 9e-11 errors. The integral is then taken per scene by adaptive
+    Gauss-Kronrod 7/15 quadrature (QUADPACK error estimate; the worst panel is bisected until the total meets the
+    tolerance), compiled with numba. The first panels are cut at the integrand's features, since a feature narrower
+    than the node spacing is invisible to any error estimate:
 
     - always at :math:`x_*/2`, where :math:`H` switches from its form about the start to its form about the stop;
-    - a slow start under gravity, :math:`H \approx \beta + \gamma x` (:math:`\beta < \gamma`): edges graded
-      geometrically (ratio 4 in x) from :math:`x_*/2` down to :math:`\ell = \beta/\gamma`;
     - under strong gravity (:math:`\gamma > 1`), the crossover between the exponential and the linear parts of
       :math:`H = A e^{-x} + c - x` (:math:`c = 1 + \gamma`, :math:`A = \beta - c`), at
       :math:`x_c = \ln(|A|/c)` (0 when :math:`|A| \le c`: the approach to the terminal speed
@@ -160,9 +164,9 @@ def stop_time_dimensionless(beta, gamma, x_star):
       \mathrm{expm1}(s)`, and for :math:`a > e^{-2}` the integrand falls as :math:`e^{-s/2}` away from the stop,
       so edges at :math:`s` = 2, 5, 12, 32 and 72.
 
-    The slow-start and inertial-side families keep to the start half, the inertial stop to the stop half. Each family
-    was found by a scene whose QUADPACK estimate passed an error far above the tolerance without its edges: 1.1e-10
-    at beta = 4374, gamma = 8.02 (terminal transient), 6.6e-11 at beta = 1.12e13, gamma = 3.9e-8 (inertial stop),
+    The inertial-side edges keep to the start half, those of an inertial stop to the stop half. Each family was
+    found by a scene whose QUADPACK estimate passed an error far above the tolerance without its edges: 1.1e-10 at
+    beta = 4374, gamma = 8.02 (terminal transient), 6.6e-11 at beta = 1.12e13, gamma = 3.9e-8 (inertial stop),
     3.2e-8 at beta = 1.05e7, gamma = 171 with a trial set of edges only after the crossover.
     """
     beta, gamma, x_star = np.broadcast_arrays(*(np.asarray(a, float) for a in (beta, gamma, x_star)))

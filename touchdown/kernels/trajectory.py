@@ -1,6 +1,6 @@
 r"""Penetration trajectory z(t), v(t), a(t) from contact to the stop, on plain floats (SI).
 
-Depth is sampled in :math:`u` (:math:`x = x_* u^2(3-2u)`, as for the stopping time), the speed follows in
+Depth is sampled in :math:`u` (:math:`x + \ell = (x_* + \ell) u^2(3-2u)`, as for the stopping time), the speed follows in
 closed form from :math:`v^2 = bH(x)`, and the time at each sample is the running Gauss-Kronrod integral of
 :math:`dz/v`, so the last time equals the stopping time of :func:`touchdown.kernels.penetration` to quadrature
 precision. The deceleration is :math:`v^2/d_1 + kz/m - g`.
@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._compiled import GK_NODES, GK_WEIGHTS, feature_edges, ufuncs
+from ._compiled import GK_NODES, GK_WEIGHTS, feature_edges, start_shift, ufuncs
 from .stopping import penetration, stop_depth_dimensionless
 
 
@@ -42,7 +42,8 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400) -> Trajectory:
     b = k * d1**2 / (2 * m)
     beta, gamma = v0**2 / b, g * d1 / b
     x_star = float(stop_depth_dimensionless(beta, gamma))
-    edges = feature_edges(beta, gamma, x_star)
+    shift = start_shift(beta, gamma, x_star)
+    edges = feature_edges(beta, gamma, x_star, shift)
     exp_neg_xstar = np.exp(-x_star)
     per_panel = max(2, samples // (edges.size - 1))
     grid = np.unique(
@@ -51,10 +52,11 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400) -> Trajectory:
     lo, hi = grid[:-1], grid[1:]
     mid, rad = 0.5 * (lo + hi), 0.5 * (hi - lo)
     nodes = mid[:, None] + rad[:, None] * GK_NODES
-    steps = rad * (ufuncs().time_integrand(nodes, beta, gamma, x_star, exp_neg_xstar) @ GK_WEIGHTS)
+    steps = rad * (ufuncs().time_integrand(nodes, beta, gamma, x_star, exp_neg_xstar, shift) @ GK_WEIGHTS)
     tau = np.concatenate([[0.0], np.cumsum(steps)])
-    x = x_star * grid**2 * (3.0 - 2.0 * grid)
-    s = x_star * (1.0 - grid) ** 2 * (1.0 + 2.0 * grid)
+    span = x_star + shift
+    x = np.maximum(span * grid**2 * (3.0 - 2.0 * grid) - shift, 0.0)
+    s = span * (1.0 - grid) ** 2 * (1.0 + 2.0 * grid)
     h = ufuncs().h_function(x, s, beta, gamma, x_star, exp_neg_xstar)
     z = 0.5 * d1 * x
     v = np.sqrt(b * np.maximum(h, 0.0))
