@@ -4,12 +4,15 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from touchdown.kernels import penetration, stop_depth_dimensionless, stop_time_dimensionless, stopping
+from touchdown.kernels import penetration, stop_depth_dimensionless, stop_time_dimensionless
 from touchdown.workflows.oracle import stop_reference
 
 #: Tolerances required by the forward-model issue: z_max to 1e-12, t_stop to 1e-10 (relative).
 DEPTH_RTOL = 1e-12
 TIME_RTOL = 1e-10
+#: With each feature given its panel edges, the quadrature's error is at rounding level (below 3e-15 over 5.3e6
+#: audited scenes), far under its 1e-10 estimate; the scenes that once passed 1e-10-level errors must stay there.
+FEATURE_RTOL = 1e-13
 
 # Domain: g d1/v0^2 in [1e-12, 1e3] and k d1^2/(2 m v0^2) = 1/beta in [1e-12, 1e12]; gamma = (g d1/v0^2) beta.
 GRID = [(10.0**-lb, 10.0**lr * 10.0**-lb) for lb in np.linspace(-12, 12, 9) for lr in np.linspace(-12, 3, 6)]
@@ -141,7 +144,7 @@ def test_stopping_time_through_each_transient(beta, gamma):
     x_star = stop_depth_dimensionless(beta, gamma)
     tau = stop_time_dimensionless(beta, gamma, x_star)
     _, reference = stop_reference(beta, gamma)
-    assert abs(tau / reference - 1) <= stopping.TIME_RTOL  # the quadrature's own tolerance, 1e-12
+    assert abs(tau / reference - 1) <= FEATURE_RTOL
 
 
 @pytest.mark.parametrize(("beta", "gamma"), [(1e-12, 1e-3), (1e-6, 0.5), (0.2, 0.9), (3.0, 40.0), (1e-9, 1e4)])

@@ -62,10 +62,13 @@ TRANSIENT_OFFSETS = (1.0, 4.0, 16.0, 36.0)
 #: Offsets of the edges on the side of a crossover where the exponential dominates H, so that the integrand falls as
 #: exp(-y/2) with the distance y from it: 2, 5, 12, 32, then 72 (36 e-folds of the integrand).
 EXPONENTIAL_OFFSETS = (2.0, 5.0, 12.0, 32.0, 72.0)
+#: Feature edges closer than this in x to the edge before them are dropped: every feature has a scale of an e-fold
+#: or more, and two families (an inertial stop and the crossover before it) can describe one exponential twice.
+MIN_EDGE_GAP = 1.0
 #: The stop is inertial when a = x_* - 1 - gamma exceeds this: H = s + a expm1(s) is then dominated by its
 #: exponential within two units of the stop.
 INERTIAL_STOP_A = math.exp(-2.0)
-MAX_EDGES = 4 + len(TRANSIENT_OFFSETS) + 2 * len(EXPONENTIAL_OFFSETS)
+MAX_EDGES = 3 + len(TRANSIENT_OFFSETS) + 2 * len(EXPONENTIAL_OFFSETS)
 MAX_PANELS = 4000
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -223,16 +226,13 @@ def feature_edges_into(beta, gamma, x_star, shift, edges):
         edges[0], edges[1], edges[2] = 0.0, 0.5, 1.0
         return 3
     span = x_star + shift
-    # the ends, and x_*/2 where H is taken about the stop
-    edges[0], edges[1], edges[2] = start_u(x_star, shift), 1.0 - depth_to_u(0.5 * x_star / span), 1.0
+    half = 1.0 - depth_to_u(0.5 * x_star / span)  # x_*/2, where H is taken about the stop
+    edges[0], edges[1], edges[2] = start_u(x_star, shift), half, 1.0
     count = 3
     if gamma > 1.0:  # the exponential part of H = A e^-x + c - x, c = 1 + gamma, against its linear part
         c = 1.0 + gamma
         ratio = abs(beta - c) / c
         cross = math.log(ratio) if ratio > 1.0 else 0.0  # where they cross (from the start when |A| <= c)
-        if 0.0 < cross < 0.5 * x_star:
-            edges[count] = depth_to_u((cross + shift) / span)
-            count += 1
         for offset in TRANSIENT_OFFSETS:  # the decay may reach into the stop half
             if cross + offset < x_star:
                 edges[count] = depth_to_u((cross + offset + shift) / span)
@@ -246,19 +246,24 @@ def feature_edges_into(beta, gamma, x_star, shift, edges):
             if offset < 0.5 * x_star:
                 edges[count] = 1.0 - depth_to_u(offset / span)
                 count += 1
-    # insertion sort (a few edges), then drop repeats
+    # insertion sort (a few edges), then drop a feature edge within MIN_EDGE_GAP of the one kept before it
     for i in range(1, count):
         value, j = edges[i], i - 1
         while j >= 0 and edges[j] > value:
             edges[j + 1] = edges[j]
             j -= 1
         edges[j + 1] = value
-    distinct = 1
+    kept = 1
     for i in range(1, count):
-        if edges[i] != edges[distinct - 1]:
-            edges[distinct] = edges[i]
-            distinct += 1
-    return distinct
+        u, previous = edges[i], edges[kept - 1]
+        if u == previous:
+            continue
+        gap = span * (u * u * (3.0 - 2.0 * u) - previous * previous * (3.0 - 2.0 * previous))
+        if gap < MIN_EDGE_GAP and u != half and i != count - 1:
+            continue
+        edges[kept] = u
+        kept += 1
+    return kept
 
 
 @_jit
