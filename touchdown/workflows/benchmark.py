@@ -23,10 +23,11 @@ from ..physics.drag import drag_parameters
 @dataclass(frozen=True)
 class ForwardSpeed:
     scenes: int
-    kernel_seconds: float
+    kernel_seconds: float  # the best of ``repeats`` timings of the kernel on all scenes
     ivp_scenes: int
     ivp_seconds: float
     max_depth_difference: float  # largest relative z_max difference kernel vs solve_ivp on the ivp sample
+    kernel_runs: tuple[float, ...] = ()  # every kernel timing, in order
 
     @property
     def kernel_per_scene(self) -> float:
@@ -45,12 +46,14 @@ class ForwardSpeed:
             [
                 "| method | scenes | time [s] | per scene [us] | ratio to solve_ivp |",
                 "|---|---|---|---|---|",
-                f"| touchdown.kernels.penetration (vectorized) | {self.scenes} | {self.kernel_seconds:.3f} | "
+                f"| touchdown.kernels.penetration (vectorized; best of {len(self.kernel_runs) or 1}) | {self.scenes} | "
+                f"{self.kernel_seconds:.3f} | "
                 f"{1e6 * self.kernel_per_scene:.3g} | {self.speedup:.0f}x faster |",
                 f"| scipy solve_ivp DOP853 loop (rtol 1e-10, terminal event) | {self.ivp_scenes} | {self.ivp_seconds:.3f} | "
                 f"{1e6 * self.ivp_per_scene:.3g} | 1 |",
                 "",
                 f"Largest relative z_max difference between the two on the solve_ivp sample: {self.max_depth_difference:.1e}.",
+                "Kernel timings in this run [s]: " + ", ".join(f"{t:.3f}" for t in self.kernel_runs) + ".",
                 f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
                 f"{platform.platform()}; one process (the kernel is single-threaded).",
             ]
@@ -87,18 +90,22 @@ def _ivp_depth(m, d1, k, g, v0):
     return sol.y_events[0][0][0] if sol.t_events[0].size else np.nan
 
 
-def forward_speed(scenes: int = 10**6, ivp_scenes: int = 200, seed: int = 0) -> ForwardSpeed:
-    """Time the kernel on ``scenes`` mission-like scenes and solve_ivp on the first ``ivp_scenes`` of them."""
+def forward_speed(scenes: int = 10**6, ivp_scenes: int = 200, seed: int = 0, repeats: int = 3) -> ForwardSpeed:
+    """Time the kernel on ``scenes`` mission-like scenes (the best of ``repeats`` runs: other processes only ever add
+    time) and solve_ivp on the first ``ivp_scenes`` of them, in the same run."""
     args = mission_like_scenes(scenes, seed)
     penetration(*(a[:10] for a in args))  # compile (numba) outside the timing
-    start = time.perf_counter()
-    result = penetration(*args)
-    kernel = time.perf_counter() - start
+    runs = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = penetration(*args)
+        runs.append(time.perf_counter() - start)
+    kernel = min(runs)
     start = time.perf_counter()
     depths = np.array([_ivp_depth(*(float(a[i]) for a in args)) for i in range(ivp_scenes)])
     ivp = time.perf_counter() - start
     diff = float(np.nanmax(np.abs(depths / result.z_max[:ivp_scenes] - 1)))
-    return ForwardSpeed(scenes, kernel, ivp_scenes, ivp, diff)
+    return ForwardSpeed(scenes, kernel, ivp_scenes, ivp, diff, tuple(runs))
 
 
 def inversion_speed(rate: float = 600.0, seed: int = 0) -> tuple[int, float]:
