@@ -1,7 +1,7 @@
-r"""Compiled scalar cores of the stopping-time integral (numba), and their numpy ufuncs.
+r"""Compiled scalar cores of the penetration kernel (numba), and their numpy ufuncs.
 
-The functions here evaluate one scene at a time; :func:`stop_times` and :func:`stop_depths` loop over scenes in
-machine code. The scalar formulas are also exposed as numpy ufuncs (``numba.vectorize``, through :func:`ufuncs`) so
+The functions here evaluate one scene at a time; :func:`penetrations`, :func:`stop_times` and :func:`stop_depths`
+loop over scenes in machine code. The scalar formulas are also exposed as numpy ufuncs (``numba.vectorize``, through :func:`ufuncs`) so
 that array code elsewhere uses the very same formulas. See :mod:`touchdown.kernels.stopping` for the mathematics.
 """
 
@@ -140,7 +140,8 @@ def start_shift(beta, gamma, x_star):
     further off is no near singularity, or lies within the terminal transient's edges).
 
     H is concave and increasing there, so Newton steps from :math:`-\beta/(\gamma - \beta)`, where
-    :math:`H < 0`, approach the root from below without overshoot.
+    :math:`H < 0`, approach the root from below without overshoot, quadratically from an error of order
+    :math:`\ell^2`: a few steps, well within ROOT_MAX_STEPS.
     """
     if not beta < gamma:
         return 0.0
