@@ -111,6 +111,8 @@ def test_an_unconstrained_parameter_has_an_infinite_error_not_none():
     assert np.isfinite(se_log_d1) and se_log_d1 > 0
     assert se_log_k == np.inf
     assert correlation == 0.0
+    (_, se_log_k), _ = _errors(jacobian, np.zeros(50), np.ones(2))  # a noiseless record constrains k no better
+    assert se_log_k == np.inf
 
 
 def test_nonlinear_fit_stays_within_its_log_range():

@@ -1,9 +1,9 @@
 r"""Penetration trajectory z(t), v(t), a(t) from contact to the stop, on plain floats (SI).
 
-Depth is sampled in :math:`u` (:math:`x + \ell = (x_* + \ell) u^2(3-2u)`, as for the stopping time), the speed follows in
-closed form from :math:`v^2 = bH(x)`, and the time at each sample is the running Gauss-Kronrod integral of
-:math:`dz/v`, so the last time equals the stopping time of :func:`touchdown.kernels.penetration` to quadrature
-precision. The deceleration is :math:`v^2/d_1 + kz/m - g`.
+Depth is sampled in :math:`u` (:math:`x + \ell = (x_* + \ell) u^2(3-2u)`, with the slow-start shift :math:`\ell`, as
+for the stopping time), the speed follows in closed form from :math:`v^2 = bH(x)`, and the time at each sample is
+the running Gauss-Kronrod integral of :math:`dz/v`, so the last time equals the stopping time of
+:func:`touchdown.kernels.penetration` to quadrature precision. The deceleration is :math:`v^2/d_1 + kz/m - g`.
 """
 
 from __future__ import annotations

@@ -119,7 +119,7 @@ def _errors(jacobian, residual, scale):
             cov += outer / value**2
         else:
             cov += np.where(outer == 0.0, 0.0, np.inf)
-    cov *= variance
+    cov[np.isfinite(cov)] *= variance  # an unconstrained direction stays so, even for a noiseless record
     se = np.sqrt(np.diag(cov)) * scale
     finite = np.all(np.isfinite(cov)) and cov[0, 0] > 0 and cov[1, 1] > 0
     corr = float(cov[0, 1] / np.sqrt(cov[0, 0] * cov[1, 1])) if finite else 0.0
