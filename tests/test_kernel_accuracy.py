@@ -158,3 +158,20 @@ def test_slow_start_shift_is_the_zero_of_h(beta, gamma):
     assert 0.0 < shift < min(0.5 * x_star, 1.0)
     h = _compiled.h_scalar(-shift, x_star + shift, beta, gamma, x_star, np.exp(-x_star))
     assert abs(h) <= 8 * np.finfo(float).eps * beta
+
+
+@pytest.mark.parametrize(
+    "scene", [(10.0, 0.05, 0.2, 1e-4, 0.11), (1.0, 0.01, 5.0, 9.8, 0.3), (0.001, 0.001, 0.01, 9.8, 2.3)]
+)
+def test_speed_at_depth_is_the_trajectory_speed(scene):
+    """The closed-form v(z) (used by the v(z) fit) equals the trajectory's speed at its depths: v0 at contact, 0 at
+    the stop, and the quadrature-free speed of every sample between (their H forms differ, hence 1e-9 there)."""
+    from touchdown.kernels import speed_at_depth
+    from touchdown.kernels.trajectory import trajectory
+
+    path = trajectory(*scene)
+    speed = speed_at_depth(*scene, path.depth)
+    assert speed[0] == pytest.approx(scene[4], rel=1e-14)
+    assert speed_at_depth(*scene, path.depth[-1]) == pytest.approx(0.0, abs=1e-6 * scene[4])
+    inside = path.velocity > 1e-3 * scene[4]
+    np.testing.assert_allclose(speed[inside], path.velocity[inside], rtol=1e-9)

@@ -178,6 +178,44 @@ def stop_time_dimensionless(beta, gamma, x_star):
     return tau.reshape(shape)
 
 
+def speed_at_depth(mass, d1, k, gravity, contact_speed, depth):
+    r"""Speed at a depth below the contact point, from the closed form of the drag law (the seed's Eq. 2).
+
+    .. math:: v^2 = v_0^2 e^{-x} + (g d_1 + b)(1 - e^{-x}) - b x, \qquad x = 2z/d_1, \quad b = k d_1^2/(2m),
+
+    that is :math:`v^2 = bH(x)` in the dimensionless form above.
+
+    Parameters
+    ----------
+    mass : array_like
+        Probe mass :math:`m` [kg], > 0.
+    d1 : array_like
+        Inertial drag length :math:`d_1` [m], > 0 and finite.
+    k : array_like
+        Depth-drag coefficient :math:`k` [kg/s2], >= 0.
+    gravity : array_like
+        Surface gravity :math:`g` [m/s2], >= 0.
+    contact_speed : array_like
+        Speed at contact :math:`v_0` [m/s], >= 0.
+    depth : array_like
+        Depth :math:`z` [m], >= 0.
+
+    Returns
+    -------
+    ndarray
+        :math:`v` [m/s], 0 beyond the stop (where the closed form turns negative).
+
+    Notes
+    -----
+    Valid from contact to the stop, while the probe moves down (Okubo & Katsuragi 2022, Eq. 2; Katsuragi & Durian
+    2013). ``expm1`` keeps :math:`1 - e^{-x}` exact at shallow depths.
+    """
+    x = 2.0 * np.asarray(depth, float) / d1
+    b = k * np.asarray(d1, float) ** 2 / (2.0 * mass)
+    squared = contact_speed**2 * np.exp(-x) - (gravity * d1 + b) * np.expm1(-x) - b * x
+    return np.sqrt(np.maximum(squared, 0.0))
+
+
 def penetration(mass, d1, k, gravity, contact_speed) -> Penetration:
     r"""Stopping depth, stopping time and peak deceleration of :math:`m\ddot z = mg - m\dot z^2/d_1 - kz`.
 

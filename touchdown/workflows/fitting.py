@@ -19,6 +19,7 @@ from scipy.interpolate import make_smoothing_spline
 from scipy.optimize import least_squares
 
 from ..exceptions import ConvergenceError, InputError
+from ..kernels import speed_at_depth
 from .contact import Contact
 from .simulate import sample_motion
 from .telemetry import Record
@@ -170,14 +171,11 @@ def fit_vz(record, contact, mass, gravity, accelerometer) -> Fit:
     _, z, v, _ = kinematics(record, contact, gravity, accelerometer)
     v0 = contact.speed
 
-    def model(p):
+    def residual(p):
         d1, k = np.exp(p)
-        x = 2 * z / d1
-        b = k * d1**2 / (2 * mass)
-        u2 = v0**2 * np.exp(-x) + (gravity * d1 + b) * (-np.expm1(-x)) - b * x
-        return np.sqrt(np.maximum(u2, 0.0))
+        return speed_at_depth(mass, d1, k, gravity, v0, z) - v
 
-    return _nonlinear("vz", lambda p: model(p) - v, _start(record, contact, mass, gravity, accelerometer), z.size)
+    return _nonlinear("vz", residual, _start(record, contact, mass, gravity, accelerometer), z.size)
 
 
 def fit_trajectory(record, contact, mass, gravity, accelerometer) -> Fit:
