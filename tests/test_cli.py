@@ -114,3 +114,26 @@ def test_catalog_validate(capsys, tmp_path):
     bad.write_text((catalog_dir() / "probes.ecsv").read_text().replace("mascot ", "philae ", 1))
     code, _, err = run(capsys, "catalog", "validate", str(bad))
     assert code == 1 and "duplicate name 'philae'" in err
+
+
+def test_a_command_starts_up_with_its_own_imports_only():
+    """The CLI imports the module of the command it runs, not every command's (bench alone pulls in a second of
+    workflows), and none for --version."""
+    import subprocess
+    import sys
+
+    probe = (
+        "import sys; from touchdown.cli.app import main; code = main({argv!r}); "
+        "print(code, sorted(m for m in sys.modules if m.startswith('touchdown.cli.')))"
+    )
+
+    def loaded(argv):
+        run = subprocess.run(
+            [sys.executable, "-c", probe.format(argv=argv)], capture_output=True, text=True, check=True
+        )
+        return run.stdout.splitlines()[-1]
+
+    catalog = loaded(["catalog", "list", "probes", "--csv"])
+    assert catalog.startswith("0 ") and "touchdown.cli.catalog" in catalog and "touchdown.cli.bench" not in catalog
+    version = loaded(["--version"])
+    assert version.startswith("0 ") and "touchdown.cli.predict" not in version

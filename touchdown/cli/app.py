@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import sys
 import traceback
 import warnings
@@ -42,14 +43,25 @@ def root(
     _state["debug"] = debug
 
 
-def _register():
-    from . import bench, calibrate, catalog, invert, predict, reproduce, simulate, trade  # noqa: F401  (commands attach themselves to `app`)
+#: The commands, each defined in the module of its name, which attaches it to `app` when imported.
+COMMANDS = ("predict", "simulate", "invert", "trade", "catalog", "calibrate", "reproduce", "bench")
+
+
+def _register(argv: list[str]) -> None:
+    """Import the module of the command named on the command line, or every command module when none is named (to
+    list them in the help or the usage error), or none for a bare --version: a command then starts up with its own
+    imports only, not those of every other command (bench alone pulls in a second of them)."""
+    named = next((arg for arg in argv if not arg.startswith("-")), None)
+    if named is None and "--version" in argv:
+        return
+    for name in (named,) if named in COMMANDS else COMMANDS:
+        importlib.import_module(f".{name}", __package__)
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; return the exit code (0 success, 2 usage error, 1 data or physics error)."""
-    _register()
     argv = list(sys.argv[1:] if argv is None else argv)
+    _register(argv)
     _state["debug"] = "--debug" in argv
     command = typer.main.get_command(app)
     try:
