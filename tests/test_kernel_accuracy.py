@@ -151,12 +151,12 @@ def test_stopping_time_through_each_transient(beta, gamma):
 def test_slow_start_shift_is_the_zero_of_h(beta, gamma):
     """The smoothstep map's shift puts the zero of H continued to negative depths at u = 0 (see
     stop_time_dimensionless); H there must vanish to rounding, relative to H(0) = beta."""
-    from touchdown.kernels import _compiled
+    from touchdown.kernels import _stop_time
 
     x_star = float(stop_depth_dimensionless(beta, gamma))
-    shift = _compiled.start_shift(beta, gamma, x_star)
+    shift = _stop_time.start_shift(beta, gamma, x_star)
     assert 0.0 < shift < min(0.5 * x_star, 1.0)
-    h = _compiled.h_scalar(-shift, x_star + shift, beta, gamma, x_star, np.exp(-x_star))
+    h = _stop_time.h_scalar(-shift, x_star + shift, beta, gamma, x_star, np.exp(-x_star))
     assert abs(h) <= 8 * np.finfo(float).eps * beta
 
 

@@ -31,11 +31,11 @@ from typing import NamedTuple
 import numpy as np
 
 from ..exceptions import ConvergenceError
-from . import _compiled
+from . import _compiled, _depth, _stop_time
 
 #: Relative tolerance of the Newton polish of the stopping depth, and most Newton (and Halley) steps allowed.
-ROOT_RTOL = _compiled.ROOT_RTOL
-ROOT_MAX_STEPS = _compiled.ROOT_MAX_STEPS
+ROOT_RTOL = _depth.ROOT_RTOL
+ROOT_MAX_STEPS = _depth.ROOT_MAX_STEPS
 #: Relative tolerance (QUADPACK error estimate) of the stopping-time quadrature: the issue's 1e-10. The estimate is
 #: conservative once the features have their edges: over 5.3e6 audited scenes the error it left was below 3e-15.
 TIME_RTOL = 1e-10
@@ -79,7 +79,7 @@ def _require_time_converged(ok):
     """Raise ConvergenceError naming how many scenes' stopping times missed TIME_RTOL."""
     if not np.all(ok):
         raise ConvergenceError(
-            f"stopping time did not converge to rtol={TIME_RTOL:.0e} within {_compiled.MAX_PANELS} panels "
+            f"stopping time did not converge to rtol={TIME_RTOL:.0e} within {_stop_time.MAX_PANELS} panels "
             f"for {int(np.count_nonzero(~ok))} scene(s)"
         )
 
@@ -114,7 +114,7 @@ def stop_depth_dimensionless(beta, gamma):
     for :math:`x > 1` it is :math:`G = x - 1 - \gamma + (1 + \gamma - \beta)e^{-x}`, which cannot overflow.
     """
     beta, gamma = np.broadcast_arrays(np.asarray(beta, float), np.asarray(gamma, float))
-    x_star, ok = _compiled.stop_depths(beta.ravel(), gamma.ravel())
+    x_star, ok = _depth.stop_depths(beta.ravel(), gamma.ravel())
     _require_depth_converged(ok)
     return x_star.reshape(beta.shape)
 
@@ -173,7 +173,7 @@ def stop_time_dimensionless(beta, gamma, x_star):
     """
     beta, gamma, x_star = np.broadcast_arrays(*(np.asarray(a, float) for a in (beta, gamma, x_star)))
     shape = beta.shape
-    tau, ok = _compiled.stop_times(beta.ravel(), gamma.ravel(), x_star.ravel(), TIME_RTOL)
+    tau, ok = _stop_time.stop_times(beta.ravel(), gamma.ravel(), x_star.ravel(), TIME_RTOL)
     _require_time_converged(ok)
     return tau.reshape(shape)
 

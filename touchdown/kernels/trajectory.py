@@ -12,7 +12,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._compiled import GK_NODES, GK_WEIGHTS, feature_edges, start_shift, ufuncs
+from ._compiled import ufuncs
+from ._stop_time import GK_NODES, GK_WEIGHTS, feature_edges, start_shift
 from .stopping import penetration, stop_depth_dimensionless
 
 
@@ -54,9 +55,8 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400) -> Trajectory:
     nodes = mid[:, None] + rad[:, None] * GK_NODES
     steps = rad * (ufuncs().time_integrand(nodes, beta, gamma, x_star, exp_neg_xstar, shift) @ GK_WEIGHTS)
     tau = np.concatenate([[0.0], np.cumsum(steps)])
-    span = x_star + shift
-    x = np.maximum(span * grid**2 * (3.0 - 2.0 * grid) - shift, 0.0)
-    s = span * (1.0 - grid) ** 2 * (1.0 + 2.0 * grid)
+    x = np.maximum(ufuncs().depth_of_u(grid, x_star, shift), 0.0)
+    s = ufuncs().remaining_of_u(grid, x_star, shift)
     h = ufuncs().h_function(x, s, beta, gamma, x_star, exp_neg_xstar)
     z = 0.5 * d1 * x
     v = np.sqrt(b * np.maximum(h, 0.0))
