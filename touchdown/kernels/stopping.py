@@ -18,9 +18,9 @@ whose positive root is :math:`x_* = 1 + \gamma + W_0\big((\beta - 1 - \gamma) e^
 no cancellation; :math:`\omega` is taken from the branch-point series where the argument nears :math:`-1/e`
 (shallow penetration, :math:`z_* \ll d_1`) and from a Lambert W refined by Halley steps elsewhere, then polished
 by Newton steps on a cancellation-free residual, per scene in compiled code. The stopping time is
-:math:`t_* = (2k/m)^{-1/2}\int_0^{x_*} H^{-1/2}\,dx`, integrated after :math:`x = x_* u^2(3-2u)`, which removes
-the inverse-square-root singularity at the stop (and at the start when :math:`v_0 = 0`), by adaptive Gauss-Kronrod
-panels. The deceleration :math:`D(z) = \dot z^2/d_1 + kz/m - g` obeys :math:`dD/dz = k/m - 2D/d_1`, so it is
+:math:`t_* = (2k/m)^{-1/2}\int_0^{x_*} H^{-1/2}\,dx`, integrated after the smoothstep map :math:`x = x_* u^2(3-2u)`
+(shifted under a slow start), which removes the inverse-square-root singularities at the stop and at the start, by
+adaptive Gauss-Kronrod panels cut at the integrand's features (see :func:`stop_time_dimensionless`). The deceleration :math:`D(z) = \dot z^2/d_1 + kz/m - g` obeys :math:`dD/dz = k/m - 2D/d_1`, so it is
 monotonic in depth and its peak is at contact or at the stop.
 """
 
