@@ -7,6 +7,15 @@ from pathlib import Path
 import numpy as np
 
 
+def _save(fig, path: Path) -> Path:
+    """Write ``fig`` to ``path`` (PNG, 120 dpi) and close it."""
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def plot_bench(result, directory: str | Path) -> list[Path]:
     """Write bench_pareto.png, bench_stability.png and bench_inverse.png into ``directory``."""
     import matplotlib
@@ -31,9 +40,7 @@ def plot_bench(result, directory: str | Path) -> list[Path]:
         ylabel="max relative error (z_max, t_stop, peak); x: failed",
         title="Forward methods: speed against accuracy",
     )
-    paths.append(directory / "bench_pareto.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, directory / "bench_pareto.png"))
 
     names = [k for k in result.grid if k != "axes"]
     gravity_axis, depth_axis = result.grid["axes"]
@@ -55,9 +62,7 @@ def plot_bench(result, directory: str | Path) -> list[Path]:
         share = float(np.mean(result.grid[name]))
         ax.set(xlabel="log10 g d1 / v0^2", ylabel="log10 k d1^2 / (2 m v0^2)")
         ax.set_title(f"{name}: {share:.0%} failed (red)", fontsize=9)
-    paths.append(directory / "bench_stability.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, directory / "bench_stability.png"))
 
     fig, ax = plt.subplots(figsize=(7, 5), constrained_layout=True)
     markers = {"linear": "s", "vz": "^", "trajectory": "o"}
@@ -71,7 +76,5 @@ def plot_bench(result, directory: str | Path) -> list[Path]:
         ylabel="median |log10(Y_g estimate / truth)|",
         title="Inverse methods across noise and frame rate",
     )
-    paths.append(directory / "bench_inverse.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, directory / "bench_inverse.png"))
     return paths
