@@ -123,7 +123,8 @@ def test_monte_carlo_percentiles(catalog, model):
         p5, p50, p95 = (table[f"{name}_p{q} [{unit}]"] for q in (5, 50, 95))
         assert ((p5 <= p50) & (p50 <= p95)).all()
         assert (p5 < p95).all()  # the spreads are real
-    # common random numbers: every percentile grows with speed within a group
+    # common random numbers: on these groups and steps (a factor 2.5 each) the percentile grows with speed; it need
+    # not everywhere (test_envelope holds the envelope where it does not)
     for _, rows in table.groupby(["probe", "regolith"], observed=True):
         assert np.all(np.diff(rows["z_max_p95 [m]"]) > 0)
     again = trade(catalog, model, **options, seed=3).table

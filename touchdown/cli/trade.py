@@ -68,6 +68,10 @@ def trade_command(
     percentile: Annotated[
         float | None, typer.Option(help="Envelope percentile of the Monte Carlo (default 95).")
     ] = None,
+    envelope_resolution: Annotated[
+        float | None,
+        typer.Option(help="Envelope: relative step of the speed scan (default 0.01); narrower excursions may be missed."),
+    ] = None,
     out: Annotated[Path | None, typer.Option(help="Write the table here (the envelope beside it).")] = None,
     fmt: Annotated[str | None, typer.Option("--format", help=f"Table format: {', '.join(FORMATS)}.")] = None,
     layout: Annotated[str, typer.Option(help="long (one row per scene) or wide (a pivot for people).")] = "long",
@@ -104,6 +108,7 @@ def trade_command(
         max_depth=max_depth,
         max_deceleration=max_deceleration,
         percentile=percentile,
+        envelope_resolution=envelope_resolution,
     )
     grid = build_grid(catalogue, study)
     bar = _progress_bar(len(grid))

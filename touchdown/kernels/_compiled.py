@@ -18,12 +18,13 @@ from ._stop_time import MAX_PANELS, depth_of_u, h_scalar, integrand_scalar, rema
 
 
 @jit
-def penetrations(mass, d1, k, gravity, contact_speed, rtol):
+def penetrations(mass, d1, k, gravity, contact_speed, rtol, with_time):
     """Every scene of :func:`touchdown.kernels.stopping.penetration` in one compiled pass over 1-d arrays (SI).
 
     Returns (z_max, t_stop, peak_deceleration, peak_at_contact, stops, depth_converged, time_converged), with the
     special cases of ``penetration`` in their closed forms and the general one through :func:`stop_depth_scalar`
-    and :func:`stop_time_scalar`.
+    and :func:`stop_time_scalar`. Without ``with_time`` the general case skips the quadrature (about seven eighths
+    of the cost) and its t_stop is NaN.
     """
     n = mass.size
     z_max, t_stop, peak = np.empty(n), np.empty(n), np.empty(n)
@@ -47,9 +48,12 @@ def penetrations(mass, d1, k, gravity, contact_speed, rtol):
             scale = spring * drag_length * drag_length / (2.0 * m)
             beta, gamma = v0 * v0 / scale, g * drag_length / scale
             x_star, depth_ok[i] = stop_depth_scalar(beta, gamma)
-            tau, time_ok[i] = stop_time_scalar(beta, gamma, x_star, rtol, work)
             z_max[i] = 0.5 * drag_length * x_star
-            t_stop[i] = tau / math.sqrt(2.0 * spring / m)
+            if with_time:
+                tau, time_ok[i] = stop_time_scalar(beta, gamma, x_star, rtol, work)
+                t_stop[i] = tau / math.sqrt(2.0 * spring / m)
+            else:
+                t_stop[i] = math.nan
         contact = (0.0 if math.isinf(drag_length) else v0 * v0 / drag_length) - g
         if still:
             at_stop = -g

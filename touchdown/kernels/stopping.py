@@ -216,7 +216,7 @@ def speed_at_depth(mass, d1, k, gravity, contact_speed, depth):
     return np.sqrt(np.maximum(squared, 0.0))
 
 
-def penetration(mass, d1, k, gravity, contact_speed) -> Penetration:
+def penetration(mass, d1, k, gravity, contact_speed, stopping_time: bool = True) -> Penetration:
     r"""Stopping depth, stopping time and peak deceleration of :math:`m\ddot z = mg - m\dot z^2/d_1 - kz`.
 
     Vectorized over broadcastable numpy arrays or floats, all in SI.
@@ -233,6 +233,9 @@ def penetration(mass, d1, k, gravity, contact_speed) -> Penetration:
         Surface gravity :math:`g` [m/s2], >= 0.
     contact_speed : array_like
         Speed at contact :math:`v_0` [m/s], >= 0, downward.
+    stopping_time : bool
+        False skips the stopping-time quadrature (most of the cost) where it is needed: ``t_stop`` is then NaN
+        in the general case, for callers that read only the depth and the deceleration.
 
     Returns
     -------
@@ -251,7 +254,7 @@ def penetration(mass, d1, k, gravity, contact_speed) -> Penetration:
     arrays = np.broadcast_arrays(*(np.asarray(a, float) for a in (mass, d1, k, gravity, contact_speed)))
     shape = arrays[0].shape
     z_max, t_stop, peak, at_contact, stops, depth_ok, time_ok = _compiled.penetrations(
-        *(np.ascontiguousarray(a).ravel() for a in arrays), TIME_RTOL
+        *(np.ascontiguousarray(a).ravel() for a in arrays), TIME_RTOL, stopping_time
     )
     _require_depth_converged(depth_ok)
     _require_time_converged(time_ok)

@@ -3,8 +3,8 @@
 :func:`build_grid` expands a :class:`TradeStudy` into groups (one body, gravity case, probe and regolith each) and
 rows (a group at one contact speed or drop height). Monte Carlo draws are made per group from the seed and the
 group's names (:func:`group_draws`), so a row's percentiles depend neither on the chunking, nor on the executor, nor
-on the rest of the grid, and every speed of a group sees the same draws (common random numbers: percentile curves are
-monotonic in speed, as the envelope solve needs).
+on the rest of the grid, and every speed of a group sees the same draws (common random numbers: the percentile
+curves are continuous in speed, though not monotonic, and the envelope scan refines their crossings).
 """
 
 from __future__ import annotations
@@ -47,6 +47,7 @@ class TradeStudy:
     max_depth: float | None = None
     max_deceleration: float | None = None
     percentile: float = 95.0
+    envelope_resolution: float = 0.01
 
     def __post_init__(self):
         if self.speeds is not None and self.drop_heights is not None:
@@ -62,6 +63,10 @@ class TradeStudy:
             value = getattr(self, name)
             if value is not None and not (np.isfinite(value) and value > 0):
                 raise InputError(f"{name} must be a positive finite limit, got {value:g}")
+        if not 1e-6 <= self.envelope_resolution <= 0.5:
+            raise InputError(
+                f"envelope_resolution must be a relative step between 1e-6 and 0.5, got {self.envelope_resolution:g}"
+            )
         if not (np.isfinite(self.separation_speed) and self.separation_speed >= 0):
             raise InputError(f"separation speed must be >= 0 m/s, got {self.separation_speed:g}")
 
@@ -245,11 +250,14 @@ def contact_speed(variable: str, values, gravity, separation_speed):
     return np.sqrt(separation_speed**2 + 2.0 * gravity * values)
 
 
-def outcome(model, mass, diameter, gravity, speed, friction, bulk_density, grain_strength, constants=None):
+def outcome(
+    model, mass, diameter, gravity, speed, friction, bulk_density, grain_strength, constants=None, stopping_time=True
+):
+    """(d1, k, k/k_s, Pi', Penetration) of SI inputs (arrays broadcast); ``stopping_time=False`` skips t_stop."""
     d1, k, _, _, ratio, pi_prime = drag_parameters(
         model, mass, diameter, gravity, speed, friction, bulk_density, grain_strength, **(constants or {})
     )
-    return d1, k, ratio, pi_prime, penetration(mass, d1, k, gravity, speed)
+    return d1, k, ratio, pi_prime, penetration(mass, d1, k, gravity, speed, stopping_time)
 
 
 #: Keys of a trade file (TOML; also accepted under a [trade] table), the same as the command's options.
@@ -266,6 +274,7 @@ STUDY_KEYS = (
     "max_depth",
     "max_deceleration",
     "percentile",
+    "envelope_resolution",
 )
 
 
@@ -318,4 +327,5 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
         max_depth=_quantity(settings.get("max_depth"), u.m, "max depth"),
         max_deceleration=_quantity(settings.get("max_deceleration"), u.m / u.s**2, "max deceleration"),
         percentile=float(settings.get("percentile", 95.0)),
+        envelope_resolution=float(settings.get("envelope_resolution", 0.01)),
     )
