@@ -22,7 +22,7 @@ TABLE1 = {
 # name: (GM m3/s2, g m/s2, g_min, g_max) from the body reference (nan: not given)
 BODIES = {
     "ryugu": (30.0, 1.50e-4, 0.93e-4, 1.57e-4),
-    "bennu": (4.892, 8.15e-5, 1.5e-5, 7.9e-5),
+    "bennu": (4.892, 4.7e-5, 1.5e-5, 7.9e-5),  # nominal: the midpoint of the surface range (bodies.csv)
     "comet_67p": (666.2, 2.4e-4, math.nan, math.nan),
     "phobos": (7.127e5, 5.8e-3, 1.9e-3, 8.4e-3),
     "moon": (4.9028e12, 1.62, math.nan, math.nan),
@@ -120,8 +120,14 @@ def test_table2_experiments_load_in_si():
     "name, key", [("Glass", "glass_beads"), ("67P", "comet_67p"), ("RYUGU", "ryugu"), ("s850c01h", "S850C01h")]
 )
 def test_names_are_case_insensitive_with_aliases(catalog, name, key):
-    kind, entry = catalog.find(name)
+    (kind, entry), *_ = catalog.find(name)
     assert entry.name == key
+
+
+def test_a_shared_name_finds_every_entry(catalog):
+    """Issue 12: 'ryugu' is a regolith analogue and a body; both must be reachable."""
+    assert [kind for kind, _ in catalog.find("ryugu")] == ["regolith", "bodies"]
+    assert [kind for kind, _ in catalog.find("ryugu", "bodies")] == ["bodies"]
 
 
 def test_unknown_name_lists_closest(catalog):

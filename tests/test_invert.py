@@ -34,7 +34,8 @@ def _simulate(tmp_path, capsys, *extra, regolith="wet", speed="1.77 m/s"):
 
 def _invert(capsys, path, *extra, regolith="wet"):
     code = main(
-        ["invert", str(path), "--probe", "okubo2022_sphere", "--regolith", regolith, "--seed", "2", "--json", *extra]
+        ["invert", str(path), "--probe", "okubo2022_sphere", "--body", "earth_lab", "--regolith", regolith, "--seed", "2",
+         "--json", *extra]
     )
     out = capsys.readouterr()
     return code, (json.loads(out.out) if code == 0 else out.err)

@@ -16,7 +16,8 @@ from astropy.io import ascii as astropy_ascii
 from astropy.table import Table
 
 from .._resources import catalog_dir
-from ..exceptions import CatalogError, UnknownNameError
+from ..exceptions import CatalogError, InputError, UnknownNameError
+from ..physics.validation import REPRESENTABLE, check_representable
 from .records import Body, Probe, Regolith, Value
 
 KINDS = ("regolith", "bodies", "probes")
@@ -65,6 +66,16 @@ _OPTIONAL: dict[str, dict[str, tuple[u.UnitBase, str | None]]] = {
     },
 }
 _SHIPPED = {"regolith": "regolith.ecsv", "bodies": "bodies.ecsv", "probes": "probes.ecsv"}
+#: Nominal values and the columns of their range: the nominal must lie within it, the low end below the high.
+_RANGES = {
+    "regolith": {
+        name: (f"{name}_low", f"{name}_high") for name in ("friction", "bulk_density", "grain_strength", "packing_fraction")
+    },
+    "bodies": {"gravity": ("gravity_min", "gravity_max")},
+    "probes": {"contact_speed": ("contact_speed_min", "contact_speed_max")},
+}
+#: Catalogue columns that enter a scene, by their name in :data:`~touchdown.physics.validation.REPRESENTABLE`.
+_SCENE_INPUTS = {"contact_diameter": "diameter"} | {name: name for name in REPRESENTABLE}
 
 #: Short names people use, mapped to catalogue keys (lookups are case-insensitive besides).
 ALIASES = {
@@ -109,13 +120,21 @@ class Catalog:
         hint = f"; closest: {', '.join(close)}" if close else f"; known: {', '.join(entries)}"
         raise UnknownNameError(f"unknown {_SINGULAR[kind]} '{name}'{hint}")
 
-    def find(self, name: str):
-        """Look ``name`` up in every catalogue; returns (kind, entry)."""
-        for kind in KINDS:
+    def find(self, name: str, kind: str | None = None) -> list[tuple[str, object]]:
+        """Every (kind, entry) named ``name`` (a regolith analogue and its body share a name), or the one of
+        catalogue ``kind``; :class:`UnknownNameError` lists the closest names when there is none."""
+        if kind is not None:
+            if kind not in KINDS:
+                raise UnknownNameError(f"unknown catalogue '{kind}'; known: {', '.join(KINDS)}")
+            return [(kind, self.get(kind, name))]
+        found = []
+        for candidate in KINDS:
             try:
-                return kind, self.get(kind, name)
+                found.append((candidate, self.get(candidate, name)))
             except UnknownNameError:
                 continue
+        if found:
+            return found
         everything = [n for kind in KINDS for n in getattr(self, kind)]
         close = difflib.get_close_matches(name.strip().lower(), everything, n=3, cutoff=0.5)
         raise UnknownNameError(f"'{name}' is in no catalogue" + (f"; closest: {', '.join(close)}" if close else ""))
@@ -170,6 +189,7 @@ def read_table(path: Path, kind: str | None = None) -> Table:
     for column, (unit, rule) in _OPTIONAL[kind].items():
         if column in table.colnames:
             _check_column(path, table, column, unit, rule, required=False)
+    _check_ranges(path, table, kind)
     seen: dict[str, int] = {}
     for row, name in enumerate(table["name"], start=1):
         key = str(name).strip().lower()
@@ -208,6 +228,29 @@ def _check_column(path, table, column, unit, rule, required):
             raise CatalogError(f"{where}: must be > 0, got {value:g}")
         if rule == "nonnegative" and value < 0:
             raise CatalogError(f"{where}: must be >= 0, got {value:g}")
+
+
+def _check_ranges(path, table, kind):
+    """Each nominal value within its range (low <= nominal <= high, where given), each range in order, and each
+    value that enters a scene within the range the numerics represent."""
+    for row in range(len(table)):
+        where = f"{path}: row {row + 1} ('{table['name'][row]}')"
+        for nominal, (low_column, high_column) in _RANGES[kind].items():
+            value, low, high = (_q(table, row, c) for c in (nominal, low_column, high_column))
+            if low is not None and high is not None and low > high:
+                raise CatalogError(f"{where}, columns '{low_column}', '{high_column}': the range is reversed ({low} > {high})")
+            if value is not None and low is not None and value < low:
+                raise CatalogError(f"{where}, column '{nominal}': {value} is below its range ({low_column} = {low})")
+            if value is not None and high is not None and value > high:
+                raise CatalogError(f"{where}, column '{nominal}': {value} is above its range ({high_column} = {high})")
+        for column, key in _SCENE_INPUTS.items():
+            value = _q(table, row, column)
+            if value is None:
+                continue
+            try:
+                check_representable(key, value.si.value)
+            except InputError as exc:
+                raise CatalogError(f"{where}, column '{column}': {exc}") from None
 
 
 def _is_number(value) -> bool:

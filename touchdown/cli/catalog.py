@@ -76,33 +76,45 @@ def show_command(
     name: Annotated[
         str, typer.Argument(help="Entry name in any catalogue (case-insensitive; aliases such as 'glass', '67P').")
     ],
+    kind: Annotated[
+        str | None, typer.Option(help="regolith, bodies or probes: the catalogue to look in (default: every one).")
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
     catalog: CatalogOption = None,
 ):
-    """Show every field of one entry with its unit, error or range, status and source."""
-    kind, entry = load_catalog(catalog or []).find(name)
-    rows = show_fields(entry)
+    """Show every field of one entry with its unit, error or range, status and source (every entry of that name,
+    such as the body and the regolith analogue 'ryugu', unless --kind picks one)."""
+    if kind is not None and kind not in KINDS:
+        raise typer.BadParameter(f"'{kind}' is not one of {', '.join(KINDS)}", param_hint="--kind")
+    found = load_catalog(catalog or []).find(name, kind)
     if as_json:
+        if len(found) > 1:
+            kinds = " and ".join(k for k, _ in found)
+            raise typer.BadParameter(f"'{name}' is in {kinds}: choose one with --kind", param_hint="--kind")
+        kind, entry = found[0]
+        rows = show_fields(entry)
         typer.echo(
             json.dumps({"kind": kind, "fields": [{k: jsonable(v) for k, v in r.items()} for r in rows]}, indent=2)
         )
         return
-    table = Table(title=f"{kind}: {entry.display_name}")
-    for column in ("field", "value", "error / range", "status", "source"):
-        table.add_column(column, overflow="fold")
-    for r in rows:
-        spread = ""
-        if r["error"] is not None:
-            spread = f"+- {_cell(r['error'])}"
-        elif r["low"] is not None or r["high"] is not None:
-            spread = f"{_cell(r['low']) or '?'} to {_cell(r['high']) or '?'}"
-        status = r["status"] + (" [ASSUMED]" if r["assumed"] else " [PLACEHOLDER]" if r["placeholder"] else "")
-        table.add_row(r["field"], _cell(r["value"]), spread, status, r["source"])
-    Console(width=160).print(table)
+    for kind, entry in found:
+        table = Table(title=f"{kind}: {entry.display_name}")
+        for column in ("field", "value", "error / range", "status", "source"):
+            table.add_column(column, overflow="fold")
+        for r in show_fields(entry):
+            spread = ""
+            if r["error"] is not None:
+                spread = f"+- {_cell(r['error'])}"
+            elif r["low"] is not None or r["high"] is not None:
+                spread = f"{_cell(r['low']) or '?'} to {_cell(r['high']) or '?'}"
+            status = r["status"] + (" [ASSUMED]" if r["assumed"] else " [PLACEHOLDER]" if r["placeholder"] else "")
+            table.add_row(r["field"], _cell(r["value"]), spread, status, r["source"])
+        Console(width=160).print(table)
 
 
 @catalog_app.command("validate")
 def validate_command(path: Annotated[Path, typer.Argument(help="ECSV catalogue to check.")]):
-    """Check a user catalogue: columns, units, numbers, signs and unique names. Exit 1 with the first problem."""
+    """Check a user catalogue: columns, units, numbers, signs, nominal values within their ranges, values the model
+    represents, and unique names. Exit 1 with the first problem."""
     table = read_table(path)
     typer.echo(f"{path}: valid {table.meta['_kind']} catalogue with {len(table)} entries")

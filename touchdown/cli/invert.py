@@ -22,13 +22,13 @@ def invert_command(
     file: Annotated[
         Path, typer.Argument(help="Telemetry CSV ('time [unit]' and one of depth/velocity/acceleration) or ECSV.")
     ],
-    probe: so.Probe = None,
+    probe: Annotated[str | None, typer.Option(help="Probe name (required, or --mass and --diameter).")] = None,
     mass: so.Mass = None,
     diameter: so.Diameter = None,
     regolith: so.Regolith = None,
     friction: so.Friction = None,
     bulk_density: so.BulkDensity = None,
-    body: so.Body = None,
+    body: Annotated[str | None, typer.Option(help="Body name (required, or --gravity).")] = None,
     gravity: so.Gravity = None,
     impact_speed: Annotated[
         str | None, typer.Option(help="Speed at contact (required for acceleration records).")
@@ -65,6 +65,7 @@ def invert_command(
         bulk_density=bulk_density,
         speed=impact_speed or "0 m/s",
         strength_known=False,
+        defaults=False,  # an assumed probe or gravity would give a confident wrong strength
     )
     time = parse_quantity(impact_time, u.s, "--impact-time")
     result = invert(

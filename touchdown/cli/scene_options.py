@@ -46,6 +46,7 @@ def scene_from_options(
     d1=None,
     k=None,
     strength_known=True,
+    defaults=True,
 ):
     """Parse the scene options (strings with units) and build the scene (see build_scene for the defaults)."""
     return build_scene(
@@ -63,4 +64,5 @@ def scene_from_options(
         d1=parse_quantity(d1, u.m, "--d1"),
         k=parse_quantity(k, u.kg / u.s**2, "--k"),
         strength_known=strength_known,
+        defaults=defaults,
     )

@@ -1,11 +1,29 @@
-"""Conversion of inputs at the unit boundary, with errors that name the parameter."""
+"""Conversion of inputs at the unit boundary, with errors that name the parameter, and the checks that keep every
+input inside the range the kernels represent and every result finite before it is reported."""
 
 from __future__ import annotations
 
 import astropy.units as u
 import numpy as np
 
-from ..exceptions import InputError
+from ..exceptions import InputError, TouchdownError
+
+#: The range [SI] of each scene input that the numerics represent. Every corner of this box (and of the box of the
+#: d1 and k overrides) gives finite, non-negative results (tests/test_hardening.py); beyond it a result may
+#: overflow, underflow to zero or lose its meaning (1e300 kg, a 1e-300 m probe). The box is far wider than any
+#: probe, lander or laboratory drop: from a milligram to 10,000 tonnes, from 10 micrometres to a kilometre.
+REPRESENTABLE = {
+    "mass": (1e-6, 1e7, "kg"),
+    "diameter": (1e-5, 1e3, "m"),
+    "gravity": (1e-8, 1e3, "m/s2"),
+    "contact_speed": (0.0, 1e4, "m/s"),
+    "separation_speed": (0.0, 1e4, "m/s"),
+    "friction": (1e-3, 1e2, ""),
+    "bulk_density": (0.1, 1e5, "kg/m3"),
+    "grain_strength": (1e-6, 1e13, "Pa"),
+    "d1": (1e-9, 1e9, "m"),  # or inf: no inertial drag
+    "k": (0.0, 1e18, "kg/s2"),
+}
 
 
 def to_si(
@@ -14,7 +32,8 @@ def to_si(
     """Convert ``value`` (a Quantity, or a bare number read as ``unit``) to a float or array in ``unit``.
 
     Wrong dimensions raise astropy's ``UnitConversionError``; NaN, infinite (unless ``allow_inf``), negative or zero
-    (unless ``allow_zero``) values raise :class:`InputError` naming ``name``.
+    (unless ``allow_zero``) values raise :class:`InputError` naming ``name``, and so does a finite value outside
+    the :data:`REPRESENTABLE` range of ``name`` when it has one.
     """
     number = u.Quantity(value, unit).to_value(unit) if isinstance(value, u.Quantity) else np.asarray(value, float)
     if np.any(np.isnan(number)):
@@ -27,7 +46,42 @@ def to_si(
             raise InputError(f"{name} must be >= {bound}, got {_show(number, unit)}")
         if not allow_zero and np.any(number <= 0):
             raise InputError(f"{name} must be > {bound}, got {_show(number, unit)}")
+    if name in REPRESENTABLE:
+        check_representable(name, np.where(np.isinf(number), np.nan, number) if allow_inf else number)
     return float(number) if np.ndim(number) == 0 else number
+
+
+def representable_range(name: str) -> str:
+    """'1e-06 to 1e+07 kg': the :data:`REPRESENTABLE` range of ``name``, for messages."""
+    low, high, unit = REPRESENTABLE[name]
+    return f"{low:g} to {high:g} {unit}".strip()
+
+
+def check_representable(name: str, value) -> None:
+    """Raise :class:`InputError` if a finite value of ``value`` (SI) lies outside the range of ``name``
+    (NaN is let through: the caller decides what it means)."""
+    low, high, _ = REPRESENTABLE[name]
+    value = np.asarray(value, float)
+    outside = (value < low) | (value > high)
+    if np.any(outside):
+        shown = float(value[outside].ravel()[0]) if value.ndim else float(value)
+        raise InputError(
+            f"{name} = {shown:g} {REPRESENTABLE[name][2]} is outside the range the model's numerics represent "
+            f"({representable_range(name)})".replace("  ", " ")
+        )
+
+
+def require_finite(what: str, **values) -> None:
+    """Raise :class:`TouchdownError` if any of ``values`` (floats or arrays) is NaN, infinite or negative: the last
+    check before a result is reported, so that no wrong number leaves the library. ``what`` names the result."""
+    for name, value in values.items():
+        value = np.asarray(value, float)
+        if not np.all(np.isfinite(value)) or np.any(value < 0):
+            shown = value.ravel()[~(np.isfinite(value.ravel()) & (value.ravel() >= 0))][0]
+            raise TouchdownError(
+                f"{what}: {name} came out as {shown:g}; no result is reported (the inputs lie where the numerics "
+                "lose precision: please report the scene)"
+            )
 
 
 def _show(number, unit) -> str:

@@ -64,6 +64,43 @@ def _first_departure(residual, sigma) -> int | None:
     return None
 
 
+#: Fewest samples before contact from which the free-fall acceleration is measured (depth, velocity, acceleration).
+FREE_FALL_SAMPLES = {"depth": 5, "velocity": 4, "acceleration": 3}
+
+
+@dataclass(frozen=True)
+class FreeFall:
+    """The acceleration of the record's free fall before contact [m/s2], its standard error, and the samples."""
+
+    acceleration: float
+    stderr: float
+    samples: int
+
+    def to_dict(self) -> dict:
+        return {"value": self.acceleration, "stderr": self.stderr, "unit": "m / s2", "samples": self.samples}
+
+
+def free_fall(record: Record, contact_time: float, accelerometer: bool = False) -> FreeFall | None:
+    """The acceleration of the record before ``contact_time``: from a parabola through the depths, a line through
+    the velocities, or the mean of kinematic accelerations, with its standard error from the residuals. None when
+    there are too few samples before contact, or for an accelerometer (it reads 0 in free fall at any gravity)."""
+    before = record.time < contact_time
+    n = int(before.sum())
+    if accelerometer or n < FREE_FALL_SAMPLES[record.quantity]:
+        return None
+    dt, y = record.time[before] - contact_time, record.values[before]
+    if record.quantity == "acceleration":
+        return FreeFall(float(np.mean(y)), float(np.std(y, ddof=1) / np.sqrt(n)), n)
+    degree = 2 if record.quantity == "depth" else 1
+    design = np.vander(dt / np.max(np.abs(dt)), degree + 1)  # scaled columns: a well-conditioned fit
+    coefficients, *_ = np.linalg.lstsq(design, y, rcond=None)
+    residual = y - design @ coefficients
+    variance = float(residual @ residual) / max(n - degree - 1, 1)
+    covariance = variance * np.linalg.inv(design.T @ design)
+    scale = (degree if degree == 2 else 1) / np.max(np.abs(dt)) ** degree  # z'' = 2 c2, v' = c1, in seconds
+    return FreeFall(float(scale * coefficients[0]), float(scale * np.sqrt(covariance[0, 0])), n)
+
+
 def _crossing(t, y, i):
     """Linear interpolation of the zero of y between samples i - 1 and i."""
     return float(t[i - 1] + (t[i] - t[i - 1]) * (0 - y[i - 1]) / (y[i] - y[i - 1]))

@@ -9,11 +9,15 @@ import numpy as np
 from ..exceptions import InputError
 from ..kernels import scaling
 from ..physics.constants import ModelConstants
-from .contact import Contact, detect_contact
+from .contact import Contact, FreeFall, detect_contact, free_fall
 from .fitting import FITTERS, METHODS, Bootstrap, Fit, residual_bootstrap
 from .scene import Scene
 from .strength import StrengthEstimate, invert_strength
 from .telemetry import Record
+
+#: The free fall before contact disagrees with the given gravity beyond this many standard errors, and this share.
+FREE_FALL_SIGMAS = 4.0
+FREE_FALL_RTOL = 0.02
 
 #: Why ``--method auto`` picks what it picks.
 AUTO = {
@@ -44,6 +48,7 @@ class Inversion:
     scene: Scene
     accelerometer: bool = False
     bootstrap: Bootstrap | None = None
+    free_fall: FreeFall | None = None
 
     def to_dict(self) -> dict:
         unit = {"depth": "m", "velocity": "m / s", "acceleration": "m / s2"}[self.record.quantity]
@@ -60,6 +65,7 @@ class Inversion:
             "contact": self.contact.to_dict(),
             "d1_consistency": self.d1_consistency,
             "dropped_rows": self.record.dropped,
+            "free_fall_acceleration": None if self.free_fall is None else self.free_fall.to_dict(),
             "warnings": list(self.warnings),
         }
         out["grain_strength"].pop("regime", None)
@@ -139,6 +145,15 @@ def invert(
         reason = "chosen (--method)"
     fit = FITTERS[method](record, contact, scene.mass, scene.gravity, accelerometer)
     warnings = []
+    fall = free_fall(record, contact.time, accelerometer)
+    if fall is not None and abs(fall.acceleration - scene.gravity) > max(
+        FREE_FALL_SIGMAS * fall.stderr, FREE_FALL_RTOL * scene.gravity
+    ):
+        warnings.append(
+            f"the record falls at {fall.acceleration:.4g} +- {fall.stderr:.2g} m/s2 before contact, but the gravity "
+            f"given is {scene.gravity:.4g} m/s2: check the body or gravity (and --accelerometer); the strength "
+            "scales with the gravity assumed"
+        )
     if record.dropped:
         warnings.append(f"{record.dropped} row(s) with NaN or infinite values were dropped")
     if not record.regular:
@@ -165,5 +180,5 @@ def invert(
     if not np.isfinite(fit.k) or fit.k <= 0:
         warnings.append("the fitted k is not positive: the depth drag is not resolved")
     return Inversion(
-        fit, reason, contact, strength, consistency, record, tuple(warnings), scene, accelerometer, resampled
+        fit, reason, contact, strength, consistency, record, tuple(warnings), scene, accelerometer, resampled, fall
     )

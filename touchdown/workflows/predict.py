@@ -15,6 +15,7 @@ from ..kernels.scaling import equivalent_density, froude_number
 from ..kernels.trajectory import Trajectory, trajectory
 from ..physics.constants import ModelConstants
 from ..physics.drag import drag_parameters, outside_by_quantity, strength_regime
+from ..physics.validation import require_finite
 from .montecarlo import draw, percentiles
 from .scene import Scene, Spread
 
@@ -241,6 +242,10 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
     result = penetration(scene.mass, d1, k, scene.gravity, scene.contact_speed)
     z_max, t_stop, peak = (float(x) for x in (result.z_max, result.t_stop, result.peak_deceleration))
     froude = float(froude_number(scene.contact_speed, scene.gravity, scene.diameter))
+    checked = {"k": k, "froude": froude} | ({"d1": d1} if scene.d1 is None or np.isfinite(scene.d1) else {})
+    if result.stops:
+        checked |= {"z_max": z_max, "t_stop": t_stop, "peak_deceleration": peak}
+    require_finite("prediction", **checked)
 
     strength = "given d1 and k" if ratio is None else strength_regime(model, pi_prime)
     if scene.d1 is not None or scene.k is not None:

@@ -86,17 +86,25 @@ def build_scene(
     d1=None,
     k=None,
     strength_known: bool = True,
+    defaults: bool = True,
 ) -> Scene:
     """Assemble a scene; explicit values override catalogue entries, and the defaults fill the rest.
 
     Defaults: probe MASCOT; the probe's home body; the regolith analogue named after the body; the probe's nominal
-    contact speed. Raises :class:`InputError` when a needed value can be found nowhere. With
-    ``strength_known=False`` (inverting for it) the grain strength is neither needed nor taken from the catalogue.
+    contact speed. With ``defaults=False`` (an inversion, where an assumed probe or gravity gives a confident wrong
+    strength) the probe (or mass and diameter) and the body (or gravity) must be given. Raises :class:`InputError`
+    when a needed value can be found nowhere, or an input is unphysical or outside the range the numerics represent
+    (:data:`~touchdown.physics.validation.REPRESENTABLE`). With ``strength_known=False`` (inverting for it) the
+    grain strength is neither needed nor taken from the catalogue.
     """
     labels: dict[str, str] = {}
     spreads: dict[str, Spread] = {}
     notes: list[str] = []
 
+    if not defaults and probe is None and (mass is None or diameter is None):
+        raise InputError("the probe is required: give probe (a catalogue name) or both mass and diameter")
+    if not defaults and body is None and gravity is None:
+        raise InputError("the gravity is required: give body (a catalogue name) or gravity")
     probe_entry = None
     if probe is not None or (mass is None and diameter is None):
         probe_entry = catalog.get("probes", probe or DEFAULT_PROBE)

@@ -22,6 +22,7 @@ from ..kernels import penetration
 from ..physics.constants import ModelConstants, read_toml
 from ..physics.drag import drag_parameters
 from ..physics.quantities import parse_quantity
+from ..physics.validation import check_representable
 from .grid import ALL, HOME, parse_names, parse_values
 from .montecarlo import draw
 from .scene import Spread, spread_of
@@ -69,6 +70,9 @@ class TradeStudy:
             )
         if not (np.isfinite(self.separation_speed) and self.separation_speed >= 0):
             raise InputError(f"separation speed must be >= 0 m/s, got {self.separation_speed:g}")
+        check_representable("separation_speed", self.separation_speed)
+        if self.speeds is not None:
+            check_representable("contact_speed", self.speeds)
 
     @property
     def variable(self) -> str:
@@ -195,6 +199,10 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
                     groups.append(_group(body, case, gravity, gravity_spread, probe, regolith, values))
     if not groups:
         raise InputError("the trade grid is empty: " + ("; ".join(notes) if notes else "nothing to combine"))
+    if study.drop_heights is not None:  # the contact speeds the heights give must be representable too
+        for group in groups:
+            fastest = contact_speed(study.variable, max(group.values), group.gravity, study.separation_speed)
+            check_representable("contact_speed", fastest)
     sizes = np.array([len(g.values) for g in groups])
     return Grid(
         study=study,

@@ -20,6 +20,9 @@ from astropy.table import Table
 from ..exceptions import InputError
 
 QUANTITY_UNITS = {"depth": u.m, "velocity": u.m / u.s, "acceleration": u.m / u.s**2}
+#: Largest magnitude [SI] of a recorded value that the fits represent: far beyond any touchdown (10 km of depth,
+#: 10 km/s, 10^7 g0; a clock of 10^8 s), near enough that no product of the fits overflows.
+RECORD_LIMITS = {"time": 1e8, "depth": 1e4, "velocity": 1e4, "acceleration": 1e8}
 _HEADER = re.compile(r"^\s*([A-Za-z_]+)\s*(?:\[(.*)\])?\s*$")
 _EXTRA_UNITS = {"g0": g0.value * u.m / u.s**2, "g_0": g0.value * u.m / u.s**2}
 
@@ -119,6 +122,17 @@ def read_telemetry(path: str | Path) -> Record:
     if times.size == 0:
         raise InputError(f"{source}: every row has a NaN, infinite or non-numeric value")
     rows = np.flatnonzero(good) + 1  # 1-based data rows of the kept samples
+    for name, header, array, unit in (
+        ("time", time_header, times, "s"),
+        (quantity, value_header, values, f"{QUANTITY_UNITS[quantity]:s}"),
+    ):
+        beyond = np.flatnonzero(np.abs(array) > RECORD_LIMITS[name])
+        if beyond.size:
+            i = int(beyond[0])
+            raise InputError(
+                f"{source}: row {rows[i]}, column '{header}': {array[i]:g} {unit} is beyond the +-{RECORD_LIMITS[name]:g} "
+                f"{unit} a {name} record may hold (wrong unit in the header?)"
+            )
     steps = np.diff(times)
     if np.any(steps == 0):
         i = int(np.flatnonzero(steps == 0)[0])
