@@ -157,9 +157,6 @@ def design_envelope(grid: Grid, model: ModelConstants) -> pd.DataFrame:
     relative step of the scan: excursions narrower than it may be missed); ``basis`` and ``status``.
     """
     study = grid.study
-    limits = {"depth": study.max_depth, "deceleration": study.max_deceleration}
-    limits = {name: value for name, value in limits.items() if value is not None}
-    unit = _UNITS[study.variable]
     records = []
     for i, group in enumerate(grid.groups):
         draws = group_draws(grid, model, i)
@@ -170,47 +167,51 @@ def design_envelope(grid: Grid, model: ModelConstants) -> pd.DataFrame:
             sample = {name: draws[name][0] for name in DRAWN}
             constants = {name: draws[name][0] for name in CONSTANTS}
         level = study.percentile if draws is not None else 50.0  # the median of one value is the value
-        metrics = _metrics(study, model, group, sample, constants, level)
-
-        cap, floor = ENVELOPE_SPEED_CAP, ENVELOPE_SPEED_FLOOR
-        if study.variable == "drop_height":
-            cap, floor = cap**2 / (2.0 * group.gravity), floor**2 / (2.0 * group.gravity)
-        points = scan_points(cap, floor, study.envelope_resolution)
-        scanned = metrics(points)
-        per_limit = {}
-        for name, limit in limits.items():
-
-            def excess(value, name=name, limit=limit):
-                return float(metrics(value)[name][0]) - limit
-
-            per_limit[name] = _safe_intervals(
-                scanned[name] <= limit, points, lambda low, high, f=excess: _refine(f, low, high, group)
-            )
-        safe = None
-        for intervals in per_limit.values():
-            safe = intervals if safe is None else _intersection(safe, intervals)
-        headlines = {name: _headline(intervals, cap) for name, intervals in per_limit.items()}
-        best = _headline(safe, cap)
-        binding = "none" if np.isinf(best) else min(headlines, key=headlines.get)
-        at = metrics(best) if np.isfinite(best) else {"depth": [np.nan], "deceleration": [np.nan]}
-        step = float(points[2] / points[1] - 1.0)
-        record = {
-            "body": group.body,
-            "gravity_case": group.gravity_case,
-            "probe": group.probe,
-            "regolith": group.regolith,
-            f"max_{study.variable} [{unit}]": best,
-            "limited_by": binding,
-            "z_max_at_limit [m]": float(at["depth"][0]),
-            "peak_deceleration_at_limit [m/s2]": float(at["deceleration"][0]),
-        }
-        record.update({f"max_{study.variable}_by_{name} [{unit}]": value for name, value in headlines.items()})
-        record[f"safe_{study.variable} [{unit}]"] = format_intervals(safe, cap)
-        record["scan_step"] = step
-        record["basis"] = f"p{level:g} of {study.samples} draws" if draws is not None else "nominal"
-        record["status"] = _status(study.variable, safe, best, binding, cap, unit)
-        records.append(record)
+        basis = f"p{level:g} of {study.samples} draws" if draws is not None else "nominal"
+        records.append(_group_envelope(study, group, _metrics(study, model, group, sample, constants, level), basis))
     return pd.DataFrame.from_records(records)
+
+
+def _group_envelope(study, group, metrics, basis: str) -> dict:
+    """The envelope record of one group, with ``metrics`` its percentile curves (see :func:`_metrics`)."""
+    limits = {"depth": study.max_depth, "deceleration": study.max_deceleration}
+    limits = {name: value for name, value in limits.items() if value is not None}
+    unit = _UNITS[study.variable]
+    cap, floor = ENVELOPE_SPEED_CAP, ENVELOPE_SPEED_FLOOR
+    if study.variable == "drop_height":
+        cap, floor = cap**2 / (2.0 * group.gravity), floor**2 / (2.0 * group.gravity)
+    points = scan_points(cap, floor, study.envelope_resolution)
+    scanned = metrics(points)
+    per_limit = {}
+    for name, limit in limits.items():
+
+        def crossing(low, high, name=name, limit=limit):
+            return _refine(lambda value: float(metrics(value)[name][0]) - limit, low, high, group)
+
+        per_limit[name] = _safe_intervals(scanned[name] <= limit, points, crossing)
+    safe = None
+    for intervals in per_limit.values():
+        safe = intervals if safe is None else _intersection(safe, intervals)
+    headlines = {name: _headline(intervals, cap) for name, intervals in per_limit.items()}
+    best = _headline(safe, cap)
+    binding = "none" if np.isinf(best) else min(headlines, key=headlines.get)
+    at = metrics(best) if np.isfinite(best) else {"depth": [np.nan], "deceleration": [np.nan]}
+    record = {
+        "body": group.body,
+        "gravity_case": group.gravity_case,
+        "probe": group.probe,
+        "regolith": group.regolith,
+        f"max_{study.variable} [{unit}]": best,
+        "limited_by": binding,
+        "z_max_at_limit [m]": float(at["depth"][0]),
+        "peak_deceleration_at_limit [m/s2]": float(at["deceleration"][0]),
+    }
+    record.update({f"max_{study.variable}_by_{name} [{unit}]": value for name, value in headlines.items()})
+    record[f"safe_{study.variable} [{unit}]"] = format_intervals(safe, cap)
+    record["scan_step"] = float(points[2] / points[1] - 1.0)
+    record["basis"] = basis
+    record["status"] = _status(study.variable, safe, best, binding, cap, unit)
+    return record
 
 
 def _status(variable: str, safe, best: float, binding: str, cap: float, unit: str) -> str:
