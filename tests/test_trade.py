@@ -330,6 +330,7 @@ def test_cli_out_plot_and_json(capsys, tmp_path):
         "0.2",
         "--plot",
         str(plot),
+        "--force",  # the figure of the first run is there: one rule for every output
         "--layout",
         "wide",
     )

@@ -17,7 +17,7 @@ from astropy.table import Table
 
 from .._resources import catalog_dir
 from ..exceptions import CatalogError, InputError, UnknownNameError
-from ..physics.validation import REPRESENTABLE, check_representable
+from ..physics.validation import REPRESENTABLE, check_representable, readable_file
 from .records import Body, Probe, Regolith, Value
 
 KINDS = ("regolith", "bodies", "probes")
@@ -171,8 +171,10 @@ def detect_kind(table: Table, path: Path) -> str:
 def read_table(path: Path, kind: str | None = None) -> Table:
     """Read and validate one ECSV catalogue; every problem names the file, the row and the column."""
     path = Path(path)
-    if not path.is_file():
-        raise CatalogError(f"{path}: no such file")
+    try:
+        readable_file(path, "catalogue")
+    except InputError as exc:
+        raise CatalogError(str(exc)) from None
     try:
         table = Table.read(path, format="ascii.ecsv")
     except Exception as exc:  # astropy raises several types for malformed ECSV

@@ -11,7 +11,7 @@ import typer
 from ..catalogue import load_catalog
 from ..physics import load_model
 from ..workflows.calibrate import calibrate, load_experiments
-from ..workflows.tables import write_text_atomically
+from ..workflows.files import check_target, write_text_atomically
 from .app import app
 
 
@@ -26,8 +26,10 @@ def calibrate_command(
     out: Annotated[
         Path | None, typer.Option(help="Write the refitted model-constants TOML here (use with predict --model).")
     ] = None,
-    bootstrap: Annotated[int, typer.Option(min=0, help="Bootstrap resamples for the intervals.")] = 1000,
-    seed: Annotated[int, typer.Option(help="Seed of the bootstrap.")] = 0,
+    bootstrap: Annotated[
+        int, typer.Option(min=0, help="Bootstrap resamples for the intervals (0: none; else at least 20).")
+    ] = 1000,
+    seed: Annotated[int, typer.Option(min=0, help="Seed of the bootstrap.")] = 0,
     fracture_below: Annotated[
         float, typer.Option(help="Rows with Pi' below this are fitted with the fracture law.")
     ] = 1.0,
@@ -39,6 +41,8 @@ def calibrate_command(
     ] = None,
 ):
     """Refit C, alpha, the rigid plateau R and the d1 factor; bootstrap intervals; leave-one-material-out score."""
+    if out is not None:
+        check_target(out, force)  # before the fit, which takes seconds
     result = calibrate(
         load_experiments(load_catalog(catalog or []), data),
         load_model(model),

@@ -11,6 +11,7 @@ import typer
 
 from ..physics import load_model
 from ..physics.quantities import parse_quantity
+from ..workflows.files import check_target, write_figure
 from ..workflows.invert import invert
 from ..workflows.telemetry import read_telemetry
 from . import scene_options as so
@@ -42,15 +43,18 @@ def invert_command(
     method: Annotated[str, typer.Option(help="auto, linear, vz or trajectory.")] = "auto",
     samples: Annotated[int, typer.Option(min=100, help="Monte Carlo draws for the strength.")] = 4000,
     bootstrap: Annotated[
-        int, typer.Option(min=0, help="Residual-bootstrap refits for the standard errors (0: none).")
+        int, typer.Option(min=0, help="Residual-bootstrap refits for the standard errors (0: none; else at least 20).")
     ] = 0,
     plot: Annotated[Path | None, typer.Option(help="Write a figure: v(z), the record and the fit, residuals.")] = None,
-    seed: Annotated[int | None, typer.Option(help="Seed of the Monte Carlo.")] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite --plot if it exists.")] = False,
+    seed: Annotated[int | None, typer.Option(min=0, help="Seed of the Monte Carlo.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
     model: so.Model = None,
     catalog: so.Catalogs = None,
 ):
     """Fit a recorded touchdown for d1 and k and read off the strength of the regolith grains."""
+    if plot is not None:
+        check_target(plot, force)
     record = read_telemetry(file)
     speed = parse_quantity(impact_speed, u.m / u.s, "--impact-speed")
     scene = so.scene_from_options(  # the contact speed is replaced by the record's (or --impact-speed)
@@ -83,5 +87,5 @@ def invert_command(
     if plot is not None:
         from ..plots.invert import plot_inversion
 
-        plot_inversion(result, plot)
+        write_figure(plot_inversion(result), plot, force)
     typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())

@@ -10,6 +10,7 @@ import typer
 
 from ..physics import load_model
 from ..workflows import predict, predict_scenarios, read_scenarios
+from ..workflows.files import check_target, write_figure, write_text_atomically
 from . import scene_options as so
 from .app import app
 
@@ -29,7 +30,7 @@ def predict_command(
     d1: so.D1 = None,
     k: so.K = None,
     samples: Annotated[int, typer.Option(min=0, help="Monte Carlo draws over the uncertainties (0: none).")] = 0,
-    seed: Annotated[int | None, typer.Option(help="Seed of the Monte Carlo draws.")] = None,
+    seed: Annotated[int | None, typer.Option(min=0, help="Seed of the Monte Carlo draws.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON (SI values with units).")] = False,
     plot: Annotated[
         Path | None, typer.Option(help="Write a figure of z(t), v(z), a(t) to this file (.png, .pdf, .svg).")
@@ -45,18 +46,53 @@ def predict_command(
     out: Annotated[
         Path | None, typer.Option(help="Batch: write the results CSV here (default: standard output).")
     ] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite --plot, --trajectory or --out if they exist.")] = False,
 ):
     """Predict how a probe penetrates a body's surface (with no options: MASCOT on Ryugu)."""
+    for target in (plot, trajectory, out):  # refuse before any work
+        if target is not None:
+            check_target(target, force)
     if scenarios is not None:
+        given = {
+            "--body": body,
+            "--gravity": gravity,
+            "--probe": probe,
+            "--mass": mass,
+            "--diameter": diameter,
+            "--regolith": regolith,
+            "--friction": friction,
+            "--bulk-density": bulk_density,
+            "--grain-strength": grain_strength,
+            "--speed": speed,
+            "--d1": d1,
+            "--k": k,
+            "--seed": seed,
+            "--plot": plot,
+            "--trajectory": trajectory,
+            "--catalog": catalog or None,
+            "--samples": samples or None,
+            "--json": as_json or None,
+        }
+        ignored = [flag for flag, value in given.items() if value is not None]
+        if ignored:
+            raise typer.BadParameter(
+                f"{', '.join(ignored)} cannot be used with --scenarios: every scene comes from the file's columns "
+                "(the results are CSV; only --model and --out apply)",
+                param_hint="--scenarios",
+            )
         batch = predict_scenarios(read_scenarios(scenarios), load_model(model), source=str(scenarios))
         for problem in batch.problems:
             typer.echo(f"touchdown: warning: {scenarios}: {problem} (row flagged, not computed)", err=True)
-        text = batch.to_csv(out)
         if out is None:
-            typer.echo(text.rstrip("\n"))
+            typer.echo(batch.to_csv().rstrip("\n"))
         else:
+            write_text_atomically(out, batch.to_csv(), force)
             typer.echo(f"{len(batch.table)} scenarios written to {out} ({len(batch.problems)} bad cell(s))")
         return
+    if out is not None:
+        raise typer.BadParameter(
+            "--out is the output of --scenarios (batch); for one scene use --trajectory or --plot", param_hint="--out"
+        )
     scene = so.scene_from_options(
         catalog,
         body=body,
@@ -76,7 +112,7 @@ def predict_command(
     if plot is not None:
         from ..plots import plot_prediction
 
-        plot_prediction(result, plot)
+        write_figure(plot_prediction(result), plot, force)
     if trajectory is not None:
-        result.trajectory_table().to_csv(trajectory, index=False)
+        write_text_atomically(trajectory, result.trajectory_table().to_csv(index=False), force)
     typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())

@@ -10,7 +10,8 @@ import typer
 
 from ..catalogue import load_catalog
 from ..physics import load_model
-from ..plots.reproduce import plot_reproduction
+from ..plots.reproduce import FIGURES, plot_reproduction
+from ..workflows.files import check_folder_target, write_figure, write_text_atomically
 from ..workflows.reproduce import reproduce
 from .app import app
 
@@ -19,14 +20,17 @@ from .app import app
 def reproduce_command(
     out: Annotated[Path, typer.Option(help="Directory for the figures, table.md and table.csv.")] = Path("reproduce"),
     bootstrap: Annotated[int, typer.Option(min=0, help="Bootstrap resamples of the refit.")] = 1000,
-    seed: Annotated[int, typer.Option(help="Seed of the bootstrap.")] = 0,
+    seed: Annotated[int, typer.Option(min=0, help="Seed of the bootstrap.")] = 0,
     model: Annotated[Path | None, typer.Option(help="Model-constants file (default: the shipped one).")] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite the files of an earlier run in --out.")] = False,
 ):
     """Regenerate the seed's Figures 5, 7 and 8 and the z_max comparison of every Table 2 row."""
+    check_folder_target(out, (*FIGURES, "table.md", "table.csv"), force)
     result = reproduce(load_catalog(), load_model(model), bootstrap=bootstrap, seed=seed)
-    paths = plot_reproduction(result, out)
-    (out / "table.md").write_text(result.markdown() + "\n")
-    result.table.to_csv(out / "table.csv", index=False)
+    out.mkdir(exist_ok=True)
+    paths = [write_figure(figure, out / name, force) for name, figure in plot_reproduction(result).items()]
+    write_text_atomically(out / "table.md", result.markdown() + "\n", force)
+    write_text_atomically(out / "table.csv", result.table.to_csv(index=False), force)
     typer.echo(
         json.dumps(
             {

@@ -11,6 +11,7 @@ import typer
 from ..physics import load_model
 from ..physics.quantities import parse_quantity
 from ..workflows import predict
+from ..workflows.files import check_target, write_text_atomically
 from ..workflows.simulate import QUANTITIES, simulate
 from . import scene_options as so
 from .app import app
@@ -36,8 +37,9 @@ def simulate_command(
     noise: Annotated[str | None, typer.Option(help="One-sigma noise in the quantity's unit, e.g. '30 um'.")] = None,
     bias: Annotated[str | None, typer.Option(help="Constant offset in the quantity's unit.")] = None,
     pre_contact: Annotated[str, typer.Option(help="Free-fall record before contact, e.g. '5 ms' (bare: s).")] = "0 s",
-    seed: Annotated[int | None, typer.Option(help="Seed of the noise.")] = None,
+    seed: Annotated[int | None, typer.Option(min=0, help="Seed of the noise.")] = None,
     out: Annotated[Path | None, typer.Option(help="Write the CSV here (default: standard output).")] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite --out if it exists.")] = False,
     model: so.Model = None,
     catalog: so.Catalogs = None,
 ):
@@ -45,6 +47,8 @@ def simulate_command(
     if quantity not in QUANTITIES:
         raise typer.BadParameter(f"'{quantity}' is not one of {', '.join(QUANTITIES)}", param_hint="--quantity")
     unit = u.Unit(QUANTITIES[quantity])
+    if out is not None:
+        check_target(out, force)
     scene = so.scene_from_options(
         catalog,
         body=body,
@@ -70,8 +74,9 @@ def simulate_command(
         pre_contact=parse_quantity(pre_contact, u.s, "--pre-contact").value,
         seed=seed,
     )
-    text = record.table.to_csv(out, index=False)
+    text = record.table.to_csv(index=False)
     if out is None:
         typer.echo(text.rstrip("\n"))
     else:
+        write_text_atomically(out, text, force)
         typer.echo(f"{len(record.table)} samples of {quantity} written to {out}")

@@ -9,14 +9,16 @@ from contextlib import nullcontext
 from pathlib import Path
 from typing import Annotated
 
+import astropy.units as u
 import typer
 
 from ..catalogue import load_catalog
-from ..exceptions import InputError
 from ..physics import load_model
+from ..physics.quantities import parse_quantity
+from ..workflows.files import check_target, write_figure
 from ..workflows.study import build_grid, load_study
-from ..workflows.tables import FORMATS, write_table
-from ..workflows.trade import run_trade
+from ..workflows.tables import FORMATS, table_format, write_table
+from ..workflows.trade import MAX_EVALUATIONS, run_trade
 from . import scene_options as so
 from .app import app
 
@@ -60,7 +62,7 @@ def trade_command(
         Path | None, typer.Option("--file", help="Trade file (TOML) with the same keys; options override it.")
     ] = None,
     samples: Annotated[int | None, typer.Option(min=0, help="Monte Carlo draws per scene: 5/50/95 %.")] = None,
-    seed: Annotated[int | None, typer.Option(help="Seed of the Monte Carlo draws (default 0).")] = None,
+    seed: Annotated[int | None, typer.Option(min=0, help="Seed of the Monte Carlo draws (default 0).")] = None,
     max_depth: Annotated[str | None, typer.Option(help="Envelope: depth limit, e.g. '0.1 m'.")] = None,
     max_deceleration: Annotated[
         str | None, typer.Option(help="Envelope: peak-deceleration limit, e.g. '5 g0' or '40 m/s2'.")
@@ -77,7 +79,7 @@ def trade_command(
     layout: Annotated[str, typer.Option(help="long (one row per scene) or wide (a pivot for people).")] = "long",
     value: Annotated[str, typer.Option(help="Quantity of the wide layout's cells.")] = "z_max",
     plot: Annotated[Path | None, typer.Option(help="Write a figure here (.png, .pdf, .svg).")] = None,
-    force: Annotated[bool, typer.Option(help="Overwrite --out and its envelope file.")] = False,
+    force: Annotated[bool, typer.Option(help="Overwrite --out, its envelope file and --plot.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
     chunk_size: Annotated[int | None, typer.Option(min=1, help="Rows per chunk (memory; not results).")] = None,
     workers: Annotated[
@@ -86,6 +88,13 @@ def trade_command(
     scheduler: Annotated[
         str | None, typer.Option(help="Dask backend: 'local' or a scheduler address (needs touchdown[dask]).")
     ] = None,
+    max_evaluations: Annotated[
+        float,
+        typer.Option(help="Refuse a trade of more scene evaluations (rows x draws, envelope scan included)."),
+    ] = MAX_EVALUATIONS,
+    max_memory: Annotated[
+        str, typer.Option(help="Refuse a trade whose estimated memory is larger, e.g. '8 GiB' (bare: bytes).")
+    ] = "2 GiB",
     model: so.Model = None,
     catalog: so.Catalogs = None,
 ):
@@ -110,38 +119,53 @@ def trade_command(
         percentile=percentile,
         envelope_resolution=envelope_resolution,
     )
+    limits = study.max_depth is not None or study.max_deceleration is not None
+    beside = None if out is None else out.with_name(f"{out.stem}_envelope{out.suffix}")
+    for target in (out, beside if limits else None, plot):  # refuse before any work, and before either file
+        if target is not None:
+            check_target(target, force)
+    if out is not None:
+        table_format(out, fmt)
     grid = build_grid(catalogue, study)
+    # the rows stream to --out unless the whole table is needed in memory (wide layout, a figure, JSON)
+    stream = out is not None and layout == "long" and plot is None and not as_json
+    constants = load_model(model)
+    meta = {"touchdown": "trade", "model": constants.name, "samples": study.samples, "seed": study.seed}
     bar = _progress_bar(len(grid))
     with bar or nullcontext():
         task = bar.add_task("trade", total=len(grid)) if bar else None
         result = run_trade(
             grid,
-            load_model(model),
+            constants,
             chunk_size=chunk_size,
             workers=workers or os.cpu_count() or 1,
             scheduler=scheduler,
             progress=(lambda done, total: bar.update(task, completed=done)) if bar else None,
+            out=out if stream else None,
+            fmt=fmt,
+            force=force,
+            meta=meta,
+            max_evaluations=max_evaluations,
+            max_memory=parse_quantity(max_memory, u.byte, "--max-memory").to_value(u.byte),
         )
-    table = result.wide(value) if layout == "wide" else result.table
     if out is not None:
-        beside = out.with_name(f"{out.stem}_envelope{out.suffix}")
-        for target in (out, beside) if result.envelope is not None else (out,):
-            if target.exists() and not force:  # refuse before writing either file
-                raise InputError(f"{target} exists: give --force to overwrite it")
-        meta = {"touchdown": "trade", "model": result.model, "samples": result.samples, "seed": result.seed}
-        written = write_table(table, out, fmt, force=force, meta=meta)
-        typer.echo(f"{len(table)} rows written to {out} ({written}, {layout})", err=True)
+        rows = result.rows
+        if not stream:
+            table = result.wide(value) if layout == "wide" else result.table
+            write_table(table, out, fmt, force=force, meta=meta)
+            rows = len(table)
+        typer.echo(f"{rows} rows written to {out} ({table_format(out, fmt)}, {layout})", err=True)
         if result.envelope is not None:
             write_table(result.envelope, beside, fmt, force=force, meta=meta)
             typer.echo(f"design envelope written to {beside}", err=True)
     if plot is not None:
         from ..plots.trade import plot_trade
 
-        plot_trade(result, plot, study.max_depth, study.max_deceleration)
+        write_figure(plot_trade(result, study.max_depth, study.max_deceleration), plot, force)
     if as_json:
         typer.echo(json.dumps(result.to_dict(), indent=1))
     elif out is None:
-        typer.echo(result.report() if layout == "long" else table.to_string(index=False))
+        typer.echo(result.report() if layout == "long" else result.wide(value).to_string(index=False))
     else:
         for note in result.notes:
             typer.echo(f"note: {note}", err=True)

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from .._resources import catalog_dir
 from ..exceptions import InputError
+from .validation import read_text
 
 DEFAULT_MODEL = "okubo2022.toml"
 
@@ -54,10 +55,11 @@ def read_toml(path: str | Path, what: str) -> dict:
     """The TOML document at ``path``; :class:`InputError` names ``what`` (e.g. 'model file') if it is missing or
     malformed."""
     path = Path(path)
+    if not path.exists():
+        raise InputError(f"{what} {path} does not exist")
+    text = read_text(path, what)
     try:
-        return tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise InputError(f"{what} {path} does not exist") from None
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{what} {path} is not valid TOML: {exc}") from None
 

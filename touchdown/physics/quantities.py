@@ -7,10 +7,35 @@ import re
 import astropy.units as u
 from astropy.constants import g0
 
-from ..exceptions import QuantityFormatError
+from ..exceptions import InputError, QuantityFormatError
 
 #: Units astropy does not know by these names.
 _EXTRA_UNITS = {"g0": g0.value * u.m / u.s**2, "g_0": g0.value * u.m / u.s**2}
+
+
+_HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[(.*)\])?\s*$")
+
+
+def parse_unit(text: str, name: str = "unit") -> u.UnitBase:
+    """An astropy unit from its name, with ``g0`` (standard gravity) besides astropy's own; ``name`` says where
+    the unit was written, for the error."""
+    text = text.strip()
+    if text in _EXTRA_UNITS:
+        return _EXTRA_UNITS[text].unit * _EXTRA_UNITS[text].value
+    try:
+        return u.Unit(text)
+    except ValueError:
+        raise InputError(f"{name}: unknown unit '{text}'") from None
+
+
+def split_header(text: str) -> tuple[str, str | None] | None:
+    """A column header 'name [unit]' -> ('name', 'unit'); 'name' -> ('name', None); None if it is not of that form
+    (the one parser of the headers of batch files, telemetry and tables)."""
+    match = _HEADER.match(str(text))
+    if match is None:
+        return None
+    unit = match.group(2)
+    return match.group(1), None if unit is None else unit.strip()
 
 
 _NUMBER = re.compile(r"^([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*)$")
@@ -36,10 +61,9 @@ def parse_quantity(text: str | None, unit: u.UnitBase, name: str) -> u.Quantity 
         raise QuantityFormatError(f"{name}: '{text}' is not a number followed by a unit (e.g. '1.5 {unit:s}')")
     value, unit_text = float(match.group(1)), match.group(2).strip()
     try:
-        given = _EXTRA_UNITS[unit_text] if unit_text in _EXTRA_UNITS else u.Unit(unit_text)
-    except ValueError:
-        raise QuantityFormatError(f"{name}: unknown unit '{unit_text}'") from None
-    quantity = value * given
+        quantity = value * parse_unit(unit_text, name)
+    except InputError as exc:  # on the command line: a usage error
+        raise QuantityFormatError(str(exc)) from None
     if not quantity.unit.is_equivalent(unit):
         kind = unit.physical_type if unit != u.one else "dimensionless"
         raise QuantityFormatError(f"{name}: '{text}' is not a {kind} (expected a value convertible to {unit:s})")
@@ -52,4 +76,4 @@ def parse_number(text: str | None, name: str) -> float | None:
     return None if q is None else float(q.value)
 
 
-__all__ = ["QuantityFormatError", "parse_number", "parse_quantity", "split_number"]
+__all__ = ["QuantityFormatError", "parse_number", "parse_quantity", "parse_unit", "split_header", "split_number"]

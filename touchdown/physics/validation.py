@@ -3,6 +3,8 @@ input inside the range the kernels represent and every result finite before it i
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import astropy.units as u
 import numpy as np
 
@@ -82,6 +84,34 @@ def require_finite(what: str, **values) -> None:
                 f"{what}: {name} came out as {shown:g}; no result is reported (the inputs lie where the numerics "
                 "lose precision: please report the scene)"
             )
+
+
+def readable_file(path: str | Path, what: str = "file") -> Path:
+    """``path`` as a Path if it is a file that can be read: :class:`InputError` naming it (and ``what`` it should
+    be) if it is missing, a folder, or unreadable."""
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder, not a {what}")
+    if not path.is_file():
+        raise InputError(f"{path}: no such file")
+    try:
+        with path.open("rb") as handle:
+            handle.read(1)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    return path
+
+
+def read_text(path: str | Path, what: str = "file") -> str:
+    """The UTF-8 text of a file (:func:`readable_file`); a file in another encoding is an :class:`InputError` naming
+    the file and where the first undecodable byte is."""
+    path = readable_file(path, what)
+    data = path.read_bytes()
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise InputError(f"{path}: not UTF-8 text (byte {exc.start}, line {line}): save the {what} as UTF-8") from None
 
 
 def _show(number, unit) -> str:

@@ -2,32 +2,20 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
+from ._figure import subplots
 
-def _save(fig, path: Path) -> Path:
-    """Write ``fig`` to ``path`` (PNG, 120 dpi) and close it."""
-    import matplotlib.pyplot as plt
-
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+#: The charts of :func:`plot_bench`, by file name.
+FIGURES = ("bench_pareto.png", "bench_stability.png", "bench_inverse.png")
 
 
-def plot_bench(result, directory: str | Path) -> list[Path]:
-    """Write bench_pareto.png, bench_stability.png and bench_inverse.png into ``directory``."""
-    import matplotlib
+def plot_bench(result) -> dict:
+    """The charts of a bench run (speed-accuracy front, stability map, inverse methods) as matplotlib Figures, by
+    the file names of :data:`FIGURES`."""
+    figures = {}
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    paths = []
-
-    fig, ax = plt.subplots(figsize=(7, 5), constrained_layout=True)
+    fig, ax = subplots(figsize=(7, 5))
     for m in result.forward:
         error = m.max_error if np.isfinite(m.max_error) else 1.0
         ax.loglog(m.seconds_per_scene, max(error, 1e-17), "o" if np.isfinite(m.max_error) else "x")
@@ -40,13 +28,13 @@ def plot_bench(result, directory: str | Path) -> list[Path]:
         ylabel="max relative error (z_max, t_stop, peak); x: failed",
         title="Forward methods: speed against accuracy",
     )
-    paths.append(_save(fig, directory / "bench_pareto.png"))
+    figures["bench_pareto.png"] = fig
 
     names = [k for k in result.grid if k != "axes"]
     gravity_axis, depth_axis = result.grid["axes"]
     columns = min(4, len(names))
     rows = -(-len(names) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.6 * rows), squeeze=False, constrained_layout=True)
+    fig, axes = subplots(rows, columns, figsize=(4.2 * columns, 3.6 * rows), squeeze=False)
     for ax in axes.ravel()[len(names) :]:
         ax.set_axis_off()
     for ax, name in zip(axes.ravel(), names, strict=False):
@@ -62,9 +50,9 @@ def plot_bench(result, directory: str | Path) -> list[Path]:
         share = float(np.mean(result.grid[name]))
         ax.set(xlabel="log10 g d1 / v0^2", ylabel="log10 k d1^2 / (2 m v0^2)")
         ax.set_title(f"{name}: {share:.0%} failed (red)", fontsize=9)
-    paths.append(_save(fig, directory / "bench_stability.png"))
+    figures["bench_stability.png"] = fig
 
-    fig, ax = plt.subplots(figsize=(7, 5), constrained_layout=True)
+    fig, ax = subplots(figsize=(7, 5))
     markers = {"linear": "s", "vz": "^", "trajectory": "o"}
     for row in result.inverse:
         ax.loglog(row["seconds"], max(row["log_error"], 1e-4), markers[row["method"]], alpha=0.7, label=row["method"])
@@ -76,5 +64,5 @@ def plot_bench(result, directory: str | Path) -> list[Path]:
         ylabel="median |log10(Y_g estimate / truth)|",
         title="Inverse methods across noise and frame rate",
     )
-    paths.append(_save(fig, directory / "bench_inverse.png"))
-    return paths
+    figures["bench_inverse.png"] = fig
+    return figures

@@ -2,26 +2,20 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from ..workflows.fitting import kinematics, model_quantity
 from ..workflows.simulate import sample_motion
+from ._figure import subplots
 
 
-def plot_inversion(inversion, path: str | Path) -> Path:
-    """Write a three-panel figure of ``inversion`` (a :class:`~touchdown.workflows.invert.Inversion`) to ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+def plot_inversion(inversion):
+    """A three-panel matplotlib Figure of ``inversion`` (a :class:`~touchdown.workflows.invert.Inversion`)."""
     record, contact, fit, scene = inversion.record, inversion.contact, inversion.fit, inversion.scene
     mass, gravity, accelerometer = scene.mass, scene.gravity, inversion.accelerometer
     window = (record.time >= contact.time) & (record.time <= contact.stop_time)
     dense = np.linspace(contact.time, contact.stop_time, 400)
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
+    fig, axes = subplots(1, 3, figsize=(13, 3.8))
     try:
         _, z, v, _ = kinematics(record, contact, gravity, accelerometer)
         axes[0].plot(1e3 * z, v, ".", ms=3, label="record (reconstructed)")
@@ -50,7 +44,4 @@ def plot_inversion(inversion, path: str | Path) -> Path:
         "unidentifiable": "Y_g unidentifiable",
     }[s.regime]
     fig.suptitle(f"d1 = {fit.d1:.3g} m, k = {fit.k:.3g} kg/s2; {label}", fontsize=10)
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return fig

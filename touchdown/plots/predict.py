@@ -2,21 +2,15 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import astropy.units as u
 
+from ._figure import subplots
 
-def plot_prediction(prediction, path: str | Path) -> Path:
-    """Write a three-panel figure (z(t), v(z), a(t)) of ``prediction`` to ``path`` (format from the extension)."""
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    path = Path(path)
+def plot_prediction(prediction):
+    """A three-panel matplotlib Figure (z(t), v(z), a(t)) of ``prediction``."""
     path_data = prediction.trajectory()
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), constrained_layout=True)
+    fig, axes = subplots(1, 3, figsize=(12, 3.8))
     title = f"{prediction.regime}; z_max = {prediction.z_max.to(u.mm):.3g}, t_stop = {prediction.t_stop:.3g}"
     if not path_data:
         for ax in axes:
@@ -34,6 +28,4 @@ def plot_prediction(prediction, path: str | Path) -> Path:
         axes[2].plot(t, -a)
         axes[2].set(xlabel="time since contact [s]", ylabel="deceleration [m/s$^2$]", title="deceleration(t)")
     fig.suptitle(title, fontsize=10)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return fig

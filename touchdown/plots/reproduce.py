@@ -2,34 +2,25 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
+from ._figure import colormap, subplots
 
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+#: The figures of :func:`plot_reproduction`, by file name.
+FIGURES = ("fig5_zmax.png", "fig7_d1_k.png", "fig8_scaling.png")
 
 
 def _targets(table):
     return list(dict.fromkeys(table["target"]))
 
 
-def plot_reproduction(reproduction, directory: str | Path) -> list[Path]:
-    """Write fig5_zmax.png, fig7_d1_k.png and fig8_scaling.png into ``directory``; returns their paths."""
-    plt = _pyplot()
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
+def plot_reproduction(reproduction) -> dict:
+    """The seed's Figures 5, 7 and 8 as matplotlib Figures, by the file names of :data:`FIGURES`."""
     table = reproduction.table
-    colours = dict(zip(_targets(table), plt.cm.viridis(np.linspace(0, 0.9, len(_targets(table)))), strict=True))
-    paths = []
+    colours = dict(zip(_targets(table), colormap("viridis")(np.linspace(0, 0.9, len(_targets(table)))), strict=True))
+    figures = {}
 
-    fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
+    fig, ax = subplots(figsize=(6, 4.5))
     for name in _targets(table):
         rows = table[table["target"] == name]
         ax.plot(rows["contact_speed [m/s]"], 1e3 * rows["z_max [m]"], "o", color=colours[name], label=name)
@@ -43,11 +34,9 @@ def plot_reproduction(reproduction, directory: str | Path) -> list[Path]:
         title="Fig. 5: measured (points), predicted from the catalogue (lines)",
     )
     ax.legend(fontsize=7, ncol=2)
-    paths.append(directory / "fig5_zmax.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    figures["fig5_zmax.png"] = fig
 
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    fig, axes = subplots(1, 2, figsize=(10, 4))
     for name in _targets(table):
         rows = table[(table["target"] == name) & table["d1 [m]"].notna()]
         axes[0].plot(rows["contact_speed [m/s]"], 1e3 * rows["d1 [m]"], "o", color=colours[name], label=name)
@@ -57,12 +46,10 @@ def plot_reproduction(reproduction, directory: str | Path) -> list[Path]:
     axes[0].set(xlabel="$v_0$ [m/s]", ylabel="$d_1$ [mm]", title="Fig. 7a: $d_1$ (dashed: $d_{1s}$)")
     axes[1].set(xlabel="$v_0$ [m/s]", ylabel="$k$ [kg/s$^2$]", title="Fig. 7b: $k$ (dashed: $k_s$)", yscale="log")
     axes[0].legend(fontsize=7)
-    paths.append(directory / "fig7_d1_k.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    figures["fig7_d1_k.png"] = fig
 
     cal, model = reproduction.calibration.constants, reproduction.model
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4), constrained_layout=True)
+    fig, axes = subplots(1, 3, figsize=(14, 4))
     fitted = table[table["d1 [m]"].notna()]
     pi = np.logspace(-4, 3, 200)
     for name in _targets(fitted):
@@ -91,7 +78,5 @@ def plot_reproduction(reproduction, directory: str | Path) -> list[Path]:
     axes[1].set(title="Fig. 8b (linear)", ylim=(0, 25))
     axes[2].set(title="Fig. 8b (log-log)")
     axes[2].legend(fontsize=7)
-    paths.append(directory / "fig8_scaling.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
-    return paths
+    figures["fig8_scaling.png"] = fig
+    return figures

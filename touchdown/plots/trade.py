@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
+
+from ._figure import colormap, subplots
 
 #: Most (body, probe) panels drawn side by side; a larger study is drawn for its first ones, and the title says so.
 MAX_PANELS = 6
@@ -13,37 +13,27 @@ MAX_ANNOTATED_COLUMNS = 8
 _STYLES = {"nominal": "-", "min": ":", "max": "--"}
 
 
-def plot_trade(result, path: str | Path, max_depth: float | None = None, max_deceleration: float | None = None) -> Path:
-    """Write the figure of a :class:`~touchdown.workflows.trade.TradeResult` to ``path`` (format from the extension).
+def plot_trade(result, max_depth: float | None = None, max_deceleration: float | None = None):
+    """The matplotlib Figure of a :class:`~touchdown.workflows.trade.TradeResult`.
 
     Several swept values: one column of panels per body and probe, z_max (top) and peak deceleration in g0 (bottom)
     against the swept quantity, one line per regolith (line style: gravity case), the 5-95 % band with Monte Carlo,
     and the limits as dashed lines. One swept value: heatmaps of z_max and peak deceleration, probe by regolith.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     table = result.table
     swept = next(c for c in table.columns if c.startswith(result.variable + " ["))
     if table[swept].nunique() > 1:
-        fig = _lines(plt, result, swept, max_depth, max_deceleration)
-    else:
-        fig = _heatmaps(plt, result)
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+        return _lines(result, swept, max_depth, max_deceleration)
+    return _heatmaps(result)
 
 
-def _lines(plt, result, swept, max_depth, max_deceleration):
+def _lines(result, swept, max_depth, max_deceleration):
     table = result.table
     pairs = list(dict.fromkeys(zip(table["body"], table["probe"], strict=True)))
     shown = pairs[:MAX_PANELS]
-    fig, axes = plt.subplots(2, len(shown), figsize=(4.2 * len(shown), 7), squeeze=False, constrained_layout=True)
+    fig, axes = subplots(2, len(shown), figsize=(4.2 * len(shown), 7), squeeze=False)
     regoliths = list(dict.fromkeys(table["regolith"]))
-    colors = {name: plt.cm.tab20(i % 20) for i, name in enumerate(regoliths)}
+    colors = {name: colormap("tab20")(i % 20) for i, name in enumerate(regoliths)}
     g0 = 9.80665
     for column, (body, probe) in enumerate(shown):
         part = table[(table["body"] == body) & (table["probe"] == probe)]
@@ -79,12 +69,12 @@ def _lines(plt, result, swept, max_depth, max_deceleration):
     return fig
 
 
-def _heatmaps(plt, result):
+def _heatmaps(result):
     """Heatmaps by probe and regolith, a row per body (first gravity case), z_max and peak deceleration."""
     table = result.table[result.table["gravity_case"] == result.table["gravity_case"].iloc[0]]
     bodies = list(dict.fromkeys(table["body"]))[:MAX_PANELS]
     height = 1.5 + 0.45 * table["probe"].nunique()
-    fig, axes = plt.subplots(len(bodies), 2, figsize=(12, height * len(bodies)), squeeze=False, constrained_layout=True)
+    fig, axes = subplots(len(bodies), 2, figsize=(12, height * len(bodies)), squeeze=False)
     quantities = (("z_max [m]", "z_max [m]", 1.0), ("peak_deceleration [m/s2]", "peak deceleration [g0]", 1 / 9.80665))
     for row, body in enumerate(bodies):
         part = table[table["body"] == body]

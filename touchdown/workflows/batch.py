@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import re
+import io
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -14,8 +14,9 @@ from ..exceptions import InputError
 from ..kernels import penetration
 from ..physics.constants import ModelConstants
 from ..physics.drag import drag_parameters, strength_regime
+from ..physics.quantities import parse_unit, split_header
+from ..physics.validation import read_text
 
-_HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[(.*)\])?\s*$")
 #: Input columns: SI unit, and whether zero is allowed.
 COLUMNS = {
     "mass": (u.kg, False),
@@ -56,18 +57,20 @@ class BatchResult:
 
 
 def _parse_headers(frame: pd.DataFrame, source: str) -> dict[str, tuple[str, float]]:
-    """Map physical column name -> (header, factor to SI); other columns (e.g. 'name') pass through."""
+    """Map physical column name -> (header, factor to SI); other columns (e.g. 'name') pass through. A column
+    given twice (``mass [kg]`` and ``mass [g]``) or a dimensional one without a unit is an error."""
     found = {}
     for header in frame.columns:
-        match = _HEADER.match(str(header))
-        if not match or match.group(1) not in COLUMNS:
+        parts = split_header(str(header))
+        if parts is None or parts[0] not in COLUMNS:
             continue
-        name, unit_text = match.group(1), (match.group(2) or "").strip()
+        name, unit_text = parts
         unit, _ = COLUMNS[name]
-        try:
-            given = u.Unit(unit_text) if unit_text else unit
-        except ValueError:
-            raise InputError(f"{source}: column '{header}': unknown unit '{unit_text}'") from None
+        if name in found:
+            raise InputError(f"{source}: columns '{found[name][0]}' and '{header}' both give {name}: keep one")
+        if not unit_text and unit != u.one:
+            raise InputError(f"{source}: column '{header}' has no unit (write it as '{name} [{unit:s}]')")
+        given = parse_unit(unit_text, f"{source}: column '{header}'") if unit_text else unit
         if not given.is_equivalent(unit):
             raise InputError(f"{source}: column '{header}': unit '{unit_text}' is not convertible to {unit:s}")
         found[name] = (header, given.to(unit))
@@ -149,10 +152,8 @@ def predict_scenarios(frame: pd.DataFrame, model: ModelConstants, source: str = 
 
 def read_scenarios(path: str | Path) -> pd.DataFrame:
     """Read a scenario CSV (strings kept as given so that bad cells can be reported)."""
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{path}: no such file")
+    text = read_text(path, "scenario file")
     try:
-        return pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
+        return pd.read_csv(io.StringIO(text), dtype=str, keep_default_na=False, skipinitialspace=True)
     except pd.errors.EmptyDataError:
         raise InputError(f"{path}: no scenarios (the file is empty)") from None

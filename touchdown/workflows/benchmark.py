@@ -144,34 +144,68 @@ TRADE_CASES = (
 )
 
 
+#: Streaming: one group (MASCOT on Ryugu) at 10^6 and 10^7 speeds, to CSV and to Parquet.
+STREAM_CASES = tuple(
+    (fmt, rows, ["--probe", "mascot", "--body", "ryugu", "--speed", f"0.01:1:{rows} m/s"])
+    for fmt in ("csv", "parquet")
+    for rows in (10**6, 10**7)
+)
+#: Runs `touchdown ARGS` in this process and reports its own peak resident memory on stderr.
+_PEAK_OF_ONE_RUN = (
+    "import resource, sys\n"
+    "from touchdown.cli import main\n"
+    "code = main(sys.argv[1:])\n"
+    "print('peak_kb', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)\n"
+    "sys.exit(code)\n"
+)
+
+
+def _run_measured(args: list[str]) -> tuple[float, float]:
+    """(seconds, peak MB) of `touchdown ARGS` in a fresh process of its own."""
+    import subprocess
+    import sys
+
+    start = time.perf_counter()
+    done = subprocess.run([sys.executable, "-c", _PEAK_OF_ONE_RUN, *args], check=True, capture_output=True, text=True)
+    seconds = time.perf_counter() - start
+    peak = next(int(line.split()[1]) for line in done.stderr.splitlines() if line.startswith("peak_kb"))
+    return seconds, peak / 1024
+
+
+def stream_memory(folder) -> list[tuple[str, int, float, float]]:
+    """Each of :data:`STREAM_CASES` end to end in a fresh process: (format, rows, seconds, peak MB)."""
+    from pathlib import Path
+
+    results = []
+    for fmt, rows, args in STREAM_CASES:
+        out = Path(folder) / f"stream.{fmt}"
+        seconds, peak = _run_measured(["trade", *args, "--out", str(out), "--force"])
+        out.unlink()
+        results.append((fmt, rows, seconds, peak))
+    return results
+
+
+def stream_markdown(results) -> str:
+    """The streaming benchmark as a table, with the ratio of the peak memory at 10^7 rows to that at 10^6."""
+    lines = ["| streamed to | rows | time [s] | peak memory [MB] (goal 2048) | peak / peak at 10^6 rows (goal 1.5) |"]
+    lines.append("|---|---|---|---|---|")
+    first = {fmt: peak for fmt, rows, _, peak in results if rows == 10**6}
+    for fmt, rows, seconds, peak in results:
+        lines.append(f"| {fmt} | {rows:.0e} | {seconds:.1f} | {peak:.0f} | {peak / first[fmt]:.2f} |")
+    lines.append("\nOne group (MASCOT on Ryugu) at evenly spaced speeds, `touchdown trade ... --out FILE`, fresh process.")
+    return "\n".join(lines)
+
+
 def trade_speed(folder, workers: int | None = None) -> list[tuple[str, int, float, float, float]]:
     """Run each of :data:`TRADE_CASES` end to end as ``touchdown trade ... --out FILE.csv`` in a fresh process
     (start-up, catalogue, evaluation and writing included); returns (label, rows, seconds, peak MB, goal)."""
-    import resource
-    import subprocess
-    import sys
     from pathlib import Path
 
     workers = workers or os.cpu_count() or 1
     results = []
     for i, (label, args, goal) in enumerate(TRADE_CASES):
         out = Path(folder) / f"trade_{i}.csv"
-        command = [
-            sys.executable,
-            "-m",
-            "touchdown",
-            "trade",
-            *args,
-            "--out",
-            str(out),
-            "--force",
-            "--workers",
-            str(workers),
-        ]
-        start = time.perf_counter()
-        subprocess.run(command, check=True, capture_output=True)
-        seconds = time.perf_counter() - start
-        peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024  # kB -> MB, largest child so far
+        seconds, peak = _run_measured(["trade", *args, "--out", str(out), "--force", "--workers", str(workers)])
         with open(out) as handle:
             rows = sum(1 for _ in handle) - 1
         out.unlink()
@@ -199,7 +233,9 @@ def main(argv=None) -> None:
     parser.add_argument("--scenes", type=int, default=10**6)
     parser.add_argument("--ivp-scenes", type=int, default=200)
     parser.add_argument("--out", default=None, help="write the Markdown table here")
-    parser.add_argument("--trade", action="store_true", help="also run the trade-table benchmarks (about a minute)")
+    parser.add_argument(
+        "--trade", action="store_true", help="also run the trade-table and streaming benchmarks (about three minutes)"
+    )
     options = parser.parse_args(argv)
     speed = forward_speed(options.scenes, options.ivp_scenes)
     table = speed.markdown()
@@ -214,6 +250,7 @@ def main(argv=None) -> None:
 
         with tempfile.TemporaryDirectory() as folder:
             table += "\n\n" + trade_markdown(trade_speed(folder), speed.kernel_per_scene)
+            table += "\n\n" + stream_markdown(stream_memory(folder))
     if options.out:
         with open(options.out, "w") as handle:
             handle.write(table + "\n")

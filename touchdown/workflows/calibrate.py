@@ -25,6 +25,7 @@ from ..exceptions import ConvergenceError, InputError
 from ..kernels import penetration
 from ..physics.constants import ModelConstants
 from ..physics.drag import drag_parameters
+from ..physics.validation import readable_file
 
 DEFAULT_EXPERIMENTS = "okubo2022_table2.ecsv"
 _COLUMNS = {"target": None, "contact_speed": u.m / u.s, "z_max": u.m, "d1": u.m, "k": u.kg / u.s**2}
@@ -81,11 +82,23 @@ class Experiments:
         return Experiments(source=self.source, mass=self.mass, diameter=self.diameter, gravity=self.gravity, **arrays)
 
 
+#: What each numeric column of a drop table must hold, checked row by row before any fit.
+_ROW_RULES = {
+    "contact_speed": "positive",
+    "z_max": "positive",
+    "d1": "positive or missing",
+    "k": "positive or missing",
+    "contact_speed_err": "nonnegative",
+    "k_err": "nonnegative",
+}
+#: Fewest bootstrap resamples that give a 95 % interval (the 2.5 % tail then holds at least half a draw).
+MIN_BOOTSTRAP = 20
+
+
 def load_experiments(catalog: Catalog, path: str | Path | None = None) -> Experiments:
     """Read a drop table (default: the seed's Table 2); targets are looked up in the regolith catalogue."""
     path = Path(path) if path is not None else catalog_dir() / "experiments" / DEFAULT_EXPERIMENTS
-    if not path.is_file():
-        raise InputError(f"{path}: no such file")
+    readable_file(path, "drop table")
     try:
         table = Table.read(path, format="ascii.ecsv")
     except Exception as exc:
@@ -111,6 +124,19 @@ def load_experiments(catalog: Catalog, path: str | Path | None = None) -> Experi
             return np.full(len(table), default)
         return np.asarray(table[column].quantity.to_value(unit), float)
 
+    for column, rule in _ROW_RULES.items():
+        if column not in table.colnames:
+            continue
+        if table[column].dtype.kind not in "fiu":
+            raise InputError(f"{path}: column '{column}' is not numeric")
+        values = np.asarray(table[column], float)
+        bad = np.isinf(values) | ((values < 0) if rule == "nonnegative" else (values <= 0))  # NaN compares False
+        if rule == "positive":
+            bad |= np.isnan(values)
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            need = {"positive": "> 0", "positive or missing": "> 0 (or missing: not fitted)", "nonnegative": ">= 0"}
+            raise InputError(f"{path}: row {row + 1}, column '{column}': {values[row]:g} must be {need[rule]}")
     grains = [catalog.get("regolith", str(name)) for name in table["target"]]
 
     def grain(attr, unit, error=False):
@@ -305,7 +331,15 @@ class Calibration:
 def calibrate(
     data: Experiments, model: ModelConstants, bootstrap: int = 1000, seed: int | None = 0, fracture_below: float = 1.0
 ) -> Calibration:
-    """Fit the constants on ``data``, bootstrap them over rows, and cross-validate by material."""
+    """Fit the constants on ``data``, bootstrap them over rows, and cross-validate by material.
+
+    ``bootstrap`` is 0 (no intervals) or at least ``MIN_BOOTSTRAP``; ``fracture_below`` a positive finite Pi'."""
+    if not (np.isfinite(fracture_below) and fracture_below > 0):
+        raise InputError(f"fracture_below must be a positive finite Pi', got {fracture_below:g}")
+    if 0 < bootstrap < MIN_BOOTSTRAP:
+        raise InputError(
+            f"bootstrap = {bootstrap} resamples cannot give a 95 % interval: give at least {MIN_BOOTSTRAP}, or 0 for none"
+        )
     point = fit_constants(data, model, fracture_below)
     rng = np.random.default_rng(seed)
     fitted = np.flatnonzero(data.fitted)

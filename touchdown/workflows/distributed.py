@@ -8,6 +8,9 @@ from __future__ import annotations
 
 from ..exceptions import InputError
 
+#: Seconds to wait for a scheduler to answer, and for it to have a worker, before giving up with a message.
+CONNECT_TIMEOUT = 30.0
+
 
 class DaskExecutor:
     """A context manager around a dask.distributed client: ``scheduler`` is 'local' (a LocalCluster on this
@@ -25,7 +28,20 @@ class DaskExecutor:
             self._cluster = LocalCluster(n_workers=workers, processes=processes, threads_per_worker=1)
             self.client = Client(self._cluster)
         else:
-            self.client = Client(scheduler)
+            try:
+                self.client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+            except (OSError, TimeoutError) as exc:
+                raise InputError(
+                    f"no Dask scheduler answered at {scheduler} within {CONNECT_TIMEOUT:g} s ({exc})"
+                ) from None
+            try:
+                self.client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
+            except TimeoutError:
+                self.client.close()
+                raise InputError(
+                    f"the Dask scheduler at {scheduler} has no workers after {CONNECT_TIMEOUT:g} s: start some "
+                    "(dask worker ADDRESS) or run without --scheduler"
+                ) from None
 
     def submit(self, function, *args):
         """Run ``function(*args)`` on a worker; returns a future (``.result()``)."""

@@ -48,6 +48,10 @@ def _one(text: str, default_unit: str, unit: u.UnitBase, name: str) -> float:
     return float(parse_quantity(item, unit, name).value)
 
 
+#: Most values one list or range may give (8 bytes each, allocated before any work): 2e7 is 160 MB.
+MAX_VALUES = 20_000_000
+
+
 def parse_values(spec, unit: u.UnitBase, name: str, *, allow_zero: bool = True) -> np.ndarray:
     """The values of a list or range specification, in ``unit`` (SI), as a 1-d float array in the order given.
 
@@ -110,6 +114,11 @@ def _parse_range(text: str, logarithmic: bool, unit: u.UnitBase, name: str) -> n
         raise InputError(f"{name}: the count in '{form}' must be an integer, got '{count_text}'") from None
     if count < 1:
         raise InputError(f"{name}: the count in '{form}' must be at least 1, got {count}")
+    if count > MAX_VALUES:
+        raise InputError(
+            f"{name}: {count} values asked for, more than the {MAX_VALUES:.0e} one list may hold "
+            f"({8 * count / 2**30:.2g} GiB before any work): split the study into several"
+        )
     if stop < start:
         raise InputError(f"{name}: stop {stop:g} is below start {start:g} in '{text}'")
     if count == 1 and stop != start:

@@ -17,6 +17,8 @@ from .telemetry import Record
 
 #: The free fall before contact disagrees with the given gravity beyond this many standard errors, and this share.
 FREE_FALL_SIGMAS = 4.0
+#: Fewest residual-bootstrap refits that estimate a standard error.
+MIN_BOOTSTRAP = 20
 FREE_FALL_RTOL = 0.02
 
 #: Why ``--method auto`` picks what it picks.
@@ -136,6 +138,10 @@ def invert(
     """
     if method != "auto" and method not in METHODS:
         raise InputError(f"method must be auto or one of {', '.join(METHODS)}, got '{method}'")
+    if 0 < bootstrap < MIN_BOOTSTRAP:
+        raise InputError(
+            f"bootstrap = {bootstrap} refits cannot estimate a standard error: give at least {MIN_BOOTSTRAP}, or 0"
+        )
     if accelerometer and record.quantity != "acceleration":
         raise InputError("--accelerometer applies to acceleration records only")
     contact = detect_contact(record, scene.gravity, accelerometer, impact_time, impact_speed)

@@ -129,6 +129,14 @@ def build_scene(
             )
     else:
         gravity_si = to_si("gravity", gravity, u.m / u.s**2)
+        if body is not None:
+            body_entry = catalog.get("bodies", body)
+            labels["body"] = body_entry.name
+            notes.append(
+                f"gravity {gravity_si:.4g} m/s2 given: it replaces the gravity of {body_entry.name} "
+                f"({to_si('gravity', body_entry.gravity.quantity, u.m / u.s**2):.4g} m/s2); the body names the "
+                "regolith analogue only"
+            )
 
     if contact_speed is None:
         if probe_entry is None or probe_entry.contact_speed is None:
@@ -145,6 +153,9 @@ def build_scene(
     grain_size = layer = None
     explicit = {"friction": friction, "bulk_density": bulk_density, "grain_strength": grain_strength}
     needs_regolith = d1_si is None or k_si is None
+    unused = [name for name, value in {**explicit, "regolith": regolith}.items() if value is not None]
+    if not needs_regolith and unused:
+        raise InputError(f"{', '.join(unused)} not used: with both d1 and k given, the regolith does not enter")
     if needs_regolith:
         entry = None
         wanted = [key for key in explicit if strength_known or key != "grain_strength"]

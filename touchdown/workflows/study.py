@@ -9,6 +9,7 @@ curves are continuous in speed, though not monotonic, and the envelope scan refi
 
 from __future__ import annotations
 
+import functools
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -58,6 +59,8 @@ class TradeStudy:
             raise InputError(f"gravity case must be one of {', '.join(GRAVITY_CASES)} or all, got {unknown or 'none'}")
         if self.samples < 0:
             raise InputError(f"samples must be >= 0, got {self.samples}")
+        if self.seed < 0:
+            raise InputError(f"seed must be >= 0, got {self.seed}")
         if not 0 < self.percentile < 100:
             raise InputError(f"percentile must be between 0 and 100, got {self.percentile:g}")
         for name in ("max_depth", "max_deceleration"):
@@ -96,22 +99,37 @@ class Group:
     grain_strength: float
     grain_size: float
     layer_thickness: float
-    values: tuple[float, ...]  # the swept speeds [m/s] or drop heights [m]
+    values: np.ndarray = field(compare=False)  # the swept speeds [m/s] or drop heights [m] (shared, not copied)
     spreads: dict[str, Spread] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
 class Grid:
-    """The expanded study: groups, and per row its group index and swept value."""
+    """The expanded study: its groups, each with its swept values. The rows (a group at one value, in group order)
+    are not stored: :meth:`rows` gives those of a slice, so the memory of a grid does not grow with its rows."""
 
     study: TradeStudy
     groups: tuple[Group, ...]
-    group_index: np.ndarray
-    values: np.ndarray
     notes: tuple[str, ...] = ()
 
+    @functools.cached_property
+    def offsets(self) -> np.ndarray:
+        """Index of each group's first row, and the number of rows at the end."""
+        return np.concatenate([[0], np.cumsum([g.values.size for g in self.groups])])
+
     def __len__(self) -> int:
-        return self.values.size
+        return int(self.offsets[-1])
+
+    def rows(self, part: slice) -> tuple[np.ndarray, np.ndarray]:
+        """(group index, swept value) of the rows ``part.start`` to ``part.stop``."""
+        index = np.arange(part.start, min(part.stop, len(self)))
+        group = np.searchsorted(self.offsets, index, side="right") - 1
+        local = index - self.offsets[group]
+        values = np.empty(index.size)
+        for g in np.unique(group):
+            mine = group == g
+            values[mine] = self.groups[g].values[local[mine]]
+        return group, values
 
 
 def _gravity(body, case: str) -> tuple[float, Spread | None, str | None]:
@@ -180,9 +198,9 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
             if probe.contact_speed is None or not np.isfinite(probe.contact_speed.quantity.value):
                 notes.append(f"{probe.name} skipped: it has no nominal contact speed (give --speed)")
                 continue
-            values = (float(probe.contact_speed.quantity.si.value),)
+            values = np.array([float(probe.contact_speed.quantity.si.value)])
         else:
-            values = tuple(study.speeds if study.drop_heights is None else study.drop_heights)
+            values = study.speeds if study.drop_heights is None else study.drop_heights
         usable.append((body, probe, regoliths, values))
     groups: list[Group] = []
     bodies = list(dict.fromkeys(body.name for body, *_ in usable))
@@ -201,16 +219,9 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
         raise InputError("the trade grid is empty: " + ("; ".join(notes) if notes else "nothing to combine"))
     if study.drop_heights is not None:  # the contact speeds the heights give must be representable too
         for group in groups:
-            fastest = contact_speed(study.variable, max(group.values), group.gravity, study.separation_speed)
+            fastest = contact_speed(study.variable, group.values.max(), group.gravity, study.separation_speed)
             check_representable("contact_speed", fastest)
-    sizes = np.array([len(g.values) for g in groups])
-    return Grid(
-        study=study,
-        groups=tuple(groups),
-        group_index=np.repeat(np.arange(len(groups)), sizes),
-        values=np.concatenate([np.asarray(g.values, float) for g in groups]),
-        notes=tuple(notes),
-    )
+    return Grid(study=study, groups=tuple(groups), notes=tuple(notes))
 
 
 GROUP_FIELDS = (
@@ -286,13 +297,48 @@ STUDY_KEYS = (
 )
 
 
+_TEXT, _NUMBER, _LIST = (str,), (int, float), (list,)
+#: What each key of a trade file may hold (TOML types): names and value lists as a string or a list, counts as
+#: integers, limits as a quantity string or a bare SI number.
+_KEY_TYPES = {
+    "body": _TEXT + _LIST,
+    "probe": _TEXT + _LIST,
+    "regolith": _TEXT + _LIST,
+    "speed": _TEXT + _NUMBER + _LIST,
+    "drop_height": _TEXT + _NUMBER + _LIST,
+    "separation_speed": _TEXT + _NUMBER,
+    "gravity_case": _TEXT + _LIST,
+    "samples": (int,),
+    "seed": (int,),
+    "max_depth": _TEXT + _NUMBER,
+    "max_deceleration": _TEXT + _NUMBER,
+    "percentile": _NUMBER,
+    "envelope_resolution": _NUMBER,
+}
+_TYPE_NAMES = {str: "a string", int: "an integer", float: "a number", list: "a list"}
+
+
 def read_study_file(path: str | Path) -> dict:
-    """The settings of a trade file (TOML), checked against :data:`STUDY_KEYS`."""
+    """The settings of a trade file (TOML), checked against :data:`STUDY_KEYS` and the type each key may hold."""
     data = read_toml(path, "trade file")
     data = data.get("trade", data)
+    if not isinstance(data, dict):
+        raise InputError(f"trade file {path}: [trade] must be a table of settings")
     unknown = sorted(set(data) - set(STUDY_KEYS))
     if unknown:
         raise InputError(f"trade file {path}: unknown key(s) {', '.join(unknown)}; known: {', '.join(STUDY_KEYS)}")
+    for key, value in data.items():
+        allowed = _KEY_TYPES[key]
+        items = value if isinstance(value, list) else [value]
+        scalar_types = tuple(t for t in allowed if t is not list) or allowed
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, allowed)
+            or any(isinstance(item, bool) or not isinstance(item, scalar_types) for item in items)
+        ):
+            kinds = list(dict.fromkeys(_TYPE_NAMES[t] for t in allowed))
+            kinds = ", ".join(kinds[:-1]) + " or " + kinds[-1] if len(kinds) > 1 else kinds[0]
+            raise InputError(f"trade file {path}: {key} = {value!r} must be {kinds}")
     return data
 
 
@@ -316,6 +362,8 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
         raise InputError(f"unknown trade option(s) {', '.join(unknown)}")
     settings = read_study_file(file) if file is not None else {}
     settings.update({key: value for key, value in options.items() if value is not None})
+    if "separation_speed" in settings and "drop_height" not in settings:
+        raise InputError("separation_speed applies to drop heights only: give drop_height too, or drop it")
     cases = settings.get("gravity_case", "nominal")
     cases = [c.strip().lower() for c in (cases.split(",") if isinstance(cases, str) else cases)]
     speed = settings.get("speed")

@@ -8,17 +8,18 @@ would need tabulate and jinja2 for them); HTML by pandas; JSON as column units p
 from __future__ import annotations
 
 import json
-import os
-import tempfile
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from ..exceptions import InputError
+from ..physics import quantities
+from .files import write_atomically
 
 FORMATS = ("csv", "ecsv", "md", "tex", "html", "json", "parquet")
+#: Formats written chunk by chunk, with memory that does not grow with the rows.
+STREAMED_FORMATS = ("csv", "parquet")
 _SUFFIXES = {
     ".csv": "csv",
     ".ecsv": "ecsv",
@@ -33,11 +34,8 @@ _SUFFIXES = {
 
 
 def split_header(text: str) -> tuple[str, str | None]:
-    """'z_max [m]' -> ('z_max', 'm'); 'regime' -> ('regime', None)."""
-    if text.endswith("]") and " [" in text:
-        name, unit = text[:-1].split(" [", 1)
-        return name, unit
-    return text, None
+    """'z_max [m]' -> ('z_max', 'm'); 'regime' -> ('regime', None) (a header of another form is kept whole)."""
+    return quantities.split_header(text) or (text, None)
 
 
 def table_format(path: str | Path, fmt: str | None = None) -> str:
@@ -50,32 +48,6 @@ def table_format(path: str | Path, fmt: str | None = None) -> str:
     if suffix not in _SUFFIXES:
         raise InputError(f"cannot tell the format of '{path}' from its extension: give --format ({', '.join(FORMATS)})")
     return _SUFFIXES[suffix]
-
-
-def write_atomically(path: str | Path, write: Callable[[Path], None], force: bool = False) -> None:
-    """Call ``write(temporary_path)`` and rename the result onto ``path``: an interrupted write leaves no partial
-    file. An existing ``path`` is refused unless ``force``."""
-    path = Path(path)
-    if path.exists() and not force:
-        raise InputError(f"{path} exists: give --force to overwrite it")
-    if not path.parent.is_dir():
-        raise InputError(f"{path}: the folder {path.parent} does not exist")
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
-    os.close(handle)
-    try:
-        write(Path(temporary))
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)  # mkstemp makes the file private; give it the usual permissions
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-
-
-def write_text_atomically(path: str | Path, text: str, force: bool = False) -> None:
-    """:func:`write_atomically` for a text."""
-    write_atomically(path, lambda temporary: temporary.write_text(text), force)
 
 
 def records(frame: pd.DataFrame) -> dict:
@@ -177,27 +149,40 @@ def _ecsv(frame: pd.DataFrame, path: Path, meta: dict) -> None:
 
 
 def write_table(
-    frame: pd.DataFrame, path: str | Path, fmt: str | None = None, *, force: bool = False, meta: dict | None = None
+    frames, path: str | Path, fmt: str | None = None, *, force: bool = False, meta: dict | None = None
 ) -> str:
-    """Write ``frame`` to ``path`` in ``fmt`` (default: from the extension), atomically; returns the format.
+    """Write a table to ``path`` in ``fmt`` (default: from the extension), atomically; returns the format.
 
-    ``meta`` (JSON-able) goes into the formats that carry metadata: ECSV, JSON and Parquet.
+    ``frames`` is a DataFrame, or an iterable of DataFrames with the same columns (the chunks of a trade, as they
+    are evaluated): CSV and Parquet (:data:`STREAMED_FORMATS`) are written chunk by chunk, so memory does not grow
+    with the rows; the other formats concatenate the chunks first. ``meta`` (JSON-able) goes into the formats that
+    carry metadata: ECSV, JSON and Parquet.
     """
     fmt = table_format(path, fmt)
     meta = dict(meta or {})
+    chunks = [frames] if isinstance(frames, pd.DataFrame) else frames
 
     def write(target: Path) -> None:
-        if fmt == "csv":
+        if fmt in STREAMED_FORMATS:
             import pyarrow.csv
-
-            pyarrow.csv.write_csv(_arrow_table(frame), target, pyarrow.csv.WriteOptions(quoting_style="needed"))
-        elif fmt == "parquet":
             import pyarrow.parquet
 
-            table = _arrow_table(frame)
-            metadata = {**(table.schema.metadata or {}), b"touchdown": json.dumps(meta).encode()}
-            pyarrow.parquet.write_table(table.replace_schema_metadata(metadata), target)
-        elif fmt == "ecsv":
+            writer = None
+            for frame in chunks:
+                table = _arrow_table(frame)
+                if writer is None and fmt == "csv":
+                    options = pyarrow.csv.WriteOptions(quoting_style="needed")
+                    writer = pyarrow.csv.CSVWriter(target, table.schema, write_options=options)
+                elif writer is None:
+                    metadata = {**(table.schema.metadata or {}), b"touchdown": json.dumps(meta).encode()}
+                    writer = pyarrow.parquet.ParquetWriter(target, table.schema.with_metadata(metadata))
+                writer.write_table(table.replace_schema_metadata(writer.schema.metadata) if fmt == "parquet" else table)
+            if writer is None:
+                raise InputError(f"{path}: no rows to write")
+            writer.close()
+            return
+        frame = chunks[0] if isinstance(chunks, list) and len(chunks) == 1 else pd.concat(list(chunks), ignore_index=True)
+        if fmt == "ecsv":
             _ecsv(frame, target, meta)
         elif fmt == "json":
             target.write_text(json.dumps({**meta, **records(frame)}, indent=1))

@@ -7,24 +7,23 @@ values are dropped and counted; unsorted or repeated times are an error naming t
 
 from __future__ import annotations
 
-import re
+import io
 from dataclasses import dataclass
 from pathlib import Path
 
 import astropy.units as u
 import numpy as np
 import pandas as pd
-from astropy.constants import g0
 from astropy.table import Table
 
 from ..exceptions import InputError
+from ..physics.quantities import parse_unit, split_header
+from ..physics.validation import read_text, readable_file
 
 QUANTITY_UNITS = {"depth": u.m, "velocity": u.m / u.s, "acceleration": u.m / u.s**2}
 #: Largest magnitude [SI] of a recorded value that the fits represent: far beyond any touchdown (10 km of depth,
 #: 10 km/s, 10^7 g0; a clock of 10^8 s), near enough that no product of the fits overflows.
 RECORD_LIMITS = {"time": 1e8, "depth": 1e4, "velocity": 1e4, "acceleration": 1e8}
-_HEADER = re.compile(r"^\s*([A-Za-z_]+)\s*(?:\[(.*)\])?\s*$")
-_EXTRA_UNITS = {"g0": g0.value * u.m / u.s**2, "g_0": g0.value * u.m / u.s**2}
 
 
 @dataclass(frozen=True)
@@ -52,28 +51,20 @@ class Record:
         return steps.size == 0 or float(np.ptp(steps)) <= 0.01 * float(np.median(steps))
 
 
-def _unit(text: str, header: str, source: str) -> u.UnitBase:
-    text = text.strip()
-    if text in _EXTRA_UNITS:
-        return _EXTRA_UNITS[text]
-    try:
-        return u.Unit(text)
-    except ValueError:
-        raise InputError(f"{source}: column '{header}': unknown unit '{text}'") from None
-
-
 def _columns(names, units, source) -> tuple[str, str, dict]:
     """Find the time column and the one recorded quantity; return (time header, quantity, {header: unit})."""
     found = {}
     for header, unit in zip(names, units, strict=True):
-        match = _HEADER.match(str(header))
-        key = match.group(1).lower() if match else str(header).strip().lower()
+        parts = split_header(str(header))
+        key = parts[0].lower() if parts else str(header).strip().lower()
         if key in ("time", *QUANTITY_UNITS):
+            if key in found:
+                raise InputError(f"{source}: columns '{found[key][0]}' and '{header}' both give {key}: keep one")
             if unit is None:
-                unit_text = match.group(2) if match else None
+                unit_text = parts[1] if parts else None
                 if not unit_text:
                     raise InputError(f"{source}: column '{header}' has no unit (write it as '{key} [unit]')")
-                unit = _unit(unit_text, header, source)
+                unit = parse_unit(unit_text, f"{source}: column '{header}'")
             expected = u.s if key == "time" else QUANTITY_UNITS[key]
             if not u.Quantity(1, unit).unit.is_equivalent(expected):
                 raise InputError(f"{source}: column '{header}': unit '{unit}' is not convertible to {expected:s}")
@@ -89,10 +80,8 @@ def _columns(names, units, source) -> tuple[str, str, dict]:
 
 def read_telemetry(path: str | Path) -> Record:
     """Read a CSV or ECSV telemetry file (see the module docstring)."""
-    path = Path(path)
+    path = readable_file(path, "telemetry file")
     source = str(path)
-    if not path.is_file():
-        raise InputError(f"{source}: no such file")
     if path.stat().st_size == 0:
         raise InputError(f"{source}: the file is empty")
     if path.suffix.lower() == ".ecsv":
@@ -104,8 +93,9 @@ def read_telemetry(path: str | Path) -> Record:
         units = [table[c].unit for c in names]
         raw = {c: np.asarray(table[c], dtype=object) for c in names}
     else:
+        text = read_text(path, "telemetry file")
         try:
-            frame = pd.read_csv(path, dtype=str, keep_default_na=False, comment="#", skipinitialspace=True)
+            frame = pd.read_csv(io.StringIO(text), dtype=str, keep_default_na=False, comment="#", skipinitialspace=True)
         except pd.errors.EmptyDataError:
             raise InputError(f"{source}: the file is empty") from None
         names = list(frame.columns)

@@ -9,7 +9,8 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -20,10 +21,10 @@ from ..kernels.energy import energy_budget
 from ..kernels.scaling import equivalent_density, froude_number
 from ..physics.constants import ModelConstants
 from ..physics.drag import fractured, outside_calibration
-from .envelope import design_envelope
+from .envelope import design_envelope, scan_size
 from .predict import QUASI_STATIC_FROUDE
 from .study import CONSTANTS, GROUP_FIELDS, Grid, TradeStudy, contact_speed, group_draws, outcome
-from .tables import records
+from .tables import STREAMED_FORMATS, records, table_format, write_table
 
 #: Monte Carlo percentiles reported per row.
 PERCENTILE_LEVELS = (5, 50, 95)
@@ -33,6 +34,20 @@ SAMPLED = ("z_max", "t_stop", "peak_deceleration")
 EVALUATIONS_PER_CHUNK = 200_000
 #: Chunks pending per worker of an executor.
 IN_FLIGHT_PER_WORKER = 2
+#: Rows a streamed run keeps for its report.
+REPORT_ROWS = 40
+#: Refusal limits of a trade (run_trade's max_evaluations and max_memory): 2e8 scene evaluations is a few minutes
+#: on two cores, 2 GiB the memory a laptop spares.
+MAX_EVALUATIONS = 2e8
+MAX_MEMORY = 2 * 2**30
+#: Memory model of trade_size: a table row in pandas (about 40 columns, categories, and the copy of a
+#: concatenation), a scene evaluation in flight (inputs, drag parameters, kernel outputs, percentile scratch), and
+#: the process with numpy, pandas, pyarrow and numba loaded.
+BYTES_PER_ROW = 700
+BYTES_PER_EVALUATION = 400
+BASE_MEMORY = 350e6
+#: Kernel time per scene evaluation on one core [s] (docs/performance.md: about 1 us, percentiles included).
+SECONDS_PER_EVALUATION = 1.2e-6
 STANDARD_GRAVITY = g0.value
 
 #: Output columns and their units ('' for dimensionless, None for labels and flags), in table order.
@@ -142,10 +157,15 @@ class TradeResult:
     seed: int
     model: str
     notes: tuple[str, ...] = ()
+    rows: int = 0
+    flag_counts: dict[str, int] = field(default_factory=dict)
+    streamed: bool = False  # the rows went to a file as they were evaluated; ``table`` keeps the first ones
 
     def wide(self, value: str = "z_max") -> pd.DataFrame:
         """A pivot for people: ``value`` by the swept quantity (columns) for each body, gravity case, regolith
         and probe (rows)."""
+        if self.streamed:
+            raise InputError("the wide layout needs the whole table in memory: it cannot be made of a streamed run")
         name = header(value)
         if name not in self.table.columns or UNITS.get(value) is None:
             numeric = [n for n, unit in UNITS.items() if unit is not None and header(n) in self.table.columns]
@@ -174,16 +194,18 @@ class TradeResult:
             shown += ["z_max_p5", "z_max_p95"]
         columns = [header(n) for n in shown if header(n) in self.table.columns]
         lines = [
-            f"touchdown trade: {len(self.table)} scenes"
+            f"touchdown trade: {self.rows} scenes"
             + (f", {self.samples} Monte Carlo draws each (seed {self.seed})" if self.samples else "")
             + f"; model {self.model}"
         ]
         lines.append(self.table[columns].head(max_rows).to_string(index=False, float_format=lambda x: f"{x:.4g}"))
-        if len(self.table) > max_rows:
-            lines.append(f"... {len(self.table) - max_rows} more rows: write them all with --out FILE")
-        flagged = {flag: int(self.table[flag].sum()) for flag in FLAGS}
-        if any(flagged.values()):
-            lines.append("flags: " + ", ".join(f"{flag} {n}" for flag, n in flagged.items() if n))
+        if self.rows > max_rows:
+            lines.append(
+                f"... {self.rows - max_rows} more rows"
+                + (" in the output file" if self.streamed else ": write them all with --out FILE")
+            )
+        if any(self.flag_counts.values()):
+            lines.append("flags: " + ", ".join(f"{flag} {n}" for flag, n in self.flag_counts.items() if n))
         if self.envelope is not None:
             lines.append("design envelope:")
             lines.append(self.envelope.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
@@ -198,18 +220,55 @@ class TradeResult:
             "seed": self.seed,
             "model": self.model,
             "notes": list(self.notes),
+            "rows": self.rows,
+            "flag_counts": dict(self.flag_counts),
             "table": records(self.table),
         }
+        if self.streamed:
+            out["table_note"] = f"the first {len(self.table)} of {self.rows} rows; all of them are in the output file"
         if self.envelope is not None:
             out["envelope"] = records(self.envelope)
         return out
 
 
-def _labels(grid: Grid, attribute: str) -> pd.Categorical:
+#: Label columns of the table (categorical), in order.
+LABELS = ("body", "gravity_case", "probe", "regolith")
+
+
+def _label_codes(grid: Grid, attribute: str) -> tuple[np.ndarray, list[str]]:
+    """Per group, the code of its ``attribute`` among the categories (in order of first appearance)."""
     names = [getattr(g, attribute) for g in grid.groups]
     code_of = {name: code for code, name in enumerate(dict.fromkeys(names))}
-    codes = np.array([code_of[n] for n in names])[grid.group_index]
-    return pd.Categorical.from_codes(codes, categories=list(code_of))
+    return np.array([code_of[n] for n in names]), list(code_of)
+
+
+@dataclass(frozen=True)
+class TradeSize:
+    """What a trade will cost, estimated before any work: rows, scene evaluations (Monte Carlo draws and the
+    envelope scan included), peak memory [bytes] and time on one core [s]."""
+
+    rows: int
+    evaluations: int
+    memory: float
+    seconds: float
+
+    def describe(self) -> str:
+        return (
+            f"{self.rows:,} rows, {self.evaluations:.3g} scene evaluations (about {self.seconds:.3g} s on one core), "
+            f"about {self.memory / 2**30:.3g} GiB of memory"
+        )
+
+
+def trade_size(grid: Grid, *, in_memory: bool, workers: int = 1, chunk_size: int | None = None) -> TradeSize:
+    """Estimate the cost of :func:`run_trade` on ``grid``. ``in_memory``: the whole table is kept (no streamed
+    output), so memory grows with the rows; otherwise only the chunks in flight and the report's rows are held."""
+    study = grid.study
+    rows, draws = len(grid), max(1, study.samples)
+    evaluations = rows * draws + scan_size(grid)
+    per_chunk = max(chunk_size * draws if chunk_size else EVALUATIONS_PER_CHUNK, draws)
+    in_flight = (IN_FLIGHT_PER_WORKER * workers + 1) * per_chunk * BYTES_PER_EVALUATION
+    table = (rows if in_memory else min(rows, per_chunk // draws + REPORT_ROWS)) * BYTES_PER_ROW
+    return TradeSize(rows, evaluations, BASE_MEMORY + in_flight + table, evaluations * SECONDS_PER_EVALUATION)
 
 
 def run_trade(
@@ -220,6 +279,12 @@ def run_trade(
     workers: int = 1,
     scheduler: str | None = None,
     progress: Callable[[int, int], None] | None = None,
+    out: str | Path | None = None,
+    fmt: str | None = None,
+    force: bool = False,
+    meta: dict | None = None,
+    max_evaluations: float = MAX_EVALUATIONS,
+    max_memory: float = MAX_MEMORY,
 ) -> TradeResult:
     """Evaluate every row of ``grid`` (and the envelope if the study sets limits).
 
@@ -235,18 +300,36 @@ def run_trade(
         'local' (a Dask LocalCluster on this machine) or a Dask scheduler's address; needs dask.distributed.
     progress : callable(done_rows, total_rows), optional
         Called after each chunk.
+    out, fmt, force, meta : optional
+        Write the table to ``out`` (format ``fmt`` or the extension's; see :func:`write_table`) chunk by chunk as it
+        is evaluated: CSV and Parquet stream with flat memory, the other formats are written at the end. The
+        result then keeps only the first ``REPORT_ROWS`` rows, and the flag counts of all.
+    max_evaluations, max_memory : float
+        Refuse (:class:`InputError`, before any work) a trade whose estimate (:func:`trade_size`) exceeds them.
     """
     study = grid.study
     rows = len(grid)
     if chunk_size is not None and chunk_size < 1:
         raise InputError(f"chunk size must be >= 1, got {chunk_size}")
-    size = chunk_size or max(1, EVALUATIONS_PER_CHUNK // max(1, study.samples))
+    if workers < 1:
+        raise InputError(f"workers must be >= 1, got {workers}")
+    streamed = out is not None and table_format(out, fmt) in STREAMED_FORMATS
+    size = trade_size(grid, in_memory=not streamed, workers=workers, chunk_size=chunk_size)
+    if size.evaluations > max_evaluations or size.memory > max_memory:
+        raise InputError(
+            f"this trade is too large: {size.describe()}; the limits are {max_evaluations:.3g} evaluations and "
+            f"{max_memory / 2**30:.3g} GiB (raise them with max_evaluations and max_memory"
+            + ("" if streamed else ", or write CSV or Parquet to out, which stream to the file")
+            + ")"
+        )
+    per_chunk = chunk_size or max(1, EVALUATIONS_PER_CHUNK // max(1, study.samples))
+    parts = _chunks(rows, per_chunk)
     fields = {name: np.array([getattr(g, name) for g in grid.groups]) for name in GROUP_FIELDS}
 
     def tasks():
-        for part in _chunks(rows, size):
-            index = grid.group_index[part]
-            columns = {name: array[index] for name, array in fields.items()} | {"value": grid.values[part]}
+        for part in parts:
+            index, values = grid.rows(part)
+            columns = {name: array[index] for name, array in fields.items()} | {"value": values}
             chunk_draws = None
             if study.samples:
                 present, inverse = np.unique(index, return_inverse=True)
@@ -254,28 +337,90 @@ def run_trade(
                 chunk_draws = {name: array[inverse] for name, array in drawn.items()}
             yield columns, model, study, chunk_draws
 
-    if workers < 1:
-        raise InputError(f"workers must be >= 1, got {workers}")
-    if scheduler is not None:
-        from .distributed import DaskExecutor
+    labels = {name: _label_codes(grid, name) for name in LABELS}
+    summary = _Summary(keep_all=out is None)
 
-        executor = DaskExecutor(scheduler, workers)
+    def frames():
+        if scheduler is not None:
+            from .distributed import DaskExecutor
+
+            executor = DaskExecutor(scheduler, workers)
+        else:
+            executor = ThreadPoolExecutor(workers) if workers > 1 else None
+        done = 0
+        try:
+            pieces = _ordered(executor, tasks(), IN_FLIGHT_PER_WORKER * workers)
+            for part, piece in zip(parts, pieces, strict=True):
+                frame = summary.add(_assemble(grid, part, piece, labels))
+                done += len(frame)
+                if progress is not None:
+                    progress(done, rows)
+                yield frame
+        finally:
+            if executor is not None:
+                executor.shutdown()
+
+    if out is not None:
+        write_table(frames(), out, fmt, force=force, meta=meta)
     else:
-        executor = ThreadPoolExecutor(workers) if workers > 1 else None
-    pieces, done = [], 0
-    try:
-        for piece in _ordered(executor, tasks(), IN_FLIGHT_PER_WORKER * workers):
-            pieces.append(piece)
-            done += piece["z_max"].size
-            if progress is not None:
-                progress(done, rows)
-    finally:
-        if executor is not None:
-            executor.shutdown()
-    merged = {name: np.concatenate([p[name] for p in pieces]) for name in pieces[0]}
-    table = _assemble(grid, merged)
+        for _ in frames():
+            pass
     envelope = design_envelope(grid, model) if study.max_depth or study.max_deceleration else None
-    return TradeResult(table, envelope, study.variable, study.samples, study.seed, model.name, grid.notes)
+    return TradeResult(
+        summary.table(),
+        envelope,
+        study.variable,
+        study.samples,
+        study.seed,
+        model.name,
+        grid.notes,
+        rows=rows,
+        flag_counts=summary.flags,
+        streamed=out is not None,
+    )
+
+
+class _Summary:
+    """What a run keeps of its chunks: every one, or (when they stream to a file) the first REPORT_ROWS rows; and
+    the flag counts of every row."""
+
+    def __init__(self, keep_all: bool):
+        self.keep_all = keep_all
+        self.frames: list[pd.DataFrame] = []
+        self.kept = 0
+        self.flags = dict.fromkeys(FLAGS, 0)
+
+    def add(self, frame: pd.DataFrame) -> pd.DataFrame:
+        for flag in FLAGS:
+            self.flags[flag] += int(frame[header(flag)].sum())
+        if self.keep_all or self.kept < REPORT_ROWS:
+            self.frames.append(frame if self.keep_all else frame.iloc[: REPORT_ROWS - self.kept])
+            self.kept += len(self.frames[-1])
+        return frame
+
+    def table(self) -> pd.DataFrame:
+        return pd.concat(self.frames, ignore_index=True) if len(self.frames) > 1 else self.frames[0]
+
+
+def _assemble(grid: Grid, part: slice, values: dict[str, np.ndarray], labels: dict) -> pd.DataFrame:
+    """The table of the rows ``part``: labels, swept value, gravity, and the outputs ``values`` of those rows."""
+    index, swept = grid.rows(part)
+    columns: dict[str, object] = {
+        name: pd.Categorical.from_codes(codes[index], categories=categories)
+        for name, (codes, categories) in labels.items()
+    }
+    if grid.study.variable == "drop_height":
+        columns["drop_height"] = swept
+    values = dict(values)
+    values["gravity"] = np.array([g.gravity for g in grid.groups])[index]
+    values["regime"] = pd.Categorical.from_codes(values.pop("fracture").astype(int), categories=["rigid", "fracture"])
+    values["flow_regime"] = pd.Categorical.from_codes(
+        values.pop("quasi_static").astype(int), categories=["inertial", "quasi-static"]
+    )
+    for name in UNITS:
+        if name in values and name not in columns:
+            columns[name] = values[name]
+    return pd.DataFrame({header(name): column for name, column in columns.items()})
 
 
 def _ordered(executor, tasks, limit: int):
@@ -291,20 +436,3 @@ def _ordered(executor, tasks, limit: int):
             yield pending.popleft().result()
     while pending:
         yield pending.popleft().result()
-
-
-def _assemble(grid: Grid, values: dict[str, np.ndarray]) -> pd.DataFrame:
-    columns: dict[str, object] = {name: _labels(grid, name) for name in ("body", "gravity_case", "probe", "regolith")}
-    gravity = np.array([g.gravity for g in grid.groups])[grid.group_index]
-    if grid.study.variable == "drop_height":
-        columns["drop_height"] = grid.values
-    values = dict(values)
-    values["gravity"] = gravity
-    values["regime"] = pd.Categorical.from_codes(values.pop("fracture").astype(int), categories=["rigid", "fracture"])
-    values["flow_regime"] = pd.Categorical.from_codes(
-        values.pop("quasi_static").astype(int), categories=["inertial", "quasi-static"]
-    )
-    for name in UNITS:
-        if name in values and name not in columns:
-            columns[name] = values[name]
-    return pd.DataFrame({header(name): column for name, column in columns.items()})
