@@ -79,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
         message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
         typer.echo(f"touchdown: usage error: {message}", err=True)
         return 2
-    except (TouchdownError, ValueError, OSError) as exc:
+    except (TouchdownError, OSError) as exc:  # the project's own errors, and the file system's; a bug is a traceback
         if _state["debug"]:
             traceback.print_exc()
         typer.echo(f"touchdown: error: {exc}", err=True)

@@ -9,8 +9,9 @@ from astropy.constants import g0
 
 from ..exceptions import InputError, QuantityFormatError
 
-#: Units astropy does not know by these names.
-_EXTRA_UNITS = {"g0": g0.value * u.m / u.s**2, "g_0": g0.value * u.m / u.s**2}
+#: Units astropy does not know by these names: standard gravity.
+_G0 = u.def_unit("g0", g0.value * u.m / u.s**2, doc="standard gravity, 9.80665 m/s2")
+_EXTRA_UNITS = {"g0": _G0, "g_0": _G0}
 
 
 _HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[(.*)\])?\s*$")
@@ -21,7 +22,7 @@ def parse_unit(text: str, name: str = "unit") -> u.UnitBase:
     the unit was written, for the error."""
     text = text.strip()
     if text in _EXTRA_UNITS:
-        return _EXTRA_UNITS[text].unit * _EXTRA_UNITS[text].value
+        return _EXTRA_UNITS[text]
     try:
         return u.Unit(text)
     except ValueError:
@@ -65,9 +66,19 @@ def parse_quantity(text: str | None, unit: u.UnitBase, name: str) -> u.Quantity 
     except InputError as exc:  # on the command line: a usage error
         raise QuantityFormatError(str(exc)) from None
     if not quantity.unit.is_equivalent(unit):
-        kind = unit.physical_type if unit != u.one else "dimensionless"
-        raise QuantityFormatError(f"{name}: '{text}' is not a {kind} (expected a value convertible to {unit:s})")
+        raise QuantityFormatError(
+            f"{name}: '{text}' is not {_kind(unit)} (expected a value convertible to {unit:s})"
+        )
     return quantity.to(unit)
+
+
+def _kind(unit: u.UnitBase) -> str:
+    """'a speed', 'a pressure', 'a dimensionless number': the physical type of ``unit`` with its article."""
+    if unit == u.one:
+        return "a dimensionless number"
+    names = str(unit.physical_type).split("/")
+    kind = "pressure" if "pressure" in names else names[0]
+    return ("an " if kind[0] in "aeiou" else "a ") + kind
 
 
 def parse_number(text: str | None, name: str) -> float | None:

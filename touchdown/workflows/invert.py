@@ -4,13 +4,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+import astropy.units as u
 import numpy as np
 
 from ..exceptions import InputError
 from ..kernels import scaling
 from ..physics.constants import ModelConstants
+from ..physics.validation import check_representable, to_si
 from .contact import Contact, FreeFall, detect_contact, free_fall
 from .fitting import FITTERS, METHODS, Bootstrap, Fit, residual_bootstrap
+from .montecarlo import check_draws
 from .scene import Scene
 from .strength import StrengthEstimate, invert_strength
 from .telemetry import Record
@@ -138,12 +141,20 @@ def invert(
     """
     if method != "auto" and method not in METHODS:
         raise InputError(f"method must be auto or one of {', '.join(METHODS)}, got '{method}'")
+    check_draws(samples)
     if 0 < bootstrap < MIN_BOOTSTRAP:
         raise InputError(
             f"bootstrap = {bootstrap} refits cannot estimate a standard error: give at least {MIN_BOOTSTRAP}, or 0"
         )
     if accelerometer and record.quantity != "acceleration":
         raise InputError("--accelerometer applies to acceleration records only")
+    if impact_time is not None and not record.time[0] <= impact_time <= record.time[-1]:
+        raise InputError(
+            f"impact_time = {impact_time:g} s is not within the record ({record.time[0]:g} to {record.time[-1]:g} s)"
+        )
+    if impact_speed is not None:
+        to_si("impact_speed", impact_speed, u.m / u.s)  # > 0: the probe moves at contact
+        check_representable("contact_speed", impact_speed)
     contact = detect_contact(record, scene.gravity, accelerometer, impact_time, impact_speed)
     if method == "auto":
         method, reason = AUTO[record.quantity]

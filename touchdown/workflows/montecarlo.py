@@ -4,10 +4,22 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..exceptions import InputError
 from .scene import Spread
 
 #: A range wider than this ratio is sampled log-uniformly, a narrower one uniformly.
 LOG_UNIFORM_RATIO = 10.0
+#: Most Monte Carlo draws of one scene (predict, invert): 1e7 draws of a dozen arrays is about 1 GB.
+MAX_DRAWS = 10_000_000
+
+
+def check_draws(samples: int) -> None:
+    """:class:`InputError` unless 0 <= ``samples`` <= ``MAX_DRAWS`` (checked before any draw is made)."""
+    if not 0 <= samples <= MAX_DRAWS:
+        raise InputError(
+            f"samples = {samples} draws: give 0 to {MAX_DRAWS:.0e} (about {samples * 100 / 2**30:.2g} GiB would be "
+            "needed); percentiles settle long before"
+        )
 
 
 def draw(rng: np.random.Generator, value: float, spread: Spread | None, size: int, positive: bool = True) -> np.ndarray:

@@ -16,7 +16,7 @@ from ..kernels.trajectory import Trajectory, trajectory
 from ..physics.constants import ModelConstants
 from ..physics.drag import drag_parameters, outside_by_quantity, strength_regime
 from ..physics.validation import require_finite
-from .montecarlo import draw, percentiles
+from .montecarlo import check_draws, draw, percentiles
 from .scene import Scene, Spread
 
 #: Froude number v0^2/(g D_p) below which penetration is quasi-static (Sunday et al. 2022).
@@ -134,9 +134,10 @@ class Prediction:
             f"  contact speed      {self.scene.contact_speed:.4g} m/s   gravity {self.scene.gravity:.4g} m/s2",
             f"  probe              m = {self.scene.mass:.4g} kg, D_p = {self.scene.diameter:.4g} m",
             f"  regime             {self.regime} (Froude {self.froude.value:.3g}"
-            + (f", Pi' {self.pi_prime.value:.3g}" if self.pi_prime is not None else "")
+            + (f", Pi' {_number(self.pi_prime.value, 'no dynamic pressure')}" if self.pi_prime is not None else "")
             + ")",
-            f"  d1                 {self.d1:.4g}" + (f"   (d1s {self.d1s:.4g})" if self.d1s is not None else ""),
+            f"  d1                 {_fmt(self.d1, u.m, 'no inertial drag')}"
+            + (f"   (d1s {self.d1s:.4g})" if self.d1s is not None else ""),
             f"  k                  {self.k:.4g}"
             + (f"   (k/k_s {self.k_over_ks.value:.3g})" if self.k_over_ks is not None else ""),
             f"  z_max              {_fmt(self.z_max, u.m)}",
@@ -164,9 +165,14 @@ def _finite(x):
     return x if np.isfinite(x) else None
 
 
-def _fmt(q: u.Quantity, unit) -> str:
+def _fmt(q: u.Quantity, unit, infinite: str = "never (no stop)") -> str:
+    """The value of ``q`` in ``unit``, or the words ``infinite`` says when it is infinite (no number is printed)."""
     v = q.to_value(unit)
-    return "never (no stop)" if not np.isfinite(v) else f"{v:.4g} {unit:s}"
+    return infinite if not np.isfinite(v) else f"{v:.4g} {unit:s}"
+
+
+def _number(value: float, infinite: str) -> str:
+    return f"{value:.3g}" if np.isfinite(value) else infinite
 
 
 def _parameters(scene: Scene, model: ModelConstants, gravity=None, constants=None, regolith=None):
@@ -238,6 +244,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
     gravity range, and the model constants C, alpha, R and the d1 factor (normal within their one-sigma spreads,
     truncated positive). ``seed`` makes it repeatable.
     """
+    check_draws(samples)
     d1, k, d1s, ks, ratio, pi_prime = _parameters(scene, model)
     result = penetration(scene.mass, d1, k, scene.gravity, scene.contact_speed)
     z_max, t_stop, peak = (float(x) for x in (result.z_max, result.t_stop, result.peak_deceleration))

@@ -107,7 +107,7 @@ def build_scene(
         raise InputError("the gravity is required: give body (a catalogue name) or gravity")
     probe_entry = None
     if probe is not None or (mass is None and diameter is None):
-        probe_entry = catalog.get("probes", probe or DEFAULT_PROBE)
+        probe_entry = catalog.get("probes", DEFAULT_PROBE if probe is None else probe)
         labels["probe"] = probe_entry.name
         notes += [f"probe {probe_entry.name}: {n} is a placeholder" for n in probe_entry.placeholders]
     if mass is None and probe_entry is None or diameter is None and probe_entry is None:

@@ -21,6 +21,8 @@ from .predict import Prediction
 QUANTITIES = {"depth": "m", "velocity": "m/s", "acceleration": "m/s2"}
 #: Rest recorded after the stop, as a share of the stopping time.
 REST_SHARE = 0.1
+#: Most samples one record may hold (about 400 MB of CSV): a guard against a rate or a free fall that is too long.
+MAX_SAMPLES = 10_000_000
 
 
 def sample_motion(m, d1, k, g, v0, times):
@@ -73,6 +75,8 @@ def simulate(
         raise InputError("--accelerometer applies to --quantity acceleration only")
     if not rate > 0 or not np.isfinite(rate):
         raise InputError(f"rate must be > 0 Hz, got {rate:g}")
+    if not (np.isfinite(noise) and np.isfinite(bias) and np.isfinite(pre_contact)):
+        raise InputError("noise, bias and pre_contact must be finite")
     if noise < 0 or pre_contact < 0:
         raise InputError("noise and pre_contact must be >= 0")
     if not np.isfinite(prediction.t_stop.value):
@@ -80,6 +84,13 @@ def simulate(
     m, d1, k, g, v0 = prediction.kernel_inputs
     t_stop = float(prediction.t_stop.value)
     step = 1.0 / rate
+    count = (pre_contact + t_stop * (1 + REST_SHARE)) * rate
+    if count > MAX_SAMPLES:
+        raise InputError(
+            f"rate x duration = {rate:g} Hz x {pre_contact + t_stop * (1 + REST_SHARE):.3g} s gives {count:.3g} "
+            f"samples (about {count * 40 / 2**30:.2g} GiB of CSV); at most {MAX_SAMPLES:.0e}: lower the rate or "
+            "the pre-contact time"
+        )
     first, last = -int(np.floor(pre_contact * rate + 1e-9)), int(np.ceil(t_stop * (1 + REST_SHARE) * rate))
     times = step * np.arange(first, last + 1)
     depth, velocity, acceleration = sample_motion(m, d1, k, g, v0, times)

@@ -25,7 +25,7 @@ from ..physics.drag import drag_parameters
 from ..physics.quantities import parse_quantity
 from ..physics.validation import check_representable
 from .grid import ALL, HOME, parse_names, parse_values
-from .montecarlo import draw
+from .montecarlo import check_draws, draw
 from .scene import Spread, spread_of
 
 GRAVITY_CASES = ("min", "nominal", "max")
@@ -57,8 +57,7 @@ class TradeStudy:
         unknown = [c for c in self.gravity_cases if c not in GRAVITY_CASES]
         if unknown or not self.gravity_cases:
             raise InputError(f"gravity case must be one of {', '.join(GRAVITY_CASES)} or all, got {unknown or 'none'}")
-        if self.samples < 0:
-            raise InputError(f"samples must be >= 0, got {self.samples}")
+        check_draws(self.samples)
         if self.seed < 0:
             raise InputError(f"seed must be >= 0, got {self.seed}")
         if not 0 < self.percentile < 100:
