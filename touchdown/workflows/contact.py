@@ -8,6 +8,7 @@ speed must then be given. Without a pre-contact segment the first sample is take
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,13 +92,14 @@ def free_fall(record: Record, contact_time: float, accelerometer: bool = False) 
     dt, y = record.time[before] - contact_time, record.values[before]
     if record.quantity == "acceleration":
         return FreeFall(float(np.mean(y)), float(np.std(y, ddof=1) / np.sqrt(n)), n)
-    degree = 2 if record.quantity == "depth" else 1
-    design = np.vander(dt / np.max(np.abs(dt)), degree + 1)  # scaled columns: a well-conditioned fit
+    degree = 2 if record.quantity == "depth" else 1  # the acceleration is z'' = 2 c2, or v' = c1
+    span = float(np.max(np.abs(dt)))
+    design = np.vander(dt / span, degree + 1)  # in units of the span: a well-conditioned fit
     coefficients, *_ = np.linalg.lstsq(design, y, rcond=None)
     residual = y - design @ coefficients
     variance = float(residual @ residual) / max(n - degree - 1, 1)
     covariance = variance * np.linalg.inv(design.T @ design)
-    scale = (degree if degree == 2 else 1) / np.max(np.abs(dt)) ** degree  # z'' = 2 c2, v' = c1, in seconds
+    scale = math.factorial(degree) / span**degree
     return FreeFall(float(scale * coefficients[0]), float(scale * np.sqrt(covariance[0, 0])), n)
 
 
