@@ -12,9 +12,10 @@ def _lab_depths() -> np.ndarray:
     import astropy.units as u
 
     from touchdown.catalogue import load_catalog
+    from touchdown.kernels.trajectory import sample_motion
     from touchdown.physics import load_model
-    from touchdown.workflows import build_scene, predict
-    from touchdown.workflows.simulate import sample_motion
+    from touchdown.workflows import build_scene
+    from touchdown.workflows.predict import predict
 
     scene = build_scene(load_catalog(), probe="okubo2022_sphere", regolith="wet", contact_speed=1.77 * u.m / u.s)
     m, d1, k, g, v0 = predict(scene, load_model()).kernel_inputs

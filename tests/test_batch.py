@@ -7,7 +7,8 @@ import pytest
 
 from touchdown.cli import main
 from touchdown.exceptions import InputError
-from touchdown.workflows import build_scene, predict, predict_scenarios
+from touchdown.workflows import build_scene
+from touchdown.workflows.predict import predict, predict_scenarios
 
 CSV = """name,mass [g],gravity [m/s2],speed [cm/s],diameter [mm],friction,bulk_density [g/cm3],grain_strength [kPa]
 lab,1.126,9.8,120,12.7,0.45,1.5,1.5e5

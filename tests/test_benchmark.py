@@ -1,6 +1,6 @@
 """The forward benchmark runs and its figures are consistent (the timing itself is not a test)."""
 
-from touchdown.workflows.benchmark import forward_speed
+from touchdown.workflows.bench.throughput import forward_speed
 
 
 def test_forward_benchmark_small():
@@ -11,7 +11,7 @@ def test_forward_benchmark_small():
 
 
 def test_stability_map_scores_every_method_against_mpmath():
-    from touchdown.workflows.bench import MAPPED, stability
+    from touchdown.workflows.bench.suite import MAPPED, stability
 
     maps = stability((2, 3), quick=True)
     assert set(maps) == {"axes", *MAPPED}
@@ -22,7 +22,7 @@ def test_stability_map_scores_every_method_against_mpmath():
 
 
 def test_forward_scores_each_quantity_against_mpmath():
-    from touchdown.workflows.bench import BenchResult, forward
+    from touchdown.workflows.bench.suite import BenchResult, forward
 
     scores = {m.name: m for m in forward(scenes=3, seed=5, quick=True)}
     kernel = scores["kernel"]

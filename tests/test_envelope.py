@@ -10,9 +10,9 @@ from hypothesis import strategies as st
 
 from touchdown.catalogue import load_catalog
 from touchdown.physics import load_model
-from touchdown.workflows.envelope import ENVELOPE_SPEED_CAP
-from touchdown.workflows.study import build_grid, load_study
-from touchdown.workflows.trade import run_trade
+from touchdown.workflows.trade.envelope import ENVELOPE_SPEED_CAP
+from touchdown.workflows.trade.run import run_trade
+from touchdown.workflows.trade.study import build_grid, load_study
 
 #: A crossing is refined to 1e-10; the intervals are printed to 6 significant digits (half a unit of the sixth
 #: digit is at most 5e-6 relative).

@@ -7,11 +7,12 @@ import numpy as np
 import pytest
 
 from touchdown.exceptions import InputError
-from touchdown.workflows import build_scene, predict
-from touchdown.workflows.contact import detect_contact
-from touchdown.workflows.fitting import FITTERS, fit_trajectory
-from touchdown.workflows.simulate import simulate
-from touchdown.workflows.telemetry import Record
+from touchdown.workflows import build_scene
+from touchdown.workflows.invert.contact import detect_contact
+from touchdown.workflows.invert.fitting import FITTERS, fit_trajectory
+from touchdown.workflows.invert.simulate import simulate
+from touchdown.workflows.invert.telemetry import Record
+from touchdown.workflows.predict import predict
 
 #: A noiseless depth record fitted by the trajectory method: limited only by the Hermite interpolation of the truth.
 EXACT = 1e-6
@@ -103,7 +104,7 @@ def test_irregular_sampling_is_handled(truth):
 def test_an_unconstrained_parameter_has_an_infinite_error_not_none():
     """A jacobian column of zeros (k with no effect on the record) must give k an infinite standard error; the
     pseudo-inverse once gave it none, and fits collapsed to k ~ 1e-12 were reported as tightly known."""
-    from touchdown.workflows.fitting import _errors
+    from touchdown.workflows.invert.fitting import _errors
 
     jacobian = np.column_stack([np.linspace(1.0, 2.0, 50), np.zeros(50)])
     residual = np.random.default_rng(0).normal(0.0, 1e-3, 50)
@@ -118,7 +119,7 @@ def test_an_unconstrained_parameter_has_an_infinite_error_not_none():
 def test_nonlinear_fit_stays_within_its_log_range():
     """Levenberg-Marquardt along a flat valley: no trial may leave FIT_LOG_RANGE of the start (k underflowed to 0,
     a probe that never stops, was once tried)."""
-    from touchdown.workflows.fitting import FIT_LOG_RANGE, _nonlinear
+    from touchdown.workflows.invert.fitting import FIT_LOG_RANGE, _nonlinear
 
     start = np.array([0.0, 0.0])
     tried = []

@@ -6,7 +6,7 @@ import pytest
 
 from touchdown.catalogue import load_catalog
 from touchdown.exceptions import InputError, QuantityFormatError, UnknownNameError
-from touchdown.workflows.grid import parse_names, parse_values
+from touchdown.workflows.trade.grid import parse_names, parse_values
 
 SPEED = u.m / u.s
 

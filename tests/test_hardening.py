@@ -14,13 +14,14 @@ from touchdown.exceptions import InputError, TouchdownError
 from touchdown.kernels import penetration
 from touchdown.physics.drag import drag_parameters
 from touchdown.physics.validation import REPRESENTABLE, check_representable, require_finite
-from touchdown.workflows import build_scene, predict
-from touchdown.workflows.contact import free_fall
-from touchdown.workflows.invert import invert
-from touchdown.workflows.simulate import simulate
-from touchdown.workflows.study import build_grid, load_study
-from touchdown.workflows.telemetry import Record
-from touchdown.workflows.trade import REPORT_ROWS, run_trade, trade_size
+from touchdown.workflows import build_scene
+from touchdown.workflows.invert.contact import free_fall
+from touchdown.workflows.invert.inversion import invert
+from touchdown.workflows.invert.simulate import simulate
+from touchdown.workflows.invert.telemetry import Record
+from touchdown.workflows.predict import predict
+from touchdown.workflows.trade.run import REPORT_ROWS, run_trade, trade_size
+from touchdown.workflows.trade.study import build_grid, load_study
 
 SCENE_INPUTS = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength")
 
@@ -160,13 +161,13 @@ def test_a_trade_too_large_is_refused_before_any_work(catalog, model):
 
 def test_outputs_are_refused_before_the_work(tmp_path, capsys, monkeypatch):
     """calibrate checks --out before its fit (which takes seconds): the fit is never called."""
+    import touchdown.cli.calibrate as command
     from touchdown.cli import main
-    from touchdown.workflows import calibrate as calibrate_module
 
     def no_fit(*args, **kwargs):
         raise AssertionError("the fit ran before the output was checked")
 
-    monkeypatch.setattr(calibrate_module, "calibrate", no_fit)
+    monkeypatch.setattr(command, "calibrate", no_fit)  # the name the command calls
     existing = tmp_path / "model.toml"
     existing.write_text("keep")
     assert main(["calibrate", "--out", str(existing)]) == 1
@@ -175,7 +176,7 @@ def test_outputs_are_refused_before_the_work(tmp_path, capsys, monkeypatch):
 
 def test_a_dask_scheduler_without_workers_times_out(monkeypatch):
     distributed = pytest.importorskip("distributed")
-    from touchdown.workflows import distributed as backend
+    from touchdown.workflows.trade import distributed as backend
 
     monkeypatch.setattr(backend, "CONNECT_TIMEOUT", 1.0)
     with distributed.LocalCluster(n_workers=0, processes=False, dashboard_address=None) as cluster:

@@ -12,12 +12,13 @@ import astropy.units as u
 import numpy as np
 from scipy.stats import binom
 
-from touchdown.workflows import build_scene, predict
-from touchdown.workflows.invert import invert
-from touchdown.workflows.montecarlo import draw
-from touchdown.workflows.scene import Spread
-from touchdown.workflows.simulate import simulate
-from touchdown.workflows.telemetry import Record
+from touchdown.workflows import build_scene
+from touchdown.workflows.common.montecarlo import draw
+from touchdown.workflows.common.scene import Spread
+from touchdown.workflows.invert.inversion import invert
+from touchdown.workflows.invert.simulate import simulate
+from touchdown.workflows.invert.telemetry import Record
+from touchdown.workflows.predict import predict
 
 RECORDS = 200
 COVERAGE_RANGE = (0.92, 0.98)

@@ -5,7 +5,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from touchdown.kernels import penetration, stop_depth_dimensionless, stop_time_dimensionless
-from touchdown.workflows.oracle import stop_reference
+from touchdown.workflows.bench.oracle import stop_reference
 
 #: Tolerances required by the forward-model issue: z_max to 1e-12, t_stop to 1e-10 (relative).
 DEPTH_RTOL = 1e-12
@@ -35,7 +35,7 @@ def _check(cases):
 def _mission_like(n: int, seed: int):
     """(beta, gamma) of seeded mission-like scenes (the benchmark's distribution: catalogue-like probes, regolith,
     gravity 1e-5-10 m/s2, contact speed 1 cm/s-3 m/s), where the grid above is sparse."""
-    from touchdown.workflows.benchmark import mission_like_scenes
+    from touchdown.workflows.bench.throughput import mission_like_scenes
 
     m, d1, k, g, v0 = mission_like_scenes(n, seed)
     scale = k * d1**2 / (2 * m)

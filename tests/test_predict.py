@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from touchdown.exceptions import AssumedValueWarning, DomainWarning, InputError
-from touchdown.workflows import build_scene, predict
+from touchdown.workflows import build_scene
+from touchdown.workflows.predict import predict
 
 
 def _predict(catalog, model, **kw):

@@ -8,8 +8,9 @@ import pytest
 
 from touchdown.cli import main
 from touchdown.exceptions import InputError
-from touchdown.workflows import build_scene, predict
-from touchdown.workflows.simulate import simulate
+from touchdown.workflows import build_scene
+from touchdown.workflows.invert.simulate import simulate
+from touchdown.workflows.predict import predict
 
 
 @pytest.fixture(scope="module")

@@ -5,8 +5,9 @@ import warnings
 import astropy.units as u
 import pytest
 
-from touchdown.workflows import build_scene, predict
-from touchdown.workflows.strength import invert_strength
+from touchdown.workflows import build_scene
+from touchdown.workflows.invert.strength import invert_strength
+from touchdown.workflows.predict import predict
 
 
 def _truth(catalog, model, regolith, speed):

@@ -9,8 +9,8 @@ import pytest
 from astropy.table import Table
 
 from touchdown.exceptions import InputError
-from touchdown.workflows import tables
-from touchdown.workflows.tables import FORMATS, table_format, write_table
+from touchdown.workflows.trade import tables
+from touchdown.workflows.trade.tables import FORMATS, table_format, write_table
 
 
 @pytest.fixture

@@ -6,7 +6,7 @@ import pytest
 from astropy.table import Table
 
 from touchdown.exceptions import InputError
-from touchdown.workflows.telemetry import read_telemetry
+from touchdown.workflows.invert.telemetry import read_telemetry
 
 
 def _write(tmp_path, text, name="record.csv"):
@@ -68,8 +68,9 @@ def test_missing_file(tmp_path):
 def test_simulated_records_read_back(tmp_path, catalog, model):
     import warnings
 
-    from touchdown.workflows import build_scene, predict
-    from touchdown.workflows.simulate import simulate
+    from touchdown.workflows import build_scene
+    from touchdown.workflows.invert.simulate import simulate
+    from touchdown.workflows.predict import predict
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -10,8 +10,8 @@ from typing import Annotated
 import typer
 
 from ..plots.bench import FIGURES, plot_bench
-from ..workflows.bench import run
-from ..workflows.files import check_folder_target, write_figure, write_text_atomically
+from ..workflows.bench.suite import run
+from ..workflows.common.files import check_folder_target, write_figure, write_text_atomically
 from .app import app
 
 

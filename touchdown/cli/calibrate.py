@@ -10,8 +10,8 @@ import typer
 
 from ..catalogue import load_catalog
 from ..physics import load_model
-from ..workflows.calibrate import calibrate, load_experiments
-from ..workflows.files import check_target, write_text_atomically
+from ..workflows.calibrate.calibration import calibrate, load_experiments
+from ..workflows.common.files import check_target, write_text_atomically
 from .app import app
 
 

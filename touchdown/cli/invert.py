@@ -11,9 +11,9 @@ import typer
 
 from ..physics import load_model
 from ..physics.quantities import parse_quantity
-from ..workflows.files import check_target, write_figure
-from ..workflows.invert import invert
-from ..workflows.telemetry import read_telemetry
+from ..workflows.common.files import check_target, write_figure
+from ..workflows.invert.inversion import invert
+from ..workflows.invert.telemetry import read_telemetry
 from . import scene_options as so
 from .app import app
 

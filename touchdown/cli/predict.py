@@ -9,8 +9,8 @@ from typing import Annotated
 import typer
 
 from ..physics import load_model
-from ..workflows import predict, predict_scenarios, read_scenarios
-from ..workflows.files import check_target, write_figure, write_text_atomically
+from ..workflows.common.files import check_target, write_figure, write_text_atomically
+from ..workflows.predict import predict, predict_scenarios, read_scenarios
 from . import scene_options as so
 from .app import app
 

@@ -11,8 +11,8 @@ import typer
 from ..catalogue import load_catalog
 from ..physics import load_model
 from ..plots.reproduce import FIGURES, plot_reproduction
-from ..workflows.files import check_folder_target, write_figure, write_text_atomically
-from ..workflows.reproduce import reproduce
+from ..workflows.calibrate.reproduce import reproduce
+from ..workflows.common.files import check_folder_target, write_figure, write_text_atomically
 from .app import app
 
 

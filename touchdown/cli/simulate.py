@@ -10,9 +10,9 @@ import typer
 
 from ..physics import load_model
 from ..physics.quantities import parse_quantity
-from ..workflows import predict
-from ..workflows.files import check_target, write_text_atomically
-from ..workflows.simulate import QUANTITIES, simulate
+from ..workflows.common.files import check_target, write_text_atomically
+from ..workflows.invert.simulate import QUANTITIES, simulate
+from ..workflows.predict import predict
 from . import scene_options as so
 from .app import app
 

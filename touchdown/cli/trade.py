@@ -15,10 +15,10 @@ import typer
 from ..catalogue import load_catalog
 from ..physics import load_model
 from ..physics.quantities import parse_quantity
-from ..workflows.files import check_target, write_figure
-from ..workflows.study import build_grid, load_study
-from ..workflows.tables import FORMATS, table_format, write_table
-from ..workflows.trade import MAX_EVALUATIONS, run_trade
+from ..workflows.common.files import check_target, write_figure
+from ..workflows.trade.run import MAX_EVALUATIONS, run_trade
+from ..workflows.trade.study import build_grid, load_study
+from ..workflows.trade.tables import FORMATS, table_format, write_table
 from . import scene_options as so
 from .app import app
 

@@ -63,3 +63,31 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400) -> Trajectory:
     v[-1] = 0.0
     t = tau / np.sqrt(2.0 * kappa)
     return Trajectory(t, z, v, g - v**2 / d1 - kappa * z)
+
+
+def sample_motion(mass, d1, k, gravity, contact_speed, times):
+    """Depth [m], velocity [m/s] and kinematic acceleration [m/s2] at ``times`` [s], contact at t = 0: free fall
+    under gravity before it, the penetration, and rest at the stop after it (the model has no rebound).
+
+    Inside the penetration the closed-form trajectory (:func:`trajectory`, 2000 samples) is interpolated by cubic
+    Hermite splines through its exact (time, depth, velocity) and (time, velocity, acceleration) samples; the
+    acceleration there is the equation of motion's, g - v^2/d1 - k z/m, at the interpolated depth and speed.
+    """
+    from scipy.interpolate import CubicHermiteSpline
+
+    m, g, v0 = float(mass), float(gravity), float(contact_speed)
+    path = trajectory(m, d1, k, g, v0, samples=2000)
+    t_stop, z_stop = float(path.time[-1]), float(path.depth[-1])
+    times = np.asarray(times, float)
+    depth, velocity, acceleration = (np.empty_like(times) for _ in range(3))
+    before, during, after = times < 0, (times >= 0) & (times <= t_stop), times > t_stop
+    tb = times[before]
+    depth[before], velocity[before], acceleration[before] = v0 * tb + 0.5 * g * tb**2, v0 + g * tb, g
+    unique = np.concatenate([[True], np.diff(path.time) > 0])
+    z_of_t = CubicHermiteSpline(path.time[unique], path.depth[unique], path.velocity[unique])
+    v_of_t = CubicHermiteSpline(path.time[unique], path.velocity[unique], path.acceleration[unique])
+    td = times[during]
+    depth[during], velocity[during] = z_of_t(td), v_of_t(td)
+    acceleration[during] = g - velocity[during] ** 2 / d1 - k / m * depth[during]
+    depth[after], velocity[after], acceleration[after] = z_stop, 0.0, 0.0
+    return depth, velocity, acceleration

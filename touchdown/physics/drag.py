@@ -41,6 +41,17 @@ def fractured(model: ModelConstants, pi_prime):
     return law > model.rigid_ratio.value
 
 
+#: Froude number v0^2/(g D_p) below which penetration is quasi-static rather than inertial (Sunday et al. 2022).
+QUASI_STATIC_FROUDE = 1.5
+
+
+def flow_regime(froude):
+    """'quasi-static' where Fr = v0^2/(g D_p) < 1.5, else 'inertial' (Sunday et al. 2022, DEM of low-gravity
+    penetration: the depth and duration collapse on Fr, and the motion is quasi-static below about 1.5)."""
+    regime = np.where(np.asarray(froude, float) < QUASI_STATIC_FROUDE, "quasi-static", "inertial")
+    return str(regime) if regime.ndim == 0 else regime.astype(object)
+
+
 def strength_regime(model: ModelConstants, pi_prime):
     """'fracture' where C Pi'^-alpha exceeds the rigid plateau R, else 'rigid' (array of str, or str)."""
     regime = np.where(fractured(model, pi_prime), "fracture", "rigid")

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..workflows.fitting import kinematics, model_quantity
-from ..workflows.simulate import sample_motion
+from ..kernels.trajectory import sample_motion
+from ..workflows.invert.fitting import kinematics, model_quantity
 from ._figure import subplots
 
 
 def plot_inversion(inversion):
-    """A three-panel matplotlib Figure of ``inversion`` (a :class:`~touchdown.workflows.invert.Inversion`)."""
+    """A three-panel matplotlib Figure of ``inversion`` (a :class:`~touchdown.workflows.invert.inversion.Inversion`)."""
     record, contact, fit, scene = inversion.record, inversion.contact, inversion.fit, inversion.scene
     mass, gravity, accelerometer = scene.mass, scene.gravity, inversion.accelerometer
     window = (record.time >= contact.time) & (record.time <= contact.stop_time)

@@ -1,10 +1,6 @@
-"""Mission workflows on top of the catalogue and physics layers."""
+"""Mission workflows on top of the catalogue and physics layers, one subpackage per job: predict, invert, trade,
+calibrate and bench, with what several of them share in common (the scene, Monte Carlo draws, output files)."""
 
-from .predict import Prediction, predict
-from .scene import Scene, build_scene
+from .common.scene import Scene, build_scene
 
-__all__ = ["Prediction", "predict", "Scene", "build_scene"]
-
-from .batch import BatchResult, predict_scenarios, read_scenarios  # noqa: E402
-
-__all__ += ["BatchResult", "predict_scenarios", "read_scenarios"]
+__all__ = ["Scene", "build_scene"]

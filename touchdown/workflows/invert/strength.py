@@ -13,11 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..exceptions import InputError
-from ..kernels import scaling
-from ..physics.constants import ModelConstants
-from .montecarlo import draw
-from .scene import Scene, Spread
+from ...exceptions import InputError
+from ...kernels import scaling
+from ...physics.constants import ModelConstants
+from ..common.montecarlo import draw
+from ..common.scene import Scene, Spread
 
 #: k is unresolved when its standard error exceeds this share of it (the interval would span zero at 2 sigma).
 UNRESOLVED_SHARE = 0.5

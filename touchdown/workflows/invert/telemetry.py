@@ -16,9 +16,9 @@ import numpy as np
 import pandas as pd
 from astropy.table import Table
 
-from ..exceptions import InputError
-from ..physics.quantities import parse_unit, split_header
-from ..physics.validation import read_text, readable_file
+from ...exceptions import InputError
+from ...physics.quantities import parse_unit, split_header
+from ...physics.validation import read_text, readable_file
 
 QUANTITY_UNITS = {"depth": u.m, "velocity": u.m / u.s, "acceleration": u.m / u.s**2}
 #: Largest magnitude [SI] of a recorded value that the fits represent: far beyond any touchdown (10 km of depth,

@@ -19,13 +19,13 @@ import numpy as np
 from astropy.table import Table
 from scipy.optimize import least_squares
 
-from .._resources import catalog_dir
-from ..catalogue import Catalog
-from ..exceptions import ConvergenceError, InputError
-from ..kernels import penetration
-from ..physics.constants import ModelConstants
-from ..physics.drag import drag_parameters
-from ..physics.validation import readable_file
+from ..._resources import catalog_dir
+from ...catalogue import Catalog
+from ...exceptions import ConvergenceError, InputError
+from ...kernels import penetration
+from ...physics.constants import ModelConstants
+from ...physics.drag import drag_parameters
+from ...physics.validation import readable_file
 
 DEFAULT_EXPERIMENTS = "okubo2022_table2.ecsv"
 _COLUMNS = {"target": None, "contact_speed": u.m / u.s, "z_max": u.m, "d1": u.m, "k": u.kg / u.s**2}

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..kernels import stop_depth_dimensionless, stop_time_dimensionless
+from ...kernels import stop_depth_dimensionless, stop_time_dimensionless
 from . import methods
 
 #: A result counts as failed beyond this relative error (or NaN, or no stop).
@@ -169,14 +169,14 @@ def stability(cells: tuple[int, int], quick: bool) -> dict:
 def inverse(records: int, seed: int) -> list[dict]:
     import astropy.units as u
 
-    from ..catalogue import load_catalog
-    from ..physics import load_model
-    from .fitting import METHODS
-    from .invert import invert
-    from .predict import predict
-    from .scene import build_scene
-    from .simulate import simulate
-    from .telemetry import Record
+    from ...catalogue import load_catalog
+    from ...physics import load_model
+    from ..common.scene import build_scene
+    from ..invert.fitting import METHODS
+    from ..invert.inversion import invert
+    from ..invert.simulate import simulate
+    from ..invert.telemetry import Record
+    from ..predict.prediction import predict
 
     catalog, model = load_catalog(), load_model()
     rng = np.random.default_rng(seed)

@@ -7,10 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..catalogue import Catalog
-from ..kernels import penetration
-from ..physics.constants import ModelConstants
-from .calibrate import Calibration, calibrate, load_experiments
+from ...catalogue import Catalog
+from ...kernels import penetration
+from ...physics.constants import ModelConstants
+from .calibration import Calibration, calibrate, load_experiments
 
 
 @dataclass(frozen=True)

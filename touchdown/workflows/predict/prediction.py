@@ -8,19 +8,17 @@ from dataclasses import dataclass
 import astropy.units as u
 import numpy as np
 
-from ..exceptions import AssumedValueWarning, DomainWarning
-from ..kernels import penetration
-from ..kernels.energy import energy_budget
-from ..kernels.scaling import equivalent_density, froude_number
-from ..kernels.trajectory import Trajectory, trajectory
-from ..physics.constants import ModelConstants
-from ..physics.drag import drag_parameters, outside_by_quantity, strength_regime
-from ..physics.validation import require_finite
-from .montecarlo import check_draws, draw, percentiles
-from .scene import Scene, Spread
+from ...exceptions import AssumedValueWarning, DomainWarning
+from ...kernels import penetration
+from ...kernels.energy import energy_budget
+from ...kernels.scaling import equivalent_density, froude_number
+from ...kernels.trajectory import Trajectory, trajectory
+from ...physics.constants import ModelConstants
+from ...physics.drag import drag_parameters, flow_regime, outside_by_quantity, strength_regime
+from ...physics.validation import require_finite
+from ..common.montecarlo import check_draws, draw, percentiles
+from ..common.scene import Scene, Spread
 
-#: Froude number v0^2/(g D_p) below which penetration is quasi-static (Sunday et al. 2022).
-QUASI_STATIC_FROUDE = 1.5
 #: z_max below this is not resolved by the seed's experiments (their smallest grains, 2 mm).
 SEED_DEPTH_CUT = 2e-3
 
@@ -257,7 +255,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
     strength = "given d1 and k" if ratio is None else strength_regime(model, pi_prime)
     if scene.d1 is not None or scene.k is not None:
         strength += " (d1/k overridden)" if ratio is not None else ""
-    flow = "quasi-static" if froude < QUASI_STATIC_FROUDE else "inertial"
+    flow = flow_regime(froude)
     method = (
         "no stop (k = 0)"
         if not result.stops

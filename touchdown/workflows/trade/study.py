@@ -17,16 +17,16 @@ from pathlib import Path
 import astropy.units as u
 import numpy as np
 
-from ..catalogue import Catalog
-from ..exceptions import InputError
-from ..kernels import penetration
-from ..physics.constants import ModelConstants, read_toml
-from ..physics.drag import drag_parameters
-from ..physics.quantities import parse_quantity
-from ..physics.validation import check_representable
+from ...catalogue import Catalog
+from ...exceptions import InputError
+from ...kernels import penetration
+from ...physics.constants import ModelConstants, read_toml
+from ...physics.drag import drag_parameters
+from ...physics.quantities import parse_quantity
+from ...physics.validation import check_representable
+from ..common.montecarlo import check_draws, draw
+from ..common.scene import Spread, spread_of
 from .grid import ALL, HOME, parse_names, parse_values
-from .montecarlo import check_draws, draw
-from .scene import Spread, spread_of
 
 GRAVITY_CASES = ("min", "nominal", "max")
 

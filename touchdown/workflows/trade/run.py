@@ -16,13 +16,12 @@ import numpy as np
 import pandas as pd
 from astropy.constants import g0
 
-from ..exceptions import InputError
-from ..kernels.energy import energy_budget
-from ..kernels.scaling import equivalent_density, froude_number
-from ..physics.constants import ModelConstants
-from ..physics.drag import fractured, outside_calibration
+from ...exceptions import InputError
+from ...kernels.energy import energy_budget
+from ...kernels.scaling import equivalent_density, froude_number
+from ...physics.constants import ModelConstants
+from ...physics.drag import QUASI_STATIC_FROUDE, fractured, outside_calibration
 from .envelope import design_envelope, scan_size
-from .predict import QUASI_STATIC_FROUDE
 from .study import CONSTANTS, GROUP_FIELDS, Grid, TradeStudy, contact_speed, group_draws, outcome
 from .tables import STREAMED_FORMATS, records, table_format, write_table
 

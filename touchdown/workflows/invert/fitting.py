@@ -18,10 +18,10 @@ from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import make_smoothing_spline
 from scipy.optimize import least_squares
 
-from ..exceptions import ConvergenceError, InputError
-from ..kernels import speed_at_depth
+from ...exceptions import ConvergenceError, InputError
+from ...kernels import speed_at_depth
+from ...kernels.trajectory import sample_motion
 from .contact import Contact
-from .simulate import sample_motion
 from .telemetry import Record
 
 METHODS = ("linear", "vz", "trajectory")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..exceptions import InputError
+from ...exceptions import InputError
 from .scene import Spread
 
 #: A range wider than this ratio is sampled log-uniformly, a narrower one uniformly.

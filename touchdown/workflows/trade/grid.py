@@ -19,9 +19,9 @@ from collections.abc import Sequence
 import astropy.units as u
 import numpy as np
 
-from ..catalogue import Catalog
-from ..exceptions import InputError
-from ..physics.quantities import parse_quantity, split_number
+from ...catalogue import Catalog
+from ...exceptions import InputError
+from ...physics.quantities import parse_quantity, split_number
 
 #: Keyword for "every catalogue entry" in a name list.
 ALL = "all"

@@ -6,7 +6,7 @@ to the cluster's workers and are gathered in order, so the table is the one the 
 
 from __future__ import annotations
 
-from ..exceptions import InputError
+from ...exceptions import InputError
 
 #: Seconds to wait for a scheduler to answer, and for it to have a worker, before giving up with a message.
 CONNECT_TIMEOUT = 30.0

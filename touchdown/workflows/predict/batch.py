@@ -10,12 +10,12 @@ import astropy.units as u
 import numpy as np
 import pandas as pd
 
-from ..exceptions import InputError
-from ..kernels import penetration
-from ..physics.constants import ModelConstants
-from ..physics.drag import drag_parameters, strength_regime
-from ..physics.quantities import parse_unit, split_header
-from ..physics.validation import read_text
+from ...exceptions import InputError
+from ...kernels import penetration
+from ...physics.constants import ModelConstants
+from ...physics.drag import drag_parameters, strength_regime
+from ...physics.quantities import parse_unit, split_header
+from ...physics.validation import read_text
 
 #: Input columns: SI unit, and whether zero is allowed.
 COLUMNS = {

@@ -7,14 +7,14 @@ from dataclasses import dataclass, replace
 import astropy.units as u
 import numpy as np
 
-from ..exceptions import InputError
-from ..kernels import scaling
-from ..physics.constants import ModelConstants
-from ..physics.validation import check_representable, to_si
+from ...exceptions import InputError
+from ...kernels import scaling
+from ...physics.constants import ModelConstants
+from ...physics.validation import check_representable, to_si
+from ..common.montecarlo import check_draws
+from ..common.scene import Scene
 from .contact import Contact, FreeFall, detect_contact, free_fall
 from .fitting import FITTERS, METHODS, Bootstrap, Fit, residual_bootstrap
-from .montecarlo import check_draws
-from .scene import Scene
 from .strength import StrengthEstimate, invert_strength
 from .telemetry import Record
 

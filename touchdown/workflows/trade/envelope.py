@@ -20,8 +20,8 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
-from ..exceptions import ConvergenceError
-from ..physics.constants import ModelConstants
+from ...exceptions import ConvergenceError
+from ...physics.constants import ModelConstants
 from .study import CONSTANTS, DRAWN, Grid, contact_speed, group_draws, outcome
 
 #: Upper end of the envelope search in contact speed [m/s] (40 times the seed experiments' fastest drop).

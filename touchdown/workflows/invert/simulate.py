@@ -12,40 +12,15 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from scipy.interpolate import CubicHermiteSpline
 
-from ..exceptions import InputError
-from ..kernels.trajectory import trajectory
-from .predict import Prediction
+from ...exceptions import InputError
+from ...kernels.trajectory import sample_motion
 
 QUANTITIES = {"depth": "m", "velocity": "m/s", "acceleration": "m/s2"}
 #: Rest recorded after the stop, as a share of the stopping time.
 REST_SHARE = 0.1
 #: Most samples one record may hold (about 400 MB of CSV): a guard against a rate or a free fall that is too long.
 MAX_SAMPLES = 10_000_000
-
-
-def sample_motion(m, d1, k, g, v0, times):
-    """Depth, velocity and kinematic acceleration at ``times`` [s] (contact at 0; free fall before, rest after the stop).
-
-    Inside the penetration the closed-form trajectory is interpolated by cubic Hermite splines through its exact
-    (time, depth, velocity) and (time, velocity, acceleration) samples.
-    """
-    path = trajectory(m, d1, k, g, v0, samples=2000)
-    t_stop, z_stop = float(path.time[-1]), float(path.depth[-1])
-    times = np.asarray(times, float)
-    depth, velocity, acceleration = (np.empty_like(times) for _ in range(3))
-    before, during, after = times < 0, (times >= 0) & (times <= t_stop), times > t_stop
-    tb = times[before]
-    depth[before], velocity[before], acceleration[before] = v0 * tb + 0.5 * g * tb**2, v0 + g * tb, g
-    unique = np.concatenate([[True], np.diff(path.time) > 0])
-    z_of_t = CubicHermiteSpline(path.time[unique], path.depth[unique], path.velocity[unique])
-    v_of_t = CubicHermiteSpline(path.time[unique], path.velocity[unique], path.acceleration[unique])
-    td = times[during]
-    depth[during], velocity[during] = z_of_t(td), v_of_t(td)
-    acceleration[during] = g - velocity[during] ** 2 / d1 - k / m * depth[during]
-    depth[after], velocity[after], acceleration[after] = z_stop, 0.0, 0.0
-    return depth, velocity, acceleration
 
 
 @dataclass(frozen=True)
@@ -55,11 +30,11 @@ class Telemetry:
     table: pd.DataFrame
     quantity: str
     accelerometer: bool
-    truth: Prediction  # contact is at t = 0 by construction
+    truth: object  # the Prediction it was made from; contact is at t = 0 by construction
 
 
 def simulate(
-    prediction: Prediction,
+    prediction,
     quantity: str = "depth",
     rate: float = 1000.0,
     noise: float = 0.0,
@@ -68,7 +43,9 @@ def simulate(
     accelerometer: bool = False,
     seed: int | None = None,
 ) -> Telemetry:
-    """Sample ``quantity`` at ``rate`` [Hz] with Gaussian ``noise`` (one sigma) and constant ``bias`` (SI units)."""
+    """Sample ``quantity`` at ``rate`` [Hz] with Gaussian ``noise`` (one sigma) and constant ``bias`` (SI units).
+
+    ``prediction`` is a :class:`~touchdown.workflows.predict.Prediction` (its ``kernel_inputs`` and ``t_stop``)."""
     if quantity not in QUANTITIES:
         raise InputError(f"quantity must be one of {', '.join(QUANTITIES)}, got '{quantity}'")
     if accelerometer and quantity != "acceleration":

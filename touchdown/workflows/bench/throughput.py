@@ -15,9 +15,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..kernels import penetration
-from ..physics import load_model
-from ..physics.drag import drag_parameters
+from ...kernels import penetration
+from ...physics import load_model
+from ...physics.drag import drag_parameters
 
 
 @dataclass(frozen=True)
@@ -113,12 +113,12 @@ def inversion_speed(rate: float = 600.0, seed: int = 0) -> tuple[int, float]:
     10^4 samples (600 Hz over the 15 s penetration and 1 s of fall); returns (samples, seconds), after a warm-up."""
     from dataclasses import replace
 
-    from ..catalogue import load_catalog
-    from .invert import invert
-    from .predict import predict
-    from .scene import build_scene
-    from .simulate import simulate
-    from .telemetry import Record
+    from ...catalogue import load_catalog
+    from ..common.scene import build_scene
+    from ..invert.inversion import invert
+    from ..invert.simulate import simulate
+    from ..invert.telemetry import Record
+    from ..predict.prediction import predict
 
     scene = build_scene(load_catalog())
     model = load_model()

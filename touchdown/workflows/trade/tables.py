@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..exceptions import InputError
-from ..physics import quantities
-from .files import write_atomically
+from ...exceptions import InputError
+from ...physics import quantities
+from ..common.files import write_atomically
 
 FORMATS = ("csv", "ecsv", "md", "tex", "html", "json", "parquet")
 #: Formats written chunk by chunk, with memory that does not grow with the rows.

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import cumulative_trapezoid
 
-from ..exceptions import InputError
+from ...exceptions import InputError
 from .telemetry import Record
 
 #: A departure from free fall must exceed this many noise sigmas, on this many consecutive samples.

@@ -6,10 +6,10 @@ from dataclasses import dataclass, field
 
 import astropy.units as u
 
-from ..catalogue import Catalog
-from ..catalogue.records import Value
-from ..exceptions import InputError, UnknownNameError
-from ..physics.validation import to_si
+from ...catalogue import Catalog
+from ...catalogue.records import Value
+from ...exceptions import InputError, UnknownNameError
+from ...physics.validation import to_si
 
 DEFAULT_PROBE = "mascot"
 
