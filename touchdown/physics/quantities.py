@@ -9,8 +9,9 @@ from astropy.constants import g0
 
 from ..exceptions import InputError, QuantityFormatError
 
-#: Units astropy does not know by these names: standard gravity.
-_G0 = u.def_unit("g0", g0.value * u.m / u.s**2, doc="standard gravity, 9.80665 m/s2")
+#: Standard gravity g0 [m/s2] (CODATA, through astropy), the one definition in touchdown, and its unit 'g0'.
+STANDARD_GRAVITY = float(g0.si.value)
+_G0 = u.def_unit("g0", STANDARD_GRAVITY * u.m / u.s**2, doc="standard gravity, 9.80665 m/s2")
 _EXTRA_UNITS = {"g0": _G0, "g_0": _G0}
 
 
@@ -87,4 +88,4 @@ def parse_number(text: str | None, name: str) -> float | None:
     return None if q is None else float(q.value)
 
 
-__all__ = ["QuantityFormatError", "parse_number", "parse_quantity", "parse_unit", "split_header", "split_number"]
+__all__ = ["STANDARD_GRAVITY", "QuantityFormatError", "parse_number", "parse_quantity", "parse_unit", "split_header", "split_number"]

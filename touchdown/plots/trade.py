@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..physics.quantities import STANDARD_GRAVITY
 from ._figure import colormap, subplots
 
 #: Most (body, probe) panels drawn side by side; a larger study is drawn for its first ones, and the title says so.
@@ -34,7 +35,7 @@ def _lines(result, swept, max_depth, max_deceleration):
     fig, axes = subplots(2, len(shown), figsize=(4.2 * len(shown), 7), squeeze=False)
     regoliths = list(dict.fromkeys(table["regolith"]))
     colors = {name: colormap("tab20")(i % 20) for i, name in enumerate(regoliths)}
-    g0 = 9.80665
+    g0 = STANDARD_GRAVITY
     for column, (body, probe) in enumerate(shown):
         part = table[(table["body"] == body) & (table["probe"] == probe)]
         for (regolith, case), rows in part.groupby(["regolith", "gravity_case"], observed=True, sort=False):
@@ -75,7 +76,7 @@ def _heatmaps(result):
     bodies = list(dict.fromkeys(table["body"]))[:MAX_PANELS]
     height = 1.5 + 0.45 * table["probe"].nunique()
     fig, axes = subplots(len(bodies), 2, figsize=(12, height * len(bodies)), squeeze=False)
-    quantities = (("z_max [m]", "z_max [m]", 1.0), ("peak_deceleration [m/s2]", "peak deceleration [g0]", 1 / 9.80665))
+    quantities = (("z_max [m]", "z_max [m]", 1.0), ("peak_deceleration [m/s2]", "peak deceleration [g0]", 1 / STANDARD_GRAVITY))
     for row, body in enumerate(bodies):
         part = table[table["body"] == body]
         for ax, (name, label, scale) in zip(axes[row], quantities, strict=True):

@@ -23,6 +23,7 @@ from ..._resources import catalog_dir
 from ...catalogue import Catalog
 from ...exceptions import ConvergenceError, InputError
 from ...kernels import penetration
+from ...kernels.scaling import equivalent_density
 from ...physics.constants import ModelConstants
 from ...physics.drag import drag_parameters
 from ...physics.validation import readable_file
@@ -372,7 +373,7 @@ def calibrate(
         "d1_factor": float(point["_sigma_d1_factor"]),
     }
     _, _, pi_prime = _rigid_parameters(data, model)
-    rho_p = 6 * data.mass / (math.pi * data.diameter**3)
+    rho_p = float(equivalent_density(data.mass, data.diameter))
     domain = {
         "strength_number": [float(np.min(pi_prime)), float(np.max(pi_prime))],
         "density_ratio": [float(np.min(rho_p / data.bulk_density)), float(np.max(rho_p / data.bulk_density))],

@@ -10,6 +10,7 @@ import pandas as pd
 from ...catalogue import Catalog
 from ...kernels import penetration
 from ...physics.constants import ModelConstants
+from ...physics.drag import strength_regime
 from .calibration import Calibration, calibrate, load_experiments
 
 
@@ -61,7 +62,6 @@ def reproduce(catalog: Catalog, model: ModelConstants, bootstrap: int = 1000, se
     from_printed[fitted] = penetration(
         data.mass, data.d1[fitted], data.k[fitted], data.gravity, data.contact_speed[fitted]
     ).z_max
-    fracture = model.strength_coefficient.value * pi_prime ** (-model.strength_exponent.value) > model.rigid_ratio.value
     table = pd.DataFrame(
         {
             "target": data.target,
@@ -76,7 +76,7 @@ def reproduce(catalog: Catalog, model: ModelConstants, bootstrap: int = 1000, se
             "z_max from catalogue [m]": from_catalogue,
             "d1 from catalogue [m]": d1,
             "k from catalogue [kg/s2]": k,
-            "regime": np.where(fracture, "fracture", "rigid"),
+            "regime": strength_regime(model, pi_prime),
         }
     )
     return Reproduction(table, calibrate(data, model, bootstrap=bootstrap, seed=seed), model)

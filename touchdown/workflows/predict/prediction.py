@@ -15,6 +15,7 @@ from ...kernels.scaling import equivalent_density, froude_number
 from ...kernels.trajectory import Trajectory, trajectory
 from ...physics.constants import ModelConstants
 from ...physics.drag import drag_parameters, flow_regime, outside_by_quantity, strength_regime
+from ...physics.quantities import STANDARD_GRAVITY
 from ...physics.validation import require_finite
 from ..common.montecarlo import check_draws, draw, percentiles
 from ..common.scene import Scene, Spread
@@ -140,7 +141,7 @@ class Prediction:
             + (f"   (k/k_s {self.k_over_ks.value:.3g})" if self.k_over_ks is not None else ""),
             f"  z_max              {_fmt(self.z_max, u.m)}",
             f"  t_stop             {_fmt(self.t_stop, u.s)}",
-            f"  peak deceleration  {_fmt(self.peak_deceleration, u.m / u.s**2)} ({self.peak_deceleration.to_value(u.m / u.s**2) / 9.80665:.3g} g0) at {self.peak_location}",
+            f"  peak deceleration  {_fmt(self.peak_deceleration, u.m / u.s**2)} ({self.peak_deceleration.to_value(u.m / u.s**2) / STANDARD_GRAVITY:.3g} g0) at {self.peak_location}",
         ]
         if self.energy_shares:
             s = self.energy_shares

@@ -14,13 +14,13 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from astropy.constants import g0
 
 from ...exceptions import InputError
 from ...kernels.energy import energy_budget
 from ...kernels.scaling import equivalent_density, froude_number
 from ...physics.constants import ModelConstants
 from ...physics.drag import QUASI_STATIC_FROUDE, fractured, outside_calibration
+from ...physics.quantities import STANDARD_GRAVITY
 from .envelope import design_envelope, scan_size
 from .study import CONSTANTS, GROUP_FIELDS, Grid, TradeStudy, contact_speed, group_draws, outcome
 from .tables import STREAMED_FORMATS, records, table_format, write_table
@@ -47,7 +47,6 @@ BYTES_PER_EVALUATION = 400
 BASE_MEMORY = 350e6
 #: Kernel time per scene evaluation on one core [s] (docs/performance.md: about 1 us, percentiles included).
 SECONDS_PER_EVALUATION = 1.2e-6
-STANDARD_GRAVITY = g0.value
 
 #: Output columns and their units ('' for dimensionless, None for labels and flags), in table order.
 UNITS = {

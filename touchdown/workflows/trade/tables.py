@@ -143,7 +143,7 @@ def _ecsv(frame: pd.DataFrame, path: Path, meta: dict) -> None:
         if unit:
             table[name].unit = "" if unit == "g0" else unit
             if unit == "g0":
-                table[name].description = "in units of standard gravity g0 = 9.80665 m/s2"
+                table[name].description = f"in units of standard gravity g0 = {quantities.STANDARD_GRAVITY} m/s2"
     table.meta.update(meta)
     table.write(path, format="ascii.ecsv", overwrite=True)
 
