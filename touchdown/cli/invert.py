@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 from typing import Annotated
 
 import astropy.units as u
 import typer
 
+from ..catalogue import load_catalog
 from ..physics import load_model
 from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_target, write_figure
+from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.invert.inversion import invert
 from ..workflows.invert.telemetry import read_telemetry
 from . import scene_options as so
@@ -19,18 +22,22 @@ from .app import app
 
 
 @app.command("invert")
+@so.scene_options(
+    "probe",
+    "mass",
+    "diameter",
+    "body",
+    "gravity",
+    "regolith",
+    "friction",
+    "bulk_density",
+    help={"probe": "Probe name (required, or --mass and --diameter).", "body": "Body name (required, or --gravity)."},
+)
 def invert_command(
     file: Annotated[
         Path, typer.Argument(help="Telemetry CSV ('time [unit]' and one of depth/velocity/acceleration) or ECSV.")
     ],
-    probe: Annotated[str | None, typer.Option(help="Probe name (required, or --mass and --diameter).")] = None,
-    mass: so.Mass = None,
-    diameter: so.Diameter = None,
-    regolith: so.Regolith = None,
-    friction: so.Friction = None,
-    bulk_density: so.BulkDensity = None,
-    body: Annotated[str | None, typer.Option(help="Body name (required, or --gravity).")] = None,
-    gravity: so.Gravity = None,
+    scene: SceneRequest,
     impact_speed: Annotated[
         str | None, typer.Option(help="Speed at contact (required for acceleration records).")
     ] = None,
@@ -57,20 +64,8 @@ def invert_command(
         check_target(plot, force)
     record = read_telemetry(file)
     speed = parse_quantity(impact_speed, u.m / u.s, "--impact-speed")
-    scene = so.scene_from_options(  # the contact speed is replaced by the record's (or --impact-speed)
-        catalog,
-        body=body,
-        gravity=gravity,
-        probe=probe,
-        mass=mass,
-        diameter=diameter,
-        regolith=regolith,
-        friction=friction,
-        bulk_density=bulk_density,
-        speed=impact_speed or "0 m/s",
-        strength_known=False,
-        defaults=False,  # an assumed probe or gravity would give a confident wrong strength
-    )
+    request = replace(scene, contact_speed=speed if speed is not None else 0.0)  # replaced by the record's
+    scene = build_scene(load_catalog(catalog or []), request, strength_known=False, defaults=False)
     time = parse_quantity(impact_time, u.s, "--impact-time")
     result = invert(
         record,

@@ -8,27 +8,19 @@ from typing import Annotated
 
 import typer
 
+from ..catalogue import load_catalog
 from ..physics import load_model
 from ..workflows.common.files import check_target, write_figure, write_text_atomically
+from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.predict import predict, predict_scenarios, read_scenarios
 from . import scene_options as so
 from .app import app
 
 
 @app.command("predict")
+@so.scene_options()
 def predict_command(
-    body: so.Body = None,
-    gravity: so.Gravity = None,
-    probe: so.Probe = None,
-    mass: so.Mass = None,
-    diameter: so.Diameter = None,
-    regolith: so.Regolith = None,
-    friction: so.Friction = None,
-    bulk_density: so.BulkDensity = None,
-    grain_strength: so.GrainStrength = None,
-    speed: so.Speed = None,
-    d1: so.D1 = None,
-    k: so.K = None,
+    scene: SceneRequest,
     samples: Annotated[int, typer.Option(min=0, help="Monte Carlo draws over the uncertainties (0: none).")] = 0,
     seed: Annotated[int | None, typer.Option(min=0, help="Seed of the Monte Carlo draws.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON (SI values with units).")] = False,
@@ -53,19 +45,7 @@ def predict_command(
         if target is not None:
             check_target(target, force)
     if scenarios is not None:
-        given = {
-            "--body": body,
-            "--gravity": gravity,
-            "--probe": probe,
-            "--mass": mass,
-            "--diameter": diameter,
-            "--regolith": regolith,
-            "--friction": friction,
-            "--bulk-density": bulk_density,
-            "--grain-strength": grain_strength,
-            "--speed": speed,
-            "--d1": d1,
-            "--k": k,
+        given = {so.SCENE_OPTIONS[name][0]: getattr(scene, name) for name in so.SCENE_OPTIONS} | {
             "--seed": seed,
             "--plot": plot,
             "--trajectory": trajectory,
@@ -93,22 +73,7 @@ def predict_command(
         raise typer.BadParameter(
             "--out is the output of --scenarios (batch); for one scene use --trajectory or --plot", param_hint="--out"
         )
-    scene = so.scene_from_options(
-        catalog,
-        body=body,
-        gravity=gravity,
-        probe=probe,
-        mass=mass,
-        diameter=diameter,
-        regolith=regolith,
-        friction=friction,
-        bulk_density=bulk_density,
-        grain_strength=grain_strength,
-        speed=speed,
-        d1=d1,
-        k=k,
-    )
-    result = predict(scene, load_model(model), samples=samples, seed=seed)
+    result = predict(build_scene(load_catalog(catalog or []), scene), load_model(model), samples=samples, seed=seed)
     if plot is not None:
         from ..plots import plot_prediction
 

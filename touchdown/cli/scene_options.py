@@ -1,68 +1,65 @@
-"""Options that describe a scene, shared by the commands that take one (predict, simulate)."""
+"""The scene options, declared once for every command that takes a scene (predict, simulate, invert), and the
+options those commands share besides (model file, extra catalogues)."""
 
 from __future__ import annotations
 
+import functools
+import inspect
 from pathlib import Path
 from typing import Annotated
 
-import astropy.units as u
 import typer
 
-from ..catalogue import load_catalog
-from ..physics.quantities import parse_number, parse_quantity
-from ..workflows import build_scene
+from ..workflows.common.scene import SceneRequest
 
-Body = Annotated[str | None, typer.Option(help="Body name (default: the probe's home body).")]
-Gravity = Annotated[str | None, typer.Option(help="Surface gravity, e.g. '1.2e-4 m/s2' or '0.38 g0' (bare: m/s2).")]
-Probe = Annotated[str | None, typer.Option(help="Probe name (default: mascot).")]
-Mass = Annotated[str | None, typer.Option(help="Probe mass, e.g. '10 kg' (bare: kg).")]
-Diameter = Annotated[str | None, typer.Option(help="Contact diameter, e.g. '32.5 cm' (bare: m).")]
-Regolith = Annotated[str | None, typer.Option(help="Regolith name (default: the body's analogue).")]
-Friction = Annotated[str | None, typer.Option(help="Friction coefficient mu (dimensionless).")]
-BulkDensity = Annotated[str | None, typer.Option(help="Bulk density, e.g. '1.5 g/cm3' (bare: kg/m3).")]
-GrainStrength = Annotated[str | None, typer.Option(help="Grain strength Y_g, e.g. '240 kPa' (bare: Pa).")]
-Speed = Annotated[
-    str | None, typer.Option(help="Contact speed, e.g. '0.11 m/s' (bare: m/s; default: the probe's nominal).")
-]
-D1 = Annotated[str | None, typer.Option(help="Override the inertial drag length d1 (bare: m).")]
-K = Annotated[str | None, typer.Option(help="Override the depth-drag coefficient k (bare: kg/s2).")]
+#: Each field of :class:`~touchdown.workflows.common.scene.SceneRequest`: its flag and help.
+SCENE_OPTIONS = {
+    "probe": ("--probe", "Probe name (default: mascot)."),
+    "mass": ("--mass", "Probe mass, e.g. '10 kg' (bare: kg)."),
+    "diameter": ("--diameter", "Contact diameter, e.g. '32.5 cm' (bare: m)."),
+    "body": ("--body", "Body name (default: the probe's home body)."),
+    "gravity": ("--gravity", "Surface gravity, e.g. '1.2e-4 m/s2' or '0.38 g0' (bare: m/s2)."),
+    "regolith": ("--regolith", "Regolith name (default: the body's analogue)."),
+    "friction": ("--friction", "Friction coefficient mu (dimensionless)."),
+    "bulk_density": ("--bulk-density", "Bulk density, e.g. '1.5 g/cm3' (bare: kg/m3)."),
+    "grain_strength": ("--grain-strength", "Grain strength Y_g, e.g. '240 kPa' (bare: Pa)."),
+    "contact_speed": ("--speed", "Contact speed, e.g. '0.11 m/s' (bare: m/s; default: the probe's nominal)."),
+    "d1": ("--d1", "Override the inertial drag length d1 (bare: m)."),
+    "k": ("--k", "Override the depth-drag coefficient k (bare: kg/s2)."),
+}
+
 Model = Annotated[Path | None, typer.Option(help="Model-constants TOML file (default: the shipped okubo2022.toml).")]
 Catalogs = Annotated[list[Path] | None, typer.Option("--catalog", help="Extra ECSV catalogue (repeatable).")]
 
 
-def scene_from_options(
-    catalog,
-    *,
-    body,
-    gravity,
-    probe,
-    mass,
-    diameter,
-    regolith,
-    friction,
-    bulk_density,
-    grain_strength=None,
-    speed=None,
-    d1=None,
-    k=None,
-    strength_known=True,
-    defaults=True,
-):
-    """Parse the scene options (strings with units) and build the scene (see build_scene for the defaults)."""
-    return build_scene(
-        load_catalog(catalog or []),
-        probe=probe,
-        body=body,
-        regolith=regolith,
-        gravity=parse_quantity(gravity, u.m / u.s**2, "--gravity"),
-        mass=parse_quantity(mass, u.kg, "--mass"),
-        diameter=parse_quantity(diameter, u.m, "--diameter"),
-        friction=parse_number(friction, "--friction"),
-        bulk_density=parse_quantity(bulk_density, u.kg / u.m**3, "--bulk-density"),
-        grain_strength=parse_quantity(grain_strength, u.Pa, "--grain-strength"),
-        contact_speed=parse_quantity(speed, u.m / u.s, "--speed"),
-        d1=parse_quantity(d1, u.m, "--d1"),
-        k=parse_quantity(k, u.kg / u.s**2, "--k"),
-        strength_known=strength_known,
-        defaults=defaults,
-    )
+def scene_options(*fields: str, help: dict[str, str] | None = None):
+    """Decorator of a typer command: add the options of the SceneRequest ``fields`` (all of them by default) and
+    pass the command one ``scene`` argument, the SceneRequest they make. ``help`` replaces the help of some."""
+    names = fields or tuple(SCENE_OPTIONS)
+    texts = {name: SCENE_OPTIONS[name][1] for name in names} | (help or {})
+
+    def decorate(command):
+        signature = inspect.signature(command, eval_str=True)  # typer reads the options from real annotations
+        added = [
+            inspect.Parameter(
+                name,
+                inspect.Parameter.KEYWORD_ONLY,
+                default=None,
+                annotation=Annotated[str | None, typer.Option(SCENE_OPTIONS[name][0], help=texts[name])],
+            )
+            for name in names
+        ]
+        own = [p for p in signature.parameters.values() if p.name != "scene"]
+        positional = [p for p in own if p.default is inspect.Parameter.empty]  # typer arguments, such as a file
+        keywords = [p.replace(kind=inspect.Parameter.KEYWORD_ONLY) for p in own if p not in positional]
+
+        @functools.wraps(command)
+        def run(*args, **options):
+            request = SceneRequest(**{name: options.pop(name) for name in names})
+            return command(*args, scene=request, **options)
+
+        run.__signature__ = signature.replace(parameters=[*positional, *added, *keywords])
+        run.__annotations__ = {p.name: p.annotation for p in run.__signature__.parameters.values()}
+        return run
+
+    return decorate

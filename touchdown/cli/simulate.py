@@ -8,9 +8,11 @@ from typing import Annotated
 import astropy.units as u
 import typer
 
+from ..catalogue import load_catalog
 from ..physics import load_model
 from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_target, write_text_atomically
+from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.invert.simulate import QUANTITIES, simulate
 from ..workflows.predict import predict
 from . import scene_options as so
@@ -18,19 +20,9 @@ from .app import app
 
 
 @app.command("simulate")
+@so.scene_options()
 def simulate_command(
-    body: so.Body = None,
-    gravity: so.Gravity = None,
-    probe: so.Probe = None,
-    mass: so.Mass = None,
-    diameter: so.Diameter = None,
-    regolith: so.Regolith = None,
-    friction: so.Friction = None,
-    bulk_density: so.BulkDensity = None,
-    grain_strength: so.GrainStrength = None,
-    speed: so.Speed = None,
-    d1: so.D1 = None,
-    k: so.K = None,
+    scene: SceneRequest,
     quantity: Annotated[str, typer.Option(help="depth, velocity or acceleration.")] = "depth",
     accelerometer: Annotated[bool, typer.Option(help="Acceleration as an accelerometer reads it (a - g).")] = False,
     rate: Annotated[str, typer.Option(help="Sampling rate, e.g. '12 kHz' (bare: Hz).")] = "1000 Hz",
@@ -49,23 +41,8 @@ def simulate_command(
     unit = u.Unit(QUANTITIES[quantity])
     if out is not None:
         check_target(out, force)
-    scene = so.scene_from_options(
-        catalog,
-        body=body,
-        gravity=gravity,
-        probe=probe,
-        mass=mass,
-        diameter=diameter,
-        regolith=regolith,
-        friction=friction,
-        bulk_density=bulk_density,
-        grain_strength=grain_strength,
-        speed=speed,
-        d1=d1,
-        k=k,
-    )
     record = simulate(
-        predict(scene, load_model(model)),
+        predict(build_scene(load_catalog(catalog or []), scene), load_model(model)),
         quantity=quantity,
         accelerometer=accelerometer,
         rate=parse_quantity(rate, u.Hz, "--rate").value,

@@ -82,10 +82,23 @@ def _kind(unit: u.UnitBase) -> str:
     return ("an " if kind[0] in "aeiou" else "a ") + kind
 
 
+def as_quantity(value, unit: u.UnitBase, name: str) -> u.Quantity | None:
+    """A value given as a unit string ('0.2 m/s', parsed by :func:`parse_quantity`), an astropy Quantity (kept: a
+    wrong unit is astropy's error when it is converted), or a bare number read in ``unit`` (SI); None stays None.
+    What the Python API takes wherever the command line takes a quantity string."""
+    if value is None or isinstance(value, u.Quantity):
+        return value
+    if isinstance(value, str):
+        return parse_quantity(value, unit, name)
+    if isinstance(value, bool):
+        raise InputError(f"{name}: {value!r} is not a number")
+    return u.Quantity(value, unit)
+
+
 def parse_number(text: str | None, name: str) -> float | None:
     """A dimensionless number (a bare number, or one with a dimensionless unit)."""
     q = parse_quantity(text, u.one, name)
     return None if q is None else float(q.value)
 
 
-__all__ = ["STANDARD_GRAVITY", "QuantityFormatError", "parse_number", "parse_quantity", "parse_unit", "split_header", "split_number"]
+__all__ = ["STANDARD_GRAVITY", "QuantityFormatError", "as_quantity", "parse_number", "parse_quantity", "parse_unit", "split_header", "split_number"]

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import astropy.units as u
 
 from ...catalogue import Catalog
 from ...catalogue.records import Value
 from ...exceptions import InputError, UnknownNameError
+from ...physics.quantities import as_quantity
 from ...physics.validation import to_si
 
 DEFAULT_PROBE = "mascot"
@@ -70,25 +71,55 @@ def spread_of(value: Value) -> Spread:
     return Spread(sigma=si(value.error), low=si(value.low), high=si(value.high))
 
 
+@dataclass(frozen=True)
+class SceneRequest:
+    """What is asked for: catalogue names, and explicit values as unit strings ("0.2 m/s", "1.5e-4 m/s2", "5.5 kPa"),
+    astropy Quantities or bare numbers in SI. None means not given: the catalogue or the defaults fill it
+    (:func:`build_scene`). The scene options of the commands are these fields, declared once."""
+
+    probe: str | None = None
+    mass: object = None  # kg
+    diameter: object = None  # m, contact diameter of the equivalent sphere
+    body: str | None = None
+    gravity: object = None  # m/s2
+    regolith: str | None = None
+    friction: object = None  # dimensionless
+    bulk_density: object = None  # kg/m3
+    grain_strength: object = None  # Pa
+    contact_speed: object = None  # m/s
+    d1: object = None  # m, override of the inertial drag length
+    k: object = None  # kg/s2, override of the depth-drag coefficient
+
+
+#: The unit of each quantity of a SceneRequest (bare numbers are read in it).
+REQUEST_UNITS = {
+    "mass": u.kg,
+    "diameter": u.m,
+    "gravity": u.m / u.s**2,
+    "friction": u.one,
+    "bulk_density": u.kg / u.m**3,
+    "grain_strength": u.Pa,
+    "contact_speed": u.m / u.s,
+    "d1": u.m,
+    "k": u.kg / u.s**2,
+}
+
+
 def build_scene(
     catalog: Catalog,
+    request: SceneRequest | None = None,
     *,
-    probe: str | None = None,
-    mass=None,
-    diameter=None,
-    body: str | None = None,
-    gravity=None,
-    regolith: str | None = None,
-    friction=None,
-    bulk_density=None,
-    grain_strength=None,
-    contact_speed=None,
-    d1=None,
-    k=None,
     strength_known: bool = True,
     defaults: bool = True,
+    **values,
 ) -> Scene:
-    """Assemble a scene; explicit values override catalogue entries, and the defaults fill the rest.
+    """Assemble a scene from a :class:`SceneRequest` (or its fields as keywords, which replace the request's);
+    explicit values override catalogue entries, and the defaults fill the rest.
+
+    >>> from touchdown.catalogue import load_catalog
+    >>> scene = build_scene(load_catalog(), probe="philae", contact_speed="1 m/s")
+    >>> scene.mass, scene.contact_speed, scene.labels["body"]
+    (98.0, 1.0, 'comet_67p')
 
     Defaults: probe MASCOT; the probe's home body; the regolith analogue named after the body; the probe's nominal
     contact speed. With ``defaults=False`` (an inversion, where an assumed probe or gravity gives a confident wrong
@@ -97,6 +128,13 @@ def build_scene(
     (:data:`~touchdown.physics.validation.REPRESENTABLE`). With ``strength_known=False`` (inverting for it) the
     grain strength is neither needed nor taken from the catalogue.
     """
+    asked = replace(request or SceneRequest(), **values)
+    probe, body, regolith = asked.probe, asked.body, asked.regolith
+    given = {name: as_quantity(getattr(asked, name), unit, name) for name, unit in REQUEST_UNITS.items()}
+    mass, diameter, gravity, contact_speed, d1, k = (
+        given[n] for n in ("mass", "diameter", "gravity", "contact_speed", "d1", "k")
+    )
+    friction, bulk_density, grain_strength = (given[n] for n in ("friction", "bulk_density", "grain_strength"))
     labels: dict[str, str] = {}
     spreads: dict[str, Spread] = {}
     notes: list[str] = []
