@@ -1,5 +1,12 @@
 """touchdown: planetary touchdown mission support from the hierarchical granular drag model.
 
+The Python API is the commands as functions, loaded on first use: ``touchdown.predict``, ``touchdown.invert``,
+``touchdown.simulate`` and ``touchdown.trade`` (see :mod:`touchdown.api`)::
+
+    import touchdown
+    result = touchdown.predict(probe="mascot", speed="0.2 m/s")
+    print(result.report())
+
 Layers, each importing only those below it:
 ``kernels`` (plain floats, SI) -> ``physics`` (units, formulary, model constants) -> ``catalogue``
 -> ``workflows`` (predict, ...) -> ``plots`` -> ``cli``.
@@ -11,3 +18,15 @@ try:
     __version__ = version("touchdown")
 except PackageNotFoundError:  # running from a source tree that was never installed
     __version__ = "0.0.0+unknown"
+
+_API = ("predict", "invert", "simulate", "trade")
+__all__ = ["__version__", *_API]
+
+
+def __getattr__(name: str):
+    """The API functions, imported when first asked for (``import touchdown`` itself loads nothing)."""
+    if name in _API:
+        from . import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'touchdown' has no attribute '{name}'")

@@ -85,7 +85,13 @@ def _kind(unit: u.UnitBase) -> str:
 def as_quantity(value, unit: u.UnitBase, name: str) -> u.Quantity | None:
     """A value given as a unit string ('0.2 m/s', parsed by :func:`parse_quantity`), an astropy Quantity (kept: a
     wrong unit is astropy's error when it is converted), or a bare number read in ``unit`` (SI); None stays None.
-    What the Python API takes wherever the command line takes a quantity string."""
+    What the Python API takes wherever the command line takes a quantity string.
+
+    >>> as_quantity("20 cm/s", u.m / u.s, "speed")
+    <Quantity 0.2 m / s>
+    >>> as_quantity(0.2, u.m / u.s, "speed"), as_quantity("1 g0", u.m / u.s**2, "gravity")
+    (<Quantity 0.2 m / s>, <Quantity 9.80665 m / s2>)
+    """
     if value is None or isinstance(value, u.Quantity):
         return value
     if isinstance(value, str):

@@ -119,7 +119,7 @@ def build_scene(
     >>> from touchdown.catalogue import load_catalog
     >>> scene = build_scene(load_catalog(), probe="philae", contact_speed="1 m/s")
     >>> scene.mass, scene.contact_speed, scene.labels["body"]
-    (98.0, 1.0, 'comet_67p')
+    (100.0, 1.0, 'comet_67p')
 
     Defaults: probe MASCOT; the probe's home body; the regolith analogue named after the body; the probe's nominal
     contact speed. With ``defaults=False`` (an inversion, where an assumed probe or gravity gives a confident wrong

@@ -15,6 +15,7 @@ import pandas as pd
 
 from ...exceptions import InputError
 from ...kernels.trajectory import sample_motion
+from .telemetry import Record
 
 QUANTITIES = {"depth": "m", "velocity": "m/s", "acceleration": "m/s2"}
 #: Rest recorded after the stop, as a share of the stopping time.
@@ -31,6 +32,10 @@ class Telemetry:
     quantity: str
     accelerometer: bool
     truth: object  # the Prediction it was made from; contact is at t = 0 by construction
+
+    def record(self, source: str = "simulated") -> Record:
+        """The telemetry as the :class:`~touchdown.workflows.invert.telemetry.Record` that invert takes."""
+        return Record(source, self.quantity, self.table.iloc[:, 0].to_numpy(), self.table.iloc[:, 1].to_numpy(), 0)
 
 
 def simulate(

@@ -1,0 +1,18 @@
+"""The examples in the docstrings of the Python API run as written (doctest)."""
+
+import doctest
+import importlib
+import warnings
+
+import pytest
+
+MODULES = ["touchdown.api", "touchdown.workflows.common.scene", "touchdown.physics.quantities"]
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the examples use catalogue analogues with assumed values
+        failed, attempted = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)
+    assert attempted > 0
+    assert failed == 0

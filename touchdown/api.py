@@ -1,0 +1,248 @@
+"""The Python API: the commands' jobs as functions, taking what the command line takes (unit strings such as
+"0.2 m/s", astropy Quantities, or bare numbers in SI) and returning the result objects the commands print.
+
+``import touchdown`` exposes them lazily (``touchdown.predict``, ``touchdown.invert``, ``touchdown.simulate``,
+``touchdown.trade``); nothing is imported or read until one is called.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import astropy.units as u
+
+from .catalogue import load_catalog
+from .physics import load_model
+from .physics.quantities import as_quantity
+from .workflows.common.scene import SceneRequest, build_scene
+from .workflows.invert import Inversion, Record, Telemetry, read_telemetry
+from .workflows.invert import invert as _invert
+from .workflows.invert import simulate as _simulate
+from .workflows.predict import Prediction
+from .workflows.predict import predict as _predict
+from .workflows.trade import TradeResult, build_grid, load_study, run_trade
+
+__all__ = ["invert", "predict", "simulate", "trade"]
+
+
+def predict(
+    probe: str | None = None,
+    *,
+    speed=None,
+    mass=None,
+    diameter=None,
+    body: str | None = None,
+    gravity=None,
+    regolith: str | None = None,
+    friction=None,
+    bulk_density=None,
+    grain_strength=None,
+    d1=None,
+    k=None,
+    samples: int = 0,
+    seed: int | None = None,
+    model: str | Path | None = None,
+    catalogs=(),
+) -> Prediction:
+    """Predict how a probe penetrates a body's surface: ``touchdown predict`` as a function.
+
+    Every option of the command is a keyword (``speed`` is the contact speed); unset ones take the same defaults
+    (MASCOT, its home body, the body's regolith analogue, the probe's nominal speed). ``catalogs`` are extra ECSV
+    catalogues, ``model`` a model-constants TOML file. Domain and assumed-value warnings are issued as
+    :class:`~touchdown.exceptions.DomainWarning` and :class:`~touchdown.exceptions.AssumedValueWarning` and kept in
+    the result's ``warnings``.
+
+    >>> import warnings
+    >>> import touchdown
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")
+    ...     result = touchdown.predict(probe="mascot", speed="0.2 m/s")
+    >>> print(f"{result.z_max:.3f}, {result.regime}")
+    0.169 m, fracture, inertial
+    >>> result.to_dict()["t_stop"]["unit"]
+    's'
+    """
+    request = SceneRequest(
+        probe=probe,
+        mass=mass,
+        diameter=diameter,
+        body=body,
+        gravity=gravity,
+        regolith=regolith,
+        friction=friction,
+        bulk_density=bulk_density,
+        grain_strength=grain_strength,
+        contact_speed=speed,
+        d1=d1,
+        k=k,
+    )
+    scene = build_scene(load_catalog(list(catalogs)), request)
+    return _predict(scene, load_model(model), samples=samples, seed=seed)
+
+
+def invert(
+    record: str | Path | Record,
+    *,
+    probe: str | None = None,
+    mass=None,
+    diameter=None,
+    body: str | None = None,
+    gravity=None,
+    regolith: str | None = None,
+    friction=None,
+    bulk_density=None,
+    impact_speed=None,
+    impact_time=None,
+    accelerometer: bool = False,
+    method: str = "auto",
+    samples: int = 4000,
+    seed: int | None = None,
+    bootstrap: int = 0,
+    model: str | Path | None = None,
+    catalogs=(),
+) -> Inversion:
+    """Fit a recorded touchdown for d1 and k and infer the grain strength: ``touchdown invert`` as a function.
+
+    ``record`` is a telemetry file (CSV with 'name [unit]' headers, or ECSV) or a
+    :class:`~touchdown.workflows.invert.Record`. The probe (or mass and diameter) and the body (or gravity) are
+    required: an assumed probe or gravity would give a confident, wrong strength.
+
+    >>> import touchdown
+    >>> truth = touchdown.predict(probe="okubo2022_sphere", regolith="wet", speed="1.77 m/s")
+    >>> telemetry = touchdown.simulate(truth, rate="12 kHz", noise="3 um", pre_contact="3 ms", seed=1)
+    >>> result = touchdown.invert(telemetry.record(), probe="okubo2022_sphere", body="earth_lab", regolith="wet",
+    ...                           seed=1)
+    >>> result.strength.regime, 2e3 < result.strength.median < 2e4  # Table 1: 5.5 +- 1.5 kPa
+    ('fracture', True)
+    """
+    if not isinstance(record, Record):
+        record = read_telemetry(record)
+    request = SceneRequest(
+        probe=probe,
+        mass=mass,
+        diameter=diameter,
+        body=body,
+        gravity=gravity,
+        regolith=regolith,
+        friction=friction,
+        bulk_density=bulk_density,
+        contact_speed=impact_speed if impact_speed is not None else 0.0,  # the record's replaces it
+    )
+    scene = build_scene(load_catalog(list(catalogs)), request, strength_known=False, defaults=False)
+    speed = as_quantity(impact_speed, u.m / u.s, "impact_speed")
+    time = as_quantity(impact_time, u.s, "impact_time")
+    return _invert(
+        record,
+        scene,
+        load_model(model),
+        method=method,
+        accelerometer=accelerometer,
+        impact_time=None if time is None else float(time.to_value(u.s)),
+        impact_speed=None if speed is None else float(speed.to_value(u.m / u.s)),
+        samples=samples,
+        seed=seed,
+        bootstrap=bootstrap,
+    )
+
+
+def simulate(
+    prediction: Prediction,
+    quantity: str = "depth",
+    *,
+    rate="1000 Hz",
+    noise=None,
+    bias=None,
+    pre_contact="0 s",
+    accelerometer: bool = False,
+    seed: int | None = None,
+) -> Telemetry:
+    """Synthetic telemetry of a prediction, as a camera (depth) or an accelerometer records it: ``touchdown
+    simulate`` as a function. ``noise`` and ``bias`` are in the recorded quantity's unit (e.g. "30 um").
+
+    >>> import touchdown
+    >>> telemetry = touchdown.simulate(touchdown.predict(), rate="100 Hz")
+    >>> list(telemetry.table.columns)
+    ['time [s]', 'depth [m]']
+    """
+    unit = {"depth": u.m, "velocity": u.m / u.s, "acceleration": u.m / u.s**2}.get(quantity, u.one)
+
+    def si(value, unit, name, default=0.0):
+        q = as_quantity(value, unit, name)
+        return default if q is None else float(q.to_value(unit))
+
+    return _simulate(
+        prediction,
+        quantity=quantity,
+        rate=si(rate, u.Hz, "rate"),
+        noise=si(noise, unit, "noise"),
+        bias=si(bias, unit, "bias"),
+        pre_contact=si(pre_contact, u.s, "pre_contact"),
+        accelerometer=accelerometer,
+        seed=seed,
+    )
+
+
+def trade(
+    probe="all",
+    body="home",
+    regolith="home",
+    *,
+    speed=None,
+    drop_height=None,
+    separation_speed=None,
+    gravity_case="nominal",
+    samples: int = 0,
+    seed: int = 0,
+    max_depth=None,
+    max_deceleration=None,
+    percentile: float = 95.0,
+    envelope_resolution: float = 0.01,
+    file: str | Path | None = None,
+    out: str | Path | None = None,
+    fmt: str | None = None,
+    force: bool = False,
+    workers: int = 1,
+    model: str | Path | None = None,
+    catalogs=(),
+) -> TradeResult:
+    """A mission trade table over bodies, probes, regoliths, gravity cases and speeds (or drop heights), with its
+    design envelope when limits are given: ``touchdown trade`` as a function. Names are comma lists or sequences,
+    'all', or 'home'; speeds a list ("0.05, 0.1 m/s"), a range ("log:1 cm/s:1 m/s:9") or a sequence of values.
+    ``out`` streams the rows to a file (CSV and Parquet with flat memory).
+
+    >>> import touchdown
+    >>> result = touchdown.trade("mascot", "ryugu", "ryugu", speed="0.05, 0.1, 0.2 m/s", max_depth="15 cm")
+    >>> result.rows, list(result.envelope["limited_by"])
+    (3, ['depth'])
+    """
+    catalog = load_catalog(list(catalogs))
+    options = dict(
+        probe=probe,
+        body=body,
+        regolith=regolith,
+        speed=_text(speed),
+        drop_height=_text(drop_height),
+        separation_speed=_text(separation_speed),
+        gravity_case=gravity_case,
+        samples=samples,
+        seed=seed,
+        max_depth=_text(max_depth),
+        max_deceleration=_text(max_deceleration),
+        percentile=percentile,
+        envelope_resolution=envelope_resolution,
+    )
+    study = load_study(catalog, file, **options)
+    meta = {"touchdown": "trade", "samples": study.samples, "seed": study.seed}
+    grid = build_grid(catalog, study)
+    return run_trade(grid, load_model(model), workers=workers, out=out, fmt=fmt, force=force, meta=meta)
+
+
+def _text(value):
+    """A Quantity (a scalar or an array) as what the trade grammar reads: '0.1 m / s', or a list of such; anything
+    else as it is."""
+    if not isinstance(value, u.Quantity):
+        return value
+    unit = value.unit.to_string()
+    if value.ndim == 0:
+        return f"{float(value.value)!r} {unit}"
+    return [f"{float(v)!r} {unit}" for v in value.value.ravel()]
