@@ -1,12 +1,11 @@
-"""Forward-kernel speed benchmark: the vectorized kernel against a per-scene scipy solve_ivp loop, in one run.
+"""Throughput: the vectorized kernel against a per-scene scipy solve_ivp loop, the inversion of a record, and the
+trade-table and streaming benchmarks, each measured in one run (``touchdown bench --throughput [--trade]``).
 
-Run ``python -m touchdown.workflows.benchmark [--scenes N] [--out FILE]``; it prints (or writes) a Markdown table.
-Times vary between machines, so the figure that matters is the ratio measured in the same run.
+Times vary between machines, so the figures that matter are the ratios measured in the same run.
 """
 
 from __future__ import annotations
 
-import argparse
 import os
 import platform
 import time
@@ -228,34 +227,21 @@ def trade_markdown(results, kernel_per_scene: float) -> str:
     return "\n".join(lines)
 
 
-def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenes", type=int, default=10**6)
-    parser.add_argument("--ivp-scenes", type=int, default=200)
-    parser.add_argument("--out", default=None, help="write the Markdown table here")
-    parser.add_argument(
-        "--trade", action="store_true", help="also run the trade-table and streaming benchmarks (about three minutes)"
-    )
-    options = parser.parse_args(argv)
-    speed = forward_speed(options.scenes, options.ivp_scenes)
-    table = speed.markdown()
+def throughput(trade: bool = False, scenes: int = 10**6, ivp_scenes: int = 200) -> str:
+    """The throughput benchmarks as Markdown, measured in this run: the kernel on ``scenes`` mission-like scenes
+    against a solve_ivp loop, the inversion of a camera record, and with ``trade`` the trade-table and streaming
+    benchmarks (each a fresh ``touchdown trade`` process; about four minutes)."""
+    import tempfile
     import warnings
 
+    speed = forward_speed(scenes, ivp_scenes)
+    parts = [speed.markdown()]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         samples, seconds = inversion_speed()
-    table += f"\n\nInversion (`invert`, method auto, with its uncertainty) of a {samples}-sample depth record: {seconds:.3f} s."
-    if options.trade:
-        import tempfile
-
+    parts.append(f"Inversion (`invert`, method auto, with its uncertainty) of a {samples}-sample depth record: {seconds:.3f} s.")
+    if trade:
         with tempfile.TemporaryDirectory() as folder:
-            table += "\n\n" + trade_markdown(trade_speed(folder), speed.kernel_per_scene)
-            table += "\n\n" + stream_markdown(stream_memory(folder))
-    if options.out:
-        with open(options.out, "w") as handle:
-            handle.write(table + "\n")
-    print(table)
-
-
-if __name__ == "__main__":
-    main()
+            parts.append(trade_markdown(trade_speed(folder), speed.kernel_per_scene))
+            parts.append(stream_markdown(stream_memory(folder)))
+    return "\n\n".join(parts)
