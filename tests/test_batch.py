@@ -77,3 +77,4 @@ def test_cli_batch_writes_csv(tmp_path, capsys):
         "warnings",
     ]
     assert main(["predict", "--scenarios", str(tmp_path / "none.csv")]) == 1
+    assert "none.csv: no such file" in capsys.readouterr().err

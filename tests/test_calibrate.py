@@ -107,7 +107,12 @@ def test_malformed_table_is_a_clear_error(catalog, model, tmp_path, edit, messag
 def test_cli_calibrate_writes_model_and_refuses_overwrite(tmp_path, capsys):
     out = tmp_path / "model.toml"
     assert main(["calibrate", "--bootstrap", "50", "--out", str(out)]) == 0
+    assert 'name = "calibrated"' in out.read_text() and "strength_coefficient" in capsys.readouterr().out
     assert main(["predict", "--model", str(out)]) == 0
+    assert "z_max" in capsys.readouterr().out
+    written = out.read_text()
     assert main(["calibrate", "--bootstrap", "50", "--out", str(out)]) == 1
-    assert "give --force" in capsys.readouterr().err
+    assert "give --force" in capsys.readouterr().err and out.read_text() == written
+    out.write_text("old")
     assert main(["calibrate", "--bootstrap", "50", "--out", str(out), "--force"]) == 0
+    assert out.read_text() == written  # the same seed writes the same file

@@ -97,8 +97,8 @@ def test_catalog_list_flags_assumptions(capsys):
 
 
 def test_catalog_show(capsys):
-    code, out, _ = run(capsys, "catalog", "show", "ryugu")  # a body and a regolith: the first kind found
-    assert code == 0
+    code, out, _ = run(capsys, "catalog", "show", "ryugu")  # a body and a regolith: both are shown
+    assert code == 0 and "regolith: Ryugu regolith analogue" in out and "bodies: 162173 Ryugu" in out
     code, out, _ = run(capsys, "catalog", "show", "philae", "--json")
     fields = {f["field"]: f for f in json.loads(out)["fields"]}
     assert fields["contact_diameter"]["placeholder"] is True

@@ -52,16 +52,43 @@ def test_trajectory_fit_of_a_noiseless_camera_track_is_exact(truth):
     assert fit.k == pytest.approx(truth.k.value, rel=EXACT)
 
 
-@pytest.mark.parametrize("quantity, accelerometer", [("depth", False), ("velocity", False), ("acceleration", True)])
-@pytest.mark.parametrize("method", sorted(FITTERS))
-def test_every_method_recovers_d1_and_k(truth, quantity, accelerometer, method):
+RECORDS = [("depth", False), ("velocity", False), ("acceleration", True)]
+
+
+def _fit(truth, quantity, accelerometer, method):
     record = _record(truth, quantity, accelerometer)
     speed = 1.22 if quantity == "acceleration" else None
     contact = detect_contact(record, truth.scene.gravity, accelerometer=accelerometer, impact_speed=speed)
-    fit = FITTERS[method](record, contact, truth.scene.mass, truth.scene.gravity, accelerometer)
-    assert fit.d1 == pytest.approx(truth.d1.value, rel=RECONSTRUCTED) or method == "linear" and quantity == "depth"
+    return FITTERS[method](record, contact, truth.scene.mass, truth.scene.gravity, accelerometer)
+
+
+@pytest.mark.parametrize("quantity, accelerometer", RECORDS)
+@pytest.mark.parametrize("method", sorted(FITTERS))
+def test_every_method_recovers_k(truth, quantity, accelerometer, method):
+    fit = _fit(truth, quantity, accelerometer, method)
     assert fit.k == pytest.approx(truth.k.value, rel=RECONSTRUCTED)
     assert fit.d1_stderr >= 0 and fit.k_stderr >= 0 and -1 <= fit.correlation <= 1
+
+
+#: Every method on every record; the linear fit of a camera track differentiates the depth twice and loses d1.
+D1_CASES = [
+    pytest.param(
+        method,
+        quantity,
+        accelerometer,
+        marks=pytest.mark.xfail(strict=True, reason="linear fit of depth: d1 lost to the double differentiation")
+        if (method, quantity) == ("linear", "depth")
+        else (),
+    )
+    for method in sorted(FITTERS)
+    for quantity, accelerometer in RECORDS
+]
+
+
+@pytest.mark.parametrize("method, quantity, accelerometer", D1_CASES)
+def test_every_method_recovers_d1(truth, method, quantity, accelerometer):
+    fit = _fit(truth, quantity, accelerometer, method)
+    assert fit.d1 == pytest.approx(truth.d1.value, rel=RECONSTRUCTED)
 
 
 def test_noisy_camera_track_trajectory_fit_within_errors(truth):

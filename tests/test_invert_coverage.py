@@ -1,5 +1,5 @@
 """Honest uncertainty: over 200 seeded synthetic camera tracks, the nominal 95 % interval covers the true Y_g in
-92-98 % of the fracture-regime cases, rigid cases bound it from below, and no unidentifiable case gives a number.
+a share of the fracture-regime cases consistent with 95 % (binomial band), rigid cases bound it from below, and no unidentifiable case gives a number.
 
 The synthetic truths draw the model constants and the regolith's friction and bulk density from the spreads the
 inversion assumes (otherwise intervals that carry those uncertainties would over-cover data made without them).
@@ -10,6 +10,7 @@ from dataclasses import replace
 
 import astropy.units as u
 import numpy as np
+import pytest
 from scipy.stats import binom
 
 from touchdown.workflows import build_scene
@@ -21,7 +22,10 @@ from touchdown.workflows.invert.telemetry import Record
 from touchdown.workflows.predict import predict
 
 RECORDS = 200
-COVERAGE_RANGE = (0.92, 0.98)
+#: Nominal coverage of the 95 % interval, and the two-sided binomial band its count must fall in: a perfect interval
+#: leaves it in one reseed out of 500 (a fixed 92-98 % band failed one in twelve).
+INTERVAL_LEVEL = 0.95
+INTERVAL_BAND = 0.001
 #: Nominal coverage of the rigid lower bound, and the binomial quantile its count must reach.
 BOUND_LEVEL = 0.95
 BINOMIAL_QUANTILE = 0.025
@@ -29,6 +33,7 @@ TARGETS = ("wet", "dry", "S650C02h", "S650C64h", "S750C01h", "S850C01h", "glass_
 NOISE = (1e-5, 3e-5, 1e-4, 3e-4)  # m: sub-pixel to ten of the seed's 30 um pixels
 
 
+@pytest.mark.slow
 def test_interval_coverage(catalog, model):
     rng = np.random.default_rng(2024)
     covered = fracture = bounded = rigid = unidentifiable = 0
@@ -66,9 +71,9 @@ def test_interval_coverage(catalog, model):
             else:
                 unidentifiable += 1
                 assert result.median is None and result.lower_bound is None and result.reason
-    coverage = covered / fracture
     assert fracture >= 100 and rigid >= 20
-    assert COVERAGE_RANGE[0] <= coverage <= COVERAGE_RANGE[1], coverage
+    low, high = binom.ppf([INTERVAL_BAND, 1 - INTERVAL_BAND], fracture, INTERVAL_LEVEL)
+    assert low <= covered <= high, (covered, fracture, low, high)
     # the rigid bound is a one-sided 95 % bound (5th percentile): with only ~45 rigid records, its coverage is tested
     # against the 2.5 % quantile of Binomial(rigid, 0.95) rather than a fixed share (42 of 46 is p = 0.19, fine)
     assert bounded >= binom.ppf(BINOMIAL_QUANTILE, rigid, BOUND_LEVEL), (bounded, rigid)

@@ -42,10 +42,12 @@ def _mission_like(n: int, seed: int):
     return list(zip(v0**2 / scale, g * d1 / scale, strict=True))
 
 
+@pytest.mark.slow
 def test_mission_like_scenes_against_mpmath():
     _check(_mission_like(120, seed=11))
 
 
+@pytest.mark.slow
 def test_whole_domain_against_mpmath():
     _check(GRID)
 

@@ -7,9 +7,12 @@ from hypothesis import strategies as st
 
 from touchdown.kernels import penetration
 from touchdown.kernels.energy import energy_budget
+from touchdown.kernels.trajectory import trajectory
 
 #: Energy balance closes to this relative precision (closed-form integrals of double-precision terms).
 ENERGY_RTOL = 1e-9
+#: The peak and the trajectory's ends are the same closed forms, evaluated apart: agreement to rounding.
+PEAK_RTOL = 1e-12
 
 log_uniform = lambda lo, hi: st.floats(lo, hi).map(lambda e: 10.0**e)  # noqa: E731
 scene = st.tuples(log_uniform(-3, 3), log_uniform(-4, 0), log_uniform(-3, 3), log_uniform(-5, 1), log_uniform(-3, 1))
@@ -39,10 +42,15 @@ def test_energy_balance_closes(s):
 
 @settings(max_examples=100, derandomize=True, deadline=None)
 @given(scene)
-def test_peak_deceleration_is_the_larger_end(s):
+def test_peak_deceleration_is_the_largest_along_the_trajectory(s):
+    """The reported peak is the largest deceleration of the trajectory (an independent evaluation: z and v from the
+    closed form at 400 depths), reached at one of its ends, as dD/dz = k/m - 2D/d1 implies."""
     m, d1, k, g, v0 = s
     r = penetration(m, d1, k, g, v0)
-    assert r.peak_deceleration == max(v0**2 / d1 - g, k / m * r.z_max - g)
+    deceleration = -trajectory(m, d1, k, g, v0).acceleration
+    rounding = PEAK_RTOL * (g + abs(r.peak_deceleration))  # D = v^2/d1 + k z/m - g cancels to rounding of g
+    assert r.peak_deceleration == pytest.approx(deceleration.max(), rel=PEAK_RTOL, abs=rounding)
+    assert deceleration.max() <= max(deceleration[0], deceleration[-1]) + rounding
 
 
 def test_vectorized_equals_scalar():

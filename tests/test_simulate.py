@@ -99,5 +99,8 @@ def test_cli_simulate(tmp_path, capsys):
         == 0
     )
     assert out.read_text().splitlines()[0] == "time [s],depth [m]"
+    capsys.readouterr()
     assert main(["simulate", "--quantity", "jerk"]) == 2
+    assert "'jerk' is not one of depth, velocity, acceleration" in capsys.readouterr().err
     assert main(["simulate", "--noise", "3 kg"]) == 2
+    assert "--noise: '3 kg' is not a length" in capsys.readouterr().err

@@ -1,7 +1,6 @@
 """Trade studies: grid size and order, agreement with predict, Monte Carlo, chunking, envelope, and the command."""
 
 import json
-import tomllib
 import warnings
 
 import astropy.units as u
@@ -258,7 +257,8 @@ def test_trade_file(catalog, tmp_path):
     path.write_text("speed = [\n")
     with pytest.raises(InputError, match="not valid TOML"):
         load_study(catalog, path)
-    tomllib.loads('speed = "0.1"')  # the syntax the docs show
+    path.write_text('probe = "mascot"\nspeed = "0.1"\n')  # the syntax the docs show, at the top level
+    np.testing.assert_array_equal(load_study(catalog, path).speeds, [0.1])
 
 
 def run(capsys, *argv):
@@ -281,7 +281,7 @@ def test_cli_default_and_errors(capsys, tmp_path):
     code, _, err = run(capsys, "trade", "--probe", "mascot", "--speed", "0:1:0")
     assert code == 1 and "at least 1" in err
     code, _, err = run(capsys, "trade", "--probe", "mascot", "--layout", "tall")
-    assert code == 2
+    assert code == 2 and "--layout must be long or wide" in err
 
 
 def test_cli_out_plot_and_json(capsys, tmp_path):
