@@ -10,11 +10,18 @@ import functools
 import math
 from types import SimpleNamespace
 
-import numba
 import numpy as np
 
-from ._depth import chi_scalar, jit, stop_depth_scalar
+from ._depth import chi_scalar, stop_depth_scalar
+from ._jit import jit, vectorize
 from ._stop_time import MAX_PANELS, depth_of_u, h_scalar, integrand_scalar, remaining_of_u, stop_time_scalar
+
+#: Fingerprints of the kernel modules whose compiled code this module's cache holds (see _jit.py).
+CALLS = {
+    "_jit.py": "5f0a22b917b398c2",
+    "_depth.py": "c9e00a49fa2a35cd",
+    "_stop_time.py": "c17127085394db27",
+}
 
 
 @jit
@@ -73,13 +80,11 @@ def ufuncs() -> SimpleNamespace:
     on first use rather than at import."""
     three = ["float64(float64, float64, float64)"]
     return SimpleNamespace(
-        depth_of_u=numba.vectorize(three, cache=True)(depth_of_u.py_func),
-        remaining_of_u=numba.vectorize(three, cache=True)(remaining_of_u.py_func),
-        chi=numba.vectorize(["float64(float64)"], cache=True)(chi_scalar.py_func),
-        time_integrand=numba.vectorize(["float64(float64, float64, float64, float64, float64, float64)"], cache=True)(
+        depth_of_u=vectorize(three)(depth_of_u.py_func),
+        remaining_of_u=vectorize(three)(remaining_of_u.py_func),
+        chi=vectorize(["float64(float64)"])(chi_scalar.py_func),
+        time_integrand=vectorize(["float64(float64, float64, float64, float64, float64, float64)"])(
             integrand_scalar.py_func
         ),
-        h_function=numba.vectorize(["float64(float64, float64, float64, float64, float64, float64)"], cache=True)(
-            h_scalar.py_func
-        ),
+        h_function=vectorize(["float64(float64, float64, float64, float64, float64, float64)"])(h_scalar.py_func),
     )

@@ -1,15 +1,20 @@
 r"""Compiled stopping depth (numba): the chi series, the principal Lambert W and the Newton polish, per scene.
 
-See :mod:`touchdown.kernels.stopping` for the mathematics. :data:`jit` is the compile options every compiled kernel
-shares: cached on disk, the GIL released, and IEEE division (numpy's error model) rather than a zero-divisor check.
+See :mod:`touchdown.kernels.stopping` for the mathematics; the compile options are :data:`touchdown.kernels._jit.jit`.
 """
 
 from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
+
+from ._jit import jit
+
+#: Fingerprints of the kernel modules whose compiled code this module's cache holds (see _jit.py).
+CALLS = {
+    "_jit.py": "5f0a22b917b398c2",
+}
 
 #: Below this |x|, chi (and H near either end of the interval) comes from the Taylor series.
 SERIES_SMALL = 0.5
@@ -19,8 +24,6 @@ _EPS = np.finfo(float).eps
 #: Relative tolerance of the Newton polish of the stopping depth, and most steps allowed (also for Lambert W).
 ROOT_RTOL = 4.0 * _EPS
 ROOT_MAX_STEPS = 12
-
-jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 
 @jit

@@ -8,7 +8,14 @@ import math
 
 import numpy as np
 
-from ._depth import ROOT_MAX_STEPS, ROOT_RTOL, SERIES_SMALL, chi_scalar, jit
+from ._depth import ROOT_MAX_STEPS, ROOT_RTOL, SERIES_SMALL, chi_scalar
+from ._jit import jit
+
+#: Fingerprints of the kernel modules whose compiled code this module's cache holds (see _jit.py).
+CALLS = {
+    "_jit.py": "5f0a22b917b398c2",
+    "_depth.py": "c9e00a49fa2a35cd",
+}
 
 _TINY = np.finfo(float).tiny
 _EPS = np.finfo(float).eps
