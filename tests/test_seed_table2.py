@@ -62,7 +62,7 @@ def test_catalogue_alone_predicts_depths(table2, model):
 def _refit(table2, model, reference_pressure):
     """Log-log fit of k/k_s against Pi for the fracture rows (Pi' < 1 in the kPa/Pa convention)."""
     rho_p = equivalent_density(table2["mass"], table2["diameter"])
-    _, _, _, ks, _, _ = drag_parameters(model, *_inputs(table2))
+    ks = drag_parameters(model, *_inputs(table2)).ks
     pi_prime = strength_number(table2["y_g"], rho_p, table2["v0"], 1000.0)
     rows = ~np.isnan(table2["k"]) & (pi_prime < 1)
     pi = strength_number(table2["y_g"], rho_p, table2["v0"], reference_pressure)[rows]

@@ -45,26 +45,3 @@ def froude_number(contact_speed, gravity, diameter):
     """Fr = v0^2 / (g D_p) (dimensionless); inf at g = 0."""
     with np.errstate(divide="ignore"):
         return np.asarray(contact_speed, float) ** 2 / (np.asarray(gravity, float) * diameter)
-
-
-def drag_parameters(
-    mass,
-    diameter,
-    gravity,
-    contact_speed,
-    friction,
-    bulk_density,
-    grain_strength,
-    coefficient,
-    exponent,
-    rigid_ratio,
-    d1_factor,
-    reference_pressure,
-):
-    """d1 [m], k [kg/s2], d1s [m], k_s [kg/s2], k/k_s and Pi' of the hierarchical drag law (arrays broadcast)."""
-    rho_p = equivalent_density(mass, diameter)
-    d1s = inertial_length_rigid(friction, bulk_density, rho_p, diameter)
-    ks = depth_drag_rigid(friction, bulk_density, rho_p, mass, gravity, diameter)
-    pi_prime = strength_number(grain_strength, rho_p, contact_speed, reference_pressure)
-    ratio = depth_drag_ratio(pi_prime, coefficient, exponent, rigid_ratio)
-    return d1_factor * d1s, ratio * ks, d1s, ks, ratio, pi_prime

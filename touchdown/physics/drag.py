@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from ..kernels import scaling
@@ -10,28 +12,41 @@ from .constants import ModelConstants
 _CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
 
 
+class DragParameters(NamedTuple):
+    """The parameters of the hierarchical drag law for one scene or many (SI floats or arrays)."""
+
+    d1: np.ndarray
+    """Inertial drag length d1 = f d1s [m]."""
+    k: np.ndarray
+    """Depth-drag coefficient k = (k/k_s) k_s [kg/s2]."""
+    d1s: np.ndarray
+    """d1 of the rigid-grain scaling, (0.25/mu)(rho_p/rho_g) D_p [m]."""
+    ks: np.ndarray
+    """k of the rigid-grain scaling, 12 mu (rho_g/rho_p)^(1/2) m g / D_p [kg/s2]."""
+    k_over_ks: np.ndarray
+    """max(R, C Pi'^-alpha) (dimensionless)."""
+    pi_prime: np.ndarray
+    """Pi' = (Y_g/p_ref)/(rho_p v0^2 / 1 Pa) (dimensionless; inf at rest)."""
+
+
 def drag_parameters(
     model: ModelConstants, mass, diameter, gravity, contact_speed, friction, bulk_density, grain_strength, **constants
-):
-    """d1 [m], k [kg/s2], d1s [m], k_s [kg/s2], k/k_s and Pi' from SI inputs (see docs/model.md).
+) -> DragParameters:
+    """d1, k (and their rigid-grain values, k/k_s and Pi') of SI inputs, arrays broadcast (see docs/model.md).
 
-    ``constants`` may replace any of C, alpha, R and the d1 factor by name (e.g. arrays of Monte Carlo draws).
+    ``constants`` may replace any of the model's C (``strength_coefficient``), alpha (``strength_exponent``), R
+    (``rigid_ratio``) and d1 factor (``d1_factor``) by name, e.g. with arrays of Monte Carlo draws. The formulas are
+    those of :mod:`touchdown.kernels.scaling` (Katsuragi & Durian 2013; Okubo & Katsuragi 2022, Eq. 7).
     """
     values = {name: constants.get(name, getattr(model, name).value) for name in _CONSTANTS}
-    return scaling.drag_parameters(
-        mass,
-        diameter,
-        gravity,
-        contact_speed,
-        friction,
-        bulk_density,
-        grain_strength,
-        values["strength_coefficient"],
-        values["strength_exponent"],
-        values["rigid_ratio"],
-        values["d1_factor"],
-        model.reference_pressure.value,
+    density = scaling.equivalent_density(mass, diameter)
+    d1s = scaling.inertial_length_rigid(friction, bulk_density, density, diameter)
+    ks = scaling.depth_drag_rigid(friction, bulk_density, density, mass, gravity, diameter)
+    pi_prime = scaling.strength_number(grain_strength, density, contact_speed, model.reference_pressure.value)
+    ratio = scaling.depth_drag_ratio(
+        pi_prime, values["strength_coefficient"], values["strength_exponent"], values["rigid_ratio"]
     )
+    return DragParameters(values["d1_factor"] * d1s, ratio * ks, d1s, ks, ratio, pi_prime)
 
 
 def fractured(model: ModelConstants, pi_prime):

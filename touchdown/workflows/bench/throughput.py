@@ -72,7 +72,8 @@ def mission_like_scenes(n: int, seed: int = 0):
         rng.uniform(500, 1700, n),
         10 ** rng.uniform(1, 8, n),
     )
-    d1, k, *_ = drag_parameters(load_model(), mass, diameter, gravity, speed, friction, bulk_density, grain_strength)
+    drag = drag_parameters(load_model(), mass, diameter, gravity, speed, friction, bulk_density, grain_strength)
+    d1, k = drag.d1, drag.k
     return mass, d1, k, gravity, speed
 
 

@@ -61,7 +61,7 @@ class Experiments:
         return np.isfinite(self.d1) & np.isfinite(self.k)
 
     def drag_parameters(self, model: ModelConstants, **constants):
-        """(d1, k, d1s, k_s, k/k_s, Pi') of every row from its grains, as :func:`touchdown.physics.drag.drag_parameters`."""
+        """The DragParameters of every row from its grains (:func:`touchdown.physics.drag.drag_parameters`)."""
         return drag_parameters(
             model,
             self.mass,
@@ -168,7 +168,8 @@ def load_experiments(catalog: Catalog, path: str | Path | None = None) -> Experi
 
 
 def _rigid_parameters(data: Experiments, model: ModelConstants):
-    _, _, d1s, ks, _, pi_prime = data.drag_parameters(model)
+    rigid = data.drag_parameters(model)
+    d1s, ks, pi_prime = rigid.d1s, rigid.ks, rigid.pi_prime
     return d1s, ks, pi_prime
 
 
@@ -246,7 +247,8 @@ def fit_constants(data: Experiments, model: ModelConstants, fracture_below: floa
 def depth_rms(data: Experiments, model: ModelConstants, constants: dict[str, float]) -> float:
     """rms of log10(predicted/measured) z_max over the fitted rows, predicted from the grain table alone."""
     rows = data.subset(data.fitted)
-    d1, k, *_ = rows.drag_parameters(model, **{n: constants[n] for n in NAMES})
+    drag = rows.drag_parameters(model, **{n: constants[n] for n in NAMES})
+    d1, k = drag.d1, drag.k
     z = penetration(rows.mass, d1, k, rows.gravity, rows.contact_speed).z_max
     return float(np.sqrt(np.mean(np.log10(z / rows.z_max) ** 2)))
 

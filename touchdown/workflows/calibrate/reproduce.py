@@ -55,7 +55,8 @@ class Reproduction:
 def reproduce(catalog: Catalog, model: ModelConstants, bootstrap: int = 1000, seed: int = 0) -> Reproduction:
     """Compare every row of the seed's Table 2 with the model; refit the constants on it."""
     data = load_experiments(catalog)
-    d1, k, d1s, ks, ratio, pi_prime = data.drag_parameters(model)
+    drag = data.drag_parameters(model)
+    d1, k, pi_prime = drag.d1, drag.k, drag.pi_prime
     from_catalogue = penetration(data.mass, d1, k, data.gravity, data.contact_speed).z_max
     fitted = data.fitted
     from_printed = np.full(data.z_max.size, np.nan)
@@ -69,8 +70,8 @@ def reproduce(catalog: Catalog, model: ModelConstants, bootstrap: int = 1000, se
             "z_max [m]": data.z_max,
             "d1 [m]": data.d1,
             "k [kg/s2]": data.k,
-            "d1s [m]": d1s,
-            "ks [kg/s2]": ks,
+            "d1s [m]": drag.d1s,
+            "ks [kg/s2]": drag.ks,
             "pi_prime": pi_prime,
             "z_max from d1, k [m]": from_printed,
             "z_max from catalogue [m]": from_catalogue,

@@ -121,7 +121,7 @@ def predict_scenarios(frame: pd.DataFrame, model: ModelConstants, source: str = 
             d1, k = v["d1"], v["k"]
             regime_ok = np.full(ok.sum(), "given d1 and k", dtype=object)
         else:
-            d1, k, _, _, _, pi_prime = drag_parameters(
+            drag = drag_parameters(
                 model,
                 v["mass"],
                 v["diameter"],
@@ -131,7 +131,8 @@ def predict_scenarios(frame: pd.DataFrame, model: ModelConstants, source: str = 
                 v["bulk_density"],
                 v["grain_strength"],
             )
-            regime_ok = strength_regime(model, pi_prime)
+            d1, k = drag.d1, drag.k
+            regime_ok = strength_regime(model, drag.pi_prime)
         result = penetration(v["mass"], d1, k, v["gravity"], v["speed"])
         for key, array in zip(OUTPUTS, (d1, k, result.z_max, result.t_stop, result.peak_deceleration), strict=True):
             out[key][ok] = np.where(np.isfinite(array), array, np.nan)

@@ -14,7 +14,7 @@ from ...kernels.energy import energy_budget
 from ...kernels.scaling import equivalent_density, froude_number
 from ...kernels.trajectory import Trajectory, trajectory
 from ...physics.constants import ModelConstants
-from ...physics.drag import drag_parameters, flow_regime, outside_by_quantity, strength_regime
+from ...physics.drag import DragParameters, drag_parameters, flow_regime, outside_by_quantity, strength_regime
 from ...physics.quantities import STANDARD_GRAVITY
 from ...physics.validation import require_finite
 from ..common.montecarlo import check_draws, draw, percentiles
@@ -175,13 +175,14 @@ def _number(value: float, infinite: str) -> str:
 
 
 def _parameters(scene: Scene, model: ModelConstants, gravity=None, constants=None, regolith=None):
-    """(d1, k, d1s, ks, k/ks, Pi') for the scene, with optional arrays replacing gravity, constants or regolith."""
+    """The DragParameters of the scene (d1s, ks, k/ks and Pi' None when d1 and k are both given), with optional
+    arrays replacing gravity, constants or regolith values."""
     g = scene.gravity if gravity is None else gravity
     c = constants or {}
     r = regolith or {}
     if scene.friction is None:  # both d1 and k given
-        return scene.d1, scene.k, None, None, None, None
-    d1, k, d1s, ks, ratio, pi_prime = drag_parameters(
+        return DragParameters(scene.d1, scene.k, None, None, None, None)
+    drag = drag_parameters(
         model,
         scene.mass,
         scene.diameter,
@@ -193,10 +194,10 @@ def _parameters(scene: Scene, model: ModelConstants, gravity=None, constants=Non
         **c,
     )
     if scene.d1 is not None:
-        d1 = np.broadcast_to(scene.d1, np.shape(d1)) if np.ndim(d1) else scene.d1
+        drag = drag._replace(d1=np.broadcast_to(scene.d1, np.shape(drag.d1)) if np.ndim(drag.d1) else scene.d1)
     if scene.k is not None:
-        k = np.broadcast_to(scene.k, np.shape(k)) if np.ndim(k) else scene.k
-    return d1, k, d1s, ks, ratio, pi_prime
+        drag = drag._replace(k=np.broadcast_to(scene.k, np.shape(drag.k)) if np.ndim(drag.k) else scene.k)
+    return drag
 
 
 def _domain_warnings(scene: Scene, model: ModelConstants, pi_prime, z_max) -> list[str]:
@@ -323,9 +324,9 @@ def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | 
             name: draw(rng, getattr(scene, name), spreads.get(name), samples)
             for name in ("friction", "bulk_density", "grain_strength")
         }
-    d1, k, *_ = _parameters(scene, model, gravity=gravity, constants=constants, regolith=regolith)
-    d1 = np.broadcast_to(d1, (samples,))
-    k = np.broadcast_to(k, (samples,))
+    drag = _parameters(scene, model, gravity=gravity, constants=constants, regolith=regolith)
+    d1 = np.broadcast_to(drag.d1, (samples,))
+    k = np.broadcast_to(drag.k, (samples,))
     result = penetration(scene.mass, d1, k, gravity, scene.contact_speed)
     return {
         "z_max": percentiles(result.z_max),

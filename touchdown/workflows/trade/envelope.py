@@ -109,7 +109,7 @@ def _metrics(study, model: ModelConstants, group, sample, constants, level):
         for start in range(0, values.size, block):
             part = slice(start, start + block)
             speed = contact_speed(study.variable, values[part, None], sample["gravity"], study.separation_speed)
-            *_, result = outcome(
+            _, result = outcome(
                 model,
                 group.mass,
                 group.diameter,

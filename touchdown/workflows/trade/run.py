@@ -93,19 +93,19 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
     ``draws`` the Monte Carlo draws gathered per row, (rows, samples). Plain arrays in, plain arrays out."""
     c = columns
     speed = contact_speed(study.variable, c["value"], c["gravity"], study.separation_speed)
-    d1, k, ratio, pi_prime, result = outcome(
+    drag, result = outcome(
         model, c["mass"], c["diameter"], c["gravity"], speed, c["friction"], c["bulk_density"], c["grain_strength"]
     )
-    budget = energy_budget(c["mass"], d1, k, c["gravity"], speed, np.where(result.stops, result.z_max, 0.0))
+    budget = energy_budget(c["mass"], drag.d1, drag.k, c["gravity"], speed, np.where(result.stops, result.z_max, 0.0))
     shares = {f"{name}_share": share for name, share in budget.shares().items() if name != "kinetic"}
     density_ratio = equivalent_density(c["mass"], c["diameter"]) / c["bulk_density"]
     out = {
         "contact_speed": speed,
-        "d1": d1,
-        "k": k,
-        "k_over_ks": ratio,
-        "pi_prime": pi_prime,
-        "fracture": fractured(model, pi_prime),
+        "d1": drag.d1,
+        "k": drag.k,
+        "k_over_ks": drag.k_over_ks,
+        "pi_prime": drag.pi_prime,
+        "fracture": fractured(model, drag.pi_prime),
         "quasi_static": froude_number(speed, c["gravity"], c["diameter"]) < QUASI_STATIC_FROUDE,
         "z_max": result.z_max,
         "t_stop": result.t_stop,
@@ -116,13 +116,13 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
         "buried": result.z_max > c["diameter"],
         "beyond_layer": result.z_max > c["layer_thickness"],  # NaN thickness (unknown) compares False
         "below_grain_size": result.z_max < c["grain_size"],
-        "outside_domain": outside_calibration(model, pi_prime, density_ratio, speed),
+        "outside_domain": outside_calibration(model, drag.pi_prime, density_ratio, speed),
     }
     if draws is not None:
         rows, samples = draws["gravity"].shape
         gravity = draws["gravity"]
         sampled_speed = contact_speed(study.variable, c["value"][:, None], gravity, study.separation_speed)
-        *_, sampled = outcome(
+        _, sampled = outcome(
             model,
             c["mass"][:, None],
             c["diameter"][:, None],

@@ -271,11 +271,11 @@ def contact_speed(variable: str, values, gravity, separation_speed):
 def outcome(
     model, mass, diameter, gravity, speed, friction, bulk_density, grain_strength, constants=None, stopping_time=True
 ):
-    """(d1, k, k/k_s, Pi', Penetration) of SI inputs (arrays broadcast); ``stopping_time=False`` skips t_stop."""
-    d1, k, _, _, ratio, pi_prime = drag_parameters(
+    """(DragParameters, Penetration) of SI inputs (arrays broadcast); ``stopping_time=False`` skips t_stop."""
+    drag = drag_parameters(
         model, mass, diameter, gravity, speed, friction, bulk_density, grain_strength, **(constants or {})
     )
-    return d1, k, ratio, pi_prime, penetration(mass, d1, k, gravity, speed, stopping_time)
+    return drag, penetration(mass, drag.d1, drag.k, gravity, speed, stopping_time)
 
 
 #: Keys of a trade file (TOML; also accepted under a [trade] table), the same as the command's options.
