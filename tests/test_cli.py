@@ -1,5 +1,6 @@
 """The command line: exit codes (0 ok, 2 usage, 1 data/physics), one clear line on stderr, no traceback."""
 
+import importlib
 import json
 
 import pytest
@@ -122,9 +123,10 @@ def test_a_command_starts_up_with_its_own_imports_only():
     import subprocess
     import sys
 
+    heavy = ("astropy", "numba", "pandas", "pyarrow", "matplotlib", "scipy")
     probe = (
         "import sys; from touchdown.cli.app import main; code = main({argv!r}); "
-        "print(code, sorted(m for m in sys.modules if m.startswith('touchdown.cli.')))"
+        "print(code, sorted(m for m in sys.modules if m.startswith('touchdown.cli.') or m in " + repr(heavy) + "))"
     )
 
     def loaded(argv):
@@ -137,3 +139,26 @@ def test_a_command_starts_up_with_its_own_imports_only():
     assert catalog.startswith("0 ") and "touchdown.cli.catalog" in catalog and "touchdown.cli.bench" not in catalog
     version = loaded(["--version"])
     assert version.startswith("0 ") and "touchdown.cli.predict" not in version
+    listing = loaded(["--help"])  # the commands are listed without importing any, nor the scientific stack
+    assert listing.startswith("0 ") and not any(f"'{name}'" in listing for name in heavy) and "cli.predict" not in listing
+    predicted = loaded(["predict"])  # a scene needs no tables and no figures
+    assert "'pandas'" not in predicted and "'matplotlib'" not in predicted and "'pyarrow'" not in predicted
+
+
+def test_the_top_level_help_lists_each_command_with_its_own_help():
+    from typer.main import get_command
+
+    from touchdown.cli.app import COMMANDS, app
+
+    for name in COMMANDS:
+        importlib.import_module(f"touchdown.cli.{name}")
+    real = {name: command.help.split("\n")[0] for name, command in get_command(app).commands.items()}
+    assert {name: real[name] for name in COMMANDS} == COMMANDS
+
+
+def test_listing_the_commands_does_not_shadow_them(capsys):
+    """The help lists placeholders of the commands it has not imported; in one process a command run after a usage
+    error (which lists them) is still the command, not its placeholder."""
+    assert main(["--no-such-option"]) == 2
+    assert main(["predict", "--speed", "0.2 m/s"]) == 0 and "z_max" in capsys.readouterr().out
+    assert main(["catalog", "show", "mascot"]) == 0 and "probes: MASCOT" in capsys.readouterr().out

@@ -8,7 +8,6 @@ import traceback
 import warnings
 
 import typer
-from astropy.units import UnitsError
 from typer.exceptions import TyperException
 
 from .. import __version__
@@ -44,25 +43,59 @@ def root(
     _state["debug"] = debug
 
 
-#: The commands, each defined in the module of its name, which attaches it to `app` when imported.
-COMMANDS = ("predict", "simulate", "invert", "trade", "catalog", "calibrate", "reproduce", "bench")
+#: The commands, each defined in the module of its name (which attaches it to `app` when imported), with the first
+#: line of its help (tests/test_cli.py holds the two the same).
+COMMANDS = {
+    "predict": "Predict how a probe penetrates a body's surface (with no options: MASCOT on Ryugu).",
+    "simulate": "Write synthetic probe telemetry (time and one recorded quantity) from the forward model.",
+    "invert": "Fit a recorded touchdown for d1 and k and read off the strength of the regolith grains.",
+    "trade": "Trade table of predicted penetration over bodies x probes x regolith x speeds, with optional envelope.",
+    "catalog": "List, show and validate the regolith, body and probe catalogues.",
+    "calibrate": "Refit C, alpha, the rigid plateau R and the d1 factor; bootstrap intervals; leave-one-material-out "
+    "score.",
+    "reproduce": "Regenerate the seed's Figures 5, 7 and 8 and the z_max comparison of every Table 2 row.",
+    "bench": "Benchmark the forward methods (kernel, naive closed form, brentq, solve_ivp) and the inverse fits.",
+}
+#: The commands that run the compiled kernels (a first run compiles them).
+KERNEL_COMMANDS = ("predict", "simulate", "invert", "trade", "calibrate", "reproduce", "bench")
 
 
-def _register(argv: list[str]) -> None:
-    """Import the module of the command named on the command line, or every command module when none is named (to
-    list them in the help or the usage error), or none for a bare --version: a command then starts up with its own
-    imports only, not those of every other command (bench alone pulls in a second of them)."""
+def _listed(*args, **kwargs):  # a command as the top-level help lists it; never run (a named command is imported)
+    raise typer.Exit(2)
+
+
+def _register(argv: list[str]) -> str | None:
+    """Import the module of the command named on the command line (a command starts up with its own imports only),
+    or, when none is named (the help, a usage error), list every command by its name and help without importing
+    any; nothing for a bare --version. Returns the command named, if any."""
     named = next((arg for arg in argv if not arg.startswith("-")), None)
-    if named is None and "--version" in argv:
-        return
-    for name in (named,) if named in COMMANDS else COMMANDS:
-        importlib.import_module(f".{name}", __package__)
+    if named in COMMANDS:
+        importlib.import_module(f".{named}", __package__)
+        return named
+    if named is not None or "--version" not in argv:
+        present = {info.name for info in app.registered_commands} | {info.name for info in app.registered_groups}
+        for name, text in COMMANDS.items():
+            if name not in present:  # a command already imported (in one process that runs several) stays itself
+                app.command(name, help=text, add_help_option=False)(_listed)
+    return None
+
+
+def _unit_errors() -> tuple[type[Exception], ...]:
+    """astropy's UnitsError (a wrong unit: a usage error) if astropy is loaded (none can be raised before), so that
+    the CLI does not import astropy to start up."""
+    units = sys.modules.get("astropy.units")
+    return (units.UnitsError,) if units is not None else ()
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; return the exit code (0 success, 2 usage error, 1 data or physics error)."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    _register(argv)
+    named = _register(argv)
+    if named in KERNEL_COMMANDS and "--help" not in argv:
+        from ..kernels import compiled
+
+        if not compiled():
+            typer.echo("touchdown: compiling the numerical kernels (the first run after installation, about 15 s)", err=True)
     _state["debug"] = "--debug" in argv
     command = typer.main.get_command(app)
     try:
@@ -74,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
     except typer.Abort:
         typer.echo("aborted", err=True)
         return 1
-    except (TyperException, QuantityFormatError, UnitsError) as exc:  # typer's usage errors derive from TyperException
+    except (TyperException, QuantityFormatError, *_unit_errors()) as exc:  # typer's usage errors derive from TyperException
         if _state["debug"]:
             traceback.print_exc()
         message = exc.format_message() if hasattr(exc, "format_message") else str(exc)

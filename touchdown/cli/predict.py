@@ -12,7 +12,7 @@ from ..catalogue import load_catalog
 from ..physics import load_model
 from ..workflows.common.files import check_target, write_figure, write_text_atomically
 from ..workflows.common.scene import SceneRequest, build_scene
-from ..workflows.predict import predict, predict_scenarios, read_scenarios
+from ..workflows.predict import predict
 from . import scene_options as so
 from .app import app
 
@@ -60,6 +60,8 @@ def predict_command(
                 "(the results are CSV; only --model and --out apply)",
                 param_hint="--scenarios",
             )
+        from ..workflows.predict.batch import predict_scenarios, read_scenarios
+
         batch = predict_scenarios(read_scenarios(scenarios), load_model(model), source=str(scenarios))
         for problem in batch.problems:
             typer.echo(f"touchdown: warning: {scenarios}: {problem} (row flagged, not computed)", err=True)

@@ -1,14 +1,13 @@
 r"""The whole penetration kernel in one compiled pass per scene (numba), and numpy ufuncs of its scalar formulas.
 
 :func:`penetrations` evaluates every scene of :func:`touchdown.kernels.stopping.penetration`; the ufuncs
-(``numba.vectorize``, through :func:`ufuncs`) let array code elsewhere use the very same formulas.
+(``numba.vectorize``, through :func:`ufunc`) let array code elsewhere use the very same formulas.
 """
 
 from __future__ import annotations
 
 import functools
 import math
-from types import SimpleNamespace
 
 import numpy as np
 
@@ -73,18 +72,21 @@ def penetrations(mass, d1, k, gravity, contact_speed, rtol, with_time):
     return z_max, t_stop, peak, at_contact, stops, depth_ok, time_ok
 
 
+_SIX = ["float64(float64, float64, float64, float64, float64, float64)"]
+#: The numpy ufuncs of the scalar formulas, by name: (the compiled scalar function, its signatures).
+_UFUNCS = {
+    "chi": (chi_scalar, ["float64(float64)"]),
+    "depth_of_u": (depth_of_u, ["float64(float64, float64, float64)"]),
+    "remaining_of_u": (remaining_of_u, ["float64(float64, float64, float64)"]),
+    "time_integrand": (integrand_scalar, _SIX),
+    "h_function": (h_scalar, _SIX),
+}
+
+
 @functools.cache
-def ufuncs() -> SimpleNamespace:
-    """numpy ufuncs of :func:`chi_scalar`, :func:`integrand_scalar`, :func:`h_scalar`, :func:`depth_of_u` and
-    :func:`remaining_of_u` (``chi``, ``time_integrand``, ``h_function``, ``depth_of_u``, ``remaining_of_u``), built
-    on first use rather than at import."""
-    three = ["float64(float64, float64, float64)"]
-    return SimpleNamespace(
-        depth_of_u=vectorize(three)(depth_of_u.py_func),
-        remaining_of_u=vectorize(three)(remaining_of_u.py_func),
-        chi=vectorize(["float64(float64)"])(chi_scalar.py_func),
-        time_integrand=vectorize(["float64(float64, float64, float64, float64, float64, float64)"])(
-            integrand_scalar.py_func
-        ),
-        h_function=vectorize(["float64(float64, float64, float64, float64, float64, float64)"])(h_scalar.py_func),
-    )
+def ufunc(name: str):
+    """The numpy ufunc of one scalar formula (``chi``: :func:`chi_scalar`, ``depth_of_u``, ``remaining_of_u``,
+    ``time_integrand``: :func:`integrand_scalar`, ``h_function``: :func:`h_scalar`), so that array code elsewhere
+    uses the very same formula; built on first use of that one (each costs about 50 ms to load), not at import."""
+    function, signatures = _UFUNCS[name]
+    return vectorize(signatures)(function.py_func)

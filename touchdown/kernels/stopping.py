@@ -26,6 +26,8 @@ monotonic in depth and its peak is at contact or at the stop.
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
@@ -58,7 +60,7 @@ class Penetration(NamedTuple):
 
 def _chi(x):
     r""":math:`\chi(x) = \mathrm{expm1}(x) - x = \sum_{n\ge2} x^n/n!`, to full precision at any x (ufunc)."""
-    return _compiled.ufuncs().chi(np.asarray(x, float))
+    return _compiled.ufunc("chi")(np.asarray(x, float))
 
 
 def _phi(x):
@@ -214,6 +216,15 @@ def speed_at_depth(mass, d1, k, gravity, contact_speed, depth):
     b = k * np.asarray(d1, float) ** 2 / (2.0 * mass)
     squared = contact_speed**2 * np.exp(-x) - (gravity * d1 + b) * np.expm1(-x) - b * x
     return np.sqrt(np.maximum(squared, 0.0))
+
+
+def compiled() -> bool:
+    """Whether the compiled kernel is cached on disk for this Python (else its first call compiles it, in about
+    15 s). Reads numba's cache index of :func:`penetration`'s compiled pass; does not compile anything."""
+    dispatcher = _compiled.penetrations
+    line = dispatcher.py_func.__code__.co_firstlineno
+    index = f"{dispatcher.py_func.__module__.rsplit('.', 1)[-1]}.penetrations-{line}.py{sys.version_info[0]}{sys.version_info[1]}.nbi"
+    return (Path(dispatcher.stats.cache_path) / index).is_file()
 
 
 def penetration(mass, d1, k, gravity, contact_speed, stopping_time: bool = True) -> Penetration:

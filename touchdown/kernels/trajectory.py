@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._compiled import ufuncs
+from ._compiled import ufunc
 from ._stop_time import GK_NODES, GK_WEIGHTS, feature_edges, start_shift
 from .stopping import penetration, stop_depth_dimensionless
 
@@ -53,11 +53,11 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400) -> Trajectory:
     lo, hi = grid[:-1], grid[1:]
     mid, rad = 0.5 * (lo + hi), 0.5 * (hi - lo)
     nodes = mid[:, None] + rad[:, None] * GK_NODES
-    steps = rad * (ufuncs().time_integrand(nodes, beta, gamma, x_star, exp_neg_xstar, shift) @ GK_WEIGHTS)
+    steps = rad * (ufunc("time_integrand")(nodes, beta, gamma, x_star, exp_neg_xstar, shift) @ GK_WEIGHTS)
     tau = np.concatenate([[0.0], np.cumsum(steps)])
-    x = np.maximum(ufuncs().depth_of_u(grid, x_star, shift), 0.0)
-    s = ufuncs().remaining_of_u(grid, x_star, shift)
-    h = ufuncs().h_function(x, s, beta, gamma, x_star, exp_neg_xstar)
+    x = np.maximum(ufunc("depth_of_u")(grid, x_star, shift), 0.0)
+    s = ufunc("remaining_of_u")(grid, x_star, shift)
+    h = ufunc("h_function")(x, s, beta, gamma, x_star, exp_neg_xstar)
     z = 0.5 * d1 * x
     v = np.sqrt(b * np.maximum(h, 0.0))
     v[-1] = 0.0

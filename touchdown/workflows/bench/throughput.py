@@ -192,7 +192,9 @@ def stream_markdown(results) -> str:
     first = {fmt: peak for fmt, rows, _, peak in results if rows == 10**6}
     for fmt, rows, seconds, peak in results:
         lines.append(f"| {fmt} | {rows:.0e} | {seconds:.1f} | {peak:.0f} | {peak / first[fmt]:.2f} |")
-    lines.append("\nOne group (MASCOT on Ryugu) at evenly spaced speeds, `touchdown trade ... --out FILE`, fresh process.")
+    lines.append(
+        "\nOne group (MASCOT on Ryugu) at evenly spaced speeds, `touchdown trade ... --out FILE`, fresh process."
+    )
     return "\n".join(lines)
 
 
@@ -228,6 +230,26 @@ def trade_markdown(results, kernel_per_scene: float) -> str:
     return "\n".join(lines)
 
 
+#: Start-up: command lines timed in fresh processes, with the goal of each [s] (the CLI start-up issue).
+STARTUP_CASES = (
+    ("touchdown --help", ["--help"], 1.0),
+    ("touchdown --version", ["--version"], 1.0),
+    ("touchdown predict (warm)", ["predict"], 1.5),
+)
+
+
+def startup(repeats: int = 3) -> str:
+    """Start-up of the CLI as Markdown: each of :data:`STARTUP_CASES` in a fresh process, best of ``repeats`` (the
+    compiled kernels are on disk: a first call warms them)."""
+    _run_measured(["predict"])  # the first run after an edit compiles; this one is not timed
+    lines = ["| command | best of 3 [s] | every run [s] | goal [s] |", "|---|---|---|---|"]
+    for label, args, goal in STARTUP_CASES:
+        runs = [_run_measured(args)[0] for _ in range(repeats)]
+        lines.append(f"| `{label}` | {min(runs):.2f} | {', '.join(f'{t:.2f}' for t in runs)} | {goal:g} |")
+    lines.append("\nWall time of a fresh Python process running the command (imports, catalogues, kernels, output).")
+    return "\n".join(lines)
+
+
 def throughput(trade: bool = False, scenes: int = 10**6, ivp_scenes: int = 200) -> str:
     """The throughput benchmarks as Markdown, measured in this run: the kernel on ``scenes`` mission-like scenes
     against a solve_ivp loop, the inversion of a camera record, and with ``trade`` the trade-table and streaming
@@ -236,11 +258,13 @@ def throughput(trade: bool = False, scenes: int = 10**6, ivp_scenes: int = 200) 
     import warnings
 
     speed = forward_speed(scenes, ivp_scenes)
-    parts = [speed.markdown()]
+    parts = [speed.markdown(), startup()]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         samples, seconds = inversion_speed()
-    parts.append(f"Inversion (`invert`, method auto, with its uncertainty) of a {samples}-sample depth record: {seconds:.3f} s.")
+    parts.append(
+        f"Inversion (`invert`, method auto, with its uncertainty) of a {samples}-sample depth record: {seconds:.3f} s."
+    )
     if trade:
         with tempfile.TemporaryDirectory() as folder:
             parts.append(trade_markdown(trade_speed(folder), speed.kernel_per_scene))
