@@ -162,3 +162,14 @@ def test_listing_the_commands_does_not_shadow_them(capsys):
     assert main(["--no-such-option"]) == 2
     assert main(["predict", "--speed", "0.2 m/s"]) == 0 and "z_max" in capsys.readouterr().out
     assert main(["catalog", "show", "mascot"]) == 0 and "probes: MASCOT" in capsys.readouterr().out
+
+
+def test_library_errors_name_parameters_and_the_cli_flags(capsys):
+    """The library names a parameter (`contact_speed`); the command line says its flag (--speed)."""
+    import touchdown
+    from touchdown.exceptions import InputError
+
+    with pytest.raises(InputError, match="give `contact_speed`: the probe has no nominal contact speed"):
+        touchdown.predict(probe="okubo2022_sphere")
+    code, _, err = run(capsys, "predict", "--probe", "okubo2022_sphere")
+    assert code == 1 and "give --speed: the probe has no nominal contact speed" in err and "`" not in err

@@ -108,7 +108,7 @@ def test_bad_records(truth):
         detect_contact(Record("r", "depth", t, -1 - t, 0), g)
     with pytest.raises(InputError, match="never shows the stop"):
         detect_contact(Record("r", "velocity", t, 1 + 0 * t, 0), g, impact_time=0.0)
-    with pytest.raises(InputError, match="needs --impact-speed"):
+    with pytest.raises(InputError, match="needs `impact_speed`"):
         detect_contact(Record("r", "acceleration", t, 0 * t, 0), g)
     short = _record(truth, "depth", rate=600, pre=0.01)
     contact = detect_contact(short, g)

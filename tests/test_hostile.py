@@ -31,7 +31,7 @@ CASES = [
     (["predict", "--gravity", "1e9 m/s2"], 1, "gravity = 1e+09"),
     (["predict", "--gravity", "-9.8"], 1, "gravity must be > 0"),
     (["predict", "--mass", "0 kg", "--diameter", "0.3"], 1, "mass must be > 0"),
-    (["predict", "--mass", "10"], 1, "give --probe NAME, or both --mass and --diameter"),
+    (["predict", "--mass", "10"], 1, "give --probe (a catalogue name), or both --mass and --diameter"),
     (["predict", "--friction", "1e300"], 1, "friction = 1e+300"),
     (["predict", "--friction", "-1"], 1, "friction must be > 0"),
     (["predict", "--bulk-density", "1e-300 kg/m3"], 1, "bulk_density = 1e-300"),

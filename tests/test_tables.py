@@ -83,7 +83,7 @@ def test_format_from_option_or_extension(tmp_path):
 def test_no_overwrite_without_force(frame, tmp_path):
     path = tmp_path / "t.csv"
     path.write_text("keep me")
-    with pytest.raises(InputError, match="--force"):
+    with pytest.raises(InputError, match="exists: give `force`"):
         write_table(frame, path)
     assert path.read_text() == "keep me"
     write_table(frame, path, force=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import re
 import sys
 import traceback
 import warnings
@@ -87,6 +88,22 @@ def _unit_errors() -> tuple[type[Exception], ...]:
     return (units.UnitsError,) if units is not None else ()
 
 
+def _flags(message: str, command) -> str:
+    """The library names a parameter as `name`; on the command line it is the flag of the option of that name
+    (`contact_speed` is --speed, `force` is --force). Names the command does not take lose their backticks."""
+    options: dict[str, str] = {}
+
+    def collect(node) -> None:
+        for param in getattr(node, "params", ()):
+            options.setdefault(param.name, max(param.opts, key=len) if param.opts else param.name)
+        for child in getattr(node, "commands", {}).values():
+            collect(child)
+
+    if command is not None:
+        collect(command)
+    return re.sub(r"`([A-Za-z_][A-Za-z0-9_]*)`", lambda m: options.get(m.group(1), m.group(1)), message)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; return the exit code (0 success, 2 usage error, 1 data or physics error)."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -111,12 +128,12 @@ def main(argv: list[str] | None = None) -> int:
         if _state["debug"]:
             traceback.print_exc()
         message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
-        typer.echo(f"touchdown: usage error: {message}", err=True)
+        typer.echo(f"touchdown: usage error: {_flags(message, command.commands.get(named))}", err=True)
         return 2
     except (TouchdownError, OSError) as exc:  # the project's own errors, and the file system's; a bug is a traceback
         if _state["debug"]:
             traceback.print_exc()
-        typer.echo(f"touchdown: error: {exc}", err=True)
+        typer.echo(f"touchdown: error: {_flags(str(exc), command.commands.get(named))}", err=True)
         return 1
     return code if isinstance(code, int) else 0
 

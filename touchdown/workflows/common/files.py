@@ -23,7 +23,7 @@ def check_target(path: str | Path, force: bool = False) -> Path:
     if path.is_dir():
         raise InputError(f"{path} is a folder: give a file name")
     if path.exists() and not force:
-        raise InputError(f"{path} exists: give --force to overwrite it")
+        raise InputError(f"{path} exists: give `force` to overwrite it")
     folder = path.parent
     if not folder.is_dir():
         raise InputError(f"{path}: the folder {folder} does not exist")

@@ -130,7 +130,7 @@ def build_scene(
     """
     asked = replace(request or SceneRequest(), **values)
     probe, body, regolith = asked.probe, asked.body, asked.regolith
-    given = {name: as_quantity(getattr(asked, name), unit, name) for name, unit in REQUEST_UNITS.items()}
+    given = {name: as_quantity(getattr(asked, name), unit, f"`{name}`") for name, unit in REQUEST_UNITS.items()}
     mass, diameter, gravity, contact_speed, d1, k = (
         given[n] for n in ("mass", "diameter", "gravity", "contact_speed", "d1", "k")
     )
@@ -140,16 +140,16 @@ def build_scene(
     notes: list[str] = []
 
     if not defaults and probe is None and (mass is None or diameter is None):
-        raise InputError("the probe is required: give probe (a catalogue name) or both mass and diameter")
+        raise InputError("the probe is required: give `probe` (a catalogue name) or both `mass` and `diameter`")
     if not defaults and body is None and gravity is None:
-        raise InputError("the gravity is required: give body (a catalogue name) or gravity")
+        raise InputError("the gravity is required: give `body` (a catalogue name) or `gravity`")
     probe_entry = None
     if probe is not None or (mass is None and diameter is None):
         probe_entry = catalog.get("probes", DEFAULT_PROBE if probe is None else probe)
         labels["probe"] = probe_entry.name
         notes += [f"probe {probe_entry.name}: {n} is a placeholder" for n in probe_entry.placeholders]
     if mass is None and probe_entry is None or diameter is None and probe_entry is None:
-        raise InputError("give --probe NAME, or both --mass and --diameter")
+        raise InputError("give `probe` (a catalogue name), or both `mass` and `diameter`")
     mass_si = to_si("mass", mass if mass is not None else probe_entry.mass.quantity, u.kg)
     diameter_si = to_si("diameter", diameter if diameter is not None else probe_entry.contact_diameter.quantity, u.m)
 
@@ -157,7 +157,7 @@ def build_scene(
     body_name = body or (probe_entry.body if probe_entry is not None else None)
     if gravity is None:
         if body_name is None:
-            raise InputError("give --body NAME or --gravity (no probe to take a home body from)")
+            raise InputError("give `body` (a catalogue name) or `gravity` (no probe to take a home body from)")
         body_entry = catalog.get("bodies", body_name)
         labels["body"] = body_entry.name
         gravity_si = to_si("gravity", body_entry.gravity.quantity, u.m / u.s**2)
@@ -179,7 +179,7 @@ def build_scene(
     if contact_speed is None:
         if probe_entry is None or probe_entry.contact_speed is None:
             raise InputError(
-                "give --speed: " + ("the probe has no nominal contact speed" if probe_entry else "no probe given")
+                "give `contact_speed`: " + ("the probe has no nominal contact speed" if probe_entry else "no probe given")
             )
         contact_speed = probe_entry.contact_speed.quantity
         labels["contact_speed"] = f"nominal speed of {probe_entry.name}"
@@ -200,14 +200,14 @@ def build_scene(
         if regolith is not None or any(explicit[key] is None for key in wanted):
             name = regolith or (body_entry.name if body_entry is not None else body_name)
             if name is None:
-                raise InputError("give --regolith NAME, or --friction, --bulk-density and --grain-strength")
+                raise InputError("give `regolith` (a catalogue name), or `friction`, `bulk_density` and `grain_strength`")
             try:
                 entry = catalog.get("regolith", name)
             except UnknownNameError:
                 if regolith is not None:
                     raise
                 raise InputError(
-                    f"body '{name}' has no regolith analogue in the catalogue: give --regolith NAME "
+                    f"body '{name}' has no regolith analogue in the catalogue: give `regolith` "
                     f"(one of {', '.join(catalog.names('regolith'))}) or the three regolith values"
                 ) from None
             labels["regolith"] = entry.name

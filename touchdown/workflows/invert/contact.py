@@ -132,7 +132,7 @@ def detect_contact(
     g = gravity
     if record.quantity == "depth":
         if impact_time is not None:
-            tc, how = impact_time, "given (--impact-time)"
+            tc, how = impact_time, "given (impact time)"
         else:
             above = y < 0
             if not above[0]:
@@ -152,14 +152,14 @@ def detect_contact(
             how += f"; speed from a free-fall fit of {int(before.sum())} samples before contact"
         else:
             raise InputError(
-                f"{record.source}: no samples before contact to measure the contact speed: give --impact-speed"
+                f"{record.source}: no samples before contact to measure the contact speed: give `impact_speed`"
             )
         i_max = int(np.argmax(y))
         return Contact(float(tc), float(speed), how, float(t[i_max]), "maximum depth")
 
     if record.quantity == "velocity":
         if impact_time is not None:
-            tc, how = impact_time, "given (--impact-time)"
+            tc, how = impact_time, "given (impact time)"
             speed = float(np.interp(tc, t, y)) if impact_speed is None else impact_speed
         else:
             j, how = _free_fall_start(t, y, g)
@@ -173,10 +173,10 @@ def detect_contact(
 
     # acceleration
     if impact_speed is None:
-        raise InputError(f"{record.source}: an acceleration record needs --impact-speed (the speed at contact)")
+        raise InputError(f"{record.source}: an acceleration record needs `impact_speed` (the speed at contact)")
     free = 0.0 if accelerometer else g
     if impact_time is not None:
-        tc, how = impact_time, "given (--impact-time)"
+        tc, how = impact_time, "given (impact time)"
     else:
         head = _head(t.size)
         j = _first_departure(y - free, _noise(y[:head]))
@@ -198,5 +198,5 @@ def detect_contact(
     ts = t[inside]
     stop = _crossing(ts, v, i) if i > 0 else float(ts[0])
     return Contact(
-        float(tc), float(impact_speed), how + "; speed given (--impact-speed)", stop, "integrated velocity crosses 0"
+        float(tc), float(impact_speed), how + "; speed given (impact speed)", stop, "integrated velocity crosses 0"
     )

@@ -61,7 +61,7 @@ def penetration_window(record: Record, contact: Contact) -> np.ndarray:
     if window.sum() < MIN_SAMPLES:
         raise InputError(
             f"{record.source}: {int(window.sum())} samples between contact and stop; the fit needs at "
-            f"least {MIN_SAMPLES} (record faster, or give --impact-time)"
+            f"least {MIN_SAMPLES} (record faster, or give `impact_time`)"
         )
     return window
 
@@ -76,7 +76,7 @@ class _ScaledSpline:
         try:
             self.spline = make_smoothing_spline((t - self.t0) / self.span, y / self.scale)
         except (ValueError, np.linalg.LinAlgError) as exc:  # GCV can be ill-posed on long, nearly flat records
-            raise InputError(f"the smoothing spline of the record failed ({exc}); use --method trajectory") from None
+            raise InputError(f"the smoothing spline of the record failed ({exc}); use `method` trajectory") from None
 
     def __call__(self, t, derivative=0):
         s = (np.asarray(t, float) - self.t0) / self.span

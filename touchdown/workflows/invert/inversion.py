@@ -147,7 +147,7 @@ def invert(
             f"bootstrap = {bootstrap} refits cannot estimate a standard error: give at least {MIN_BOOTSTRAP}, or 0"
         )
     if accelerometer and record.quantity != "acceleration":
-        raise InputError("--accelerometer applies to acceleration records only")
+        raise InputError("`accelerometer` applies to acceleration records only")
     if impact_time is not None and not record.time[0] <= impact_time <= record.time[-1]:
         raise InputError(
             f"impact_time = {impact_time:g} s is not within the record ({record.time[0]:g} to {record.time[-1]:g} s)"
@@ -159,7 +159,7 @@ def invert(
     if method == "auto":
         method, reason = AUTO[record.quantity]
     else:
-        reason = "chosen (--method)"
+        reason = "chosen (method)"
     fit = FITTERS[method](record, contact, scene.mass, scene.gravity, accelerometer)
     warnings = []
     fall = free_fall(record, contact.time, accelerometer)
@@ -168,7 +168,7 @@ def invert(
     ):
         warnings.append(
             f"the record falls at {fall.acceleration:.4g} +- {fall.stderr:.2g} m/s2 before contact, but the gravity "
-            f"given is {scene.gravity:.4g} m/s2: check the body or gravity (and --accelerometer); the strength "
+            f"given is {scene.gravity:.4g} m/s2: check the body or gravity (and whether the record is an accelerometer's); the strength "
             "scales with the gravity assumed"
         )
     if record.dropped:

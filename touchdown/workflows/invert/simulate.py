@@ -54,7 +54,7 @@ def simulate(
     if quantity not in QUANTITIES:
         raise InputError(f"quantity must be one of {', '.join(QUANTITIES)}, got '{quantity}'")
     if accelerometer and quantity != "acceleration":
-        raise InputError("--accelerometer applies to --quantity acceleration only")
+        raise InputError("`accelerometer` applies to `quantity` acceleration only")
     if not rate > 0 or not np.isfinite(rate):
         raise InputError(f"rate must be > 0 Hz, got {rate:g}")
     if not (np.isfinite(noise) and np.isfinite(bias) and np.isfinite(pre_contact)):

@@ -21,7 +21,7 @@ class DaskExecutor:
             from distributed import Client, LocalCluster
         except ImportError:
             raise InputError(
-                "the Dask backend needs dask.distributed: pip install 'touchdown[dask]' (or run without --scheduler)"
+                "the Dask backend needs dask.distributed: pip install 'touchdown[dask]' (or run without `scheduler`)"
             ) from None
         self._cluster = None
         if scheduler == "local":
@@ -40,7 +40,7 @@ class DaskExecutor:
                 self.client.close()
                 raise InputError(
                     f"the Dask scheduler at {scheduler} has no workers after {CONNECT_TIMEOUT:g} s: start some "
-                    "(dask worker ADDRESS) or run without --scheduler"
+                    "(dask worker ADDRESS) or run without `scheduler`"
                 ) from None
 
     def submit(self, function, *args):

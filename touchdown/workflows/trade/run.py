@@ -200,7 +200,7 @@ class TradeResult:
         if self.rows > max_rows:
             lines.append(
                 f"... {self.rows - max_rows} more rows"
-                + (" in the output file" if self.streamed else ": write them all with --out FILE")
+                + (" in the output file" if self.streamed else ": write them all to a file (out)")
             )
         if any(self.flag_counts.values()):
             lines.append("flags: " + ", ".join(f"{flag} {n}" for flag, n in self.flag_counts.items() if n))

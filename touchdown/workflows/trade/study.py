@@ -195,7 +195,7 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
             regoliths = [catalog.get("regolith", name) for name in study.regoliths]
         if study.variable == "contact_speed" and study.speeds is None:
             if probe.contact_speed is None or not np.isfinite(probe.contact_speed.quantity.value):
-                notes.append(f"{probe.name} skipped: it has no nominal contact speed (give --speed)")
+                notes.append(f"{probe.name} skipped: it has no nominal contact speed (give speeds)")
                 continue
             values = np.array([float(probe.contact_speed.quantity.si.value)])
         else:

@@ -46,7 +46,7 @@ def table_format(path: str | Path, fmt: str | None = None) -> str:
         return fmt.lower()
     suffix = Path(path).suffix.lower()
     if suffix not in _SUFFIXES:
-        raise InputError(f"cannot tell the format of '{path}' from its extension: give --format ({', '.join(FORMATS)})")
+        raise InputError(f"cannot tell the format of '{path}' from its extension: give `fmt` ({', '.join(FORMATS)})")
     return _SUFFIXES[suffix]
 
 
