@@ -158,3 +158,21 @@ def test_nonlinear_fit_stays_within_its_log_range():
     fit = _nonlinear("test", residual, start, 3)
     assert max(tried) <= FIT_LOG_RANGE
     assert np.log(fit.k) >= -FIT_LOG_RANGE
+
+
+@pytest.mark.parametrize("method", sorted(FITTERS))
+def test_a_fit_reports_what_the_optimizer_did(truth, method):
+    """Like lmfit's result: success, message, evaluations, degrees of freedom, chi-square and a covariance whose
+    diagonal gives the standard errors and whose off-diagonal gives the correlation."""
+    record = _record(truth, "depth", noise=3e-5)
+    fit = FITTERS[method](record, detect_contact(record, truth.scene.gravity), truth.scene.mass, truth.scene.gravity,
+                          False)
+    assert fit.success and fit.message and fit.evaluations >= 1
+    assert fit.degrees_of_freedom == fit.samples - 2 == fit.residuals.size - 2
+    assert fit.chi_square == pytest.approx(fit.rms**2 * fit.samples, rel=1e-12)
+    assert fit.reduced_chi_square == pytest.approx(fit.chi_square / (fit.samples - 2), rel=1e-12)
+    np.testing.assert_allclose(np.sqrt(np.diag(fit.covariance)), [fit.d1_stderr, fit.k_stderr], rtol=1e-12)
+    assert fit.covariance[0, 1] / (fit.d1_stderr * fit.k_stderr) == pytest.approx(fit.correlation, abs=1e-12)
+    data = fit.to_dict()
+    assert data["d1"]["unit"] == "m" and data["degrees_of_freedom"] == fit.samples - 2
+    assert "reduced" in fit.report() and method in fit.report()

@@ -11,7 +11,7 @@ Standard errors and the d1-k correlation come from the (linearized) covariance s
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.integrate import cumulative_trapezoid
@@ -43,7 +43,10 @@ RANK_RTOL = 1e-12
 
 @dataclass(frozen=True)
 class Fit:
-    """d1 [m] and k [kg/s2] with standard errors and correlation; rms residual in the record's SI unit."""
+    """A fit of d1 [m] and k [kg/s2] to a record, reported as lmfit reports one: the values with their standard
+    errors, correlation and covariance, and what the optimizer did (success, message, evaluations), with the
+    residuals (in the record's SI unit), degrees of freedom and chi-square (unweighted: the sum of squared residuals,
+    in the record's unit squared; reduced, the residual variance)."""
 
     method: str
     d1: float
@@ -53,6 +56,64 @@ class Fit:
     correlation: float
     rms: float
     samples: int
+    covariance: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan), compare=False)  # of (d1, k), SI
+    residuals: np.ndarray = field(default_factory=lambda: np.empty(0), compare=False)
+    success: bool = True
+    message: str = ""
+    evaluations: int = 1
+
+    @property
+    def degrees_of_freedom(self) -> int:
+        """Samples fitted less the two parameters."""
+        return max(self.samples - 2, 0)
+
+    @property
+    def chi_square(self) -> float:
+        """Sum of the squared residuals (unweighted) [record unit^2]."""
+        return float(self.residuals @ self.residuals)
+
+    @property
+    def reduced_chi_square(self) -> float:
+        """chi-square per degree of freedom: the residual variance [record unit^2]."""
+        return self.chi_square / max(self.degrees_of_freedom, 1)
+
+    def to_dict(self) -> dict:
+        """JSON-ready: values with units and errors, the covariance (None where infinite), the optimizer's record."""
+
+        def finite(x):
+            return float(x) if np.isfinite(x) else None
+
+        return {
+            "method": self.method,
+            "d1": {"value": self.d1, "unit": "m", "stderr": finite(self.d1_stderr)},
+            "k": {"value": self.k, "unit": "kg / s2", "stderr": finite(self.k_stderr)},
+            "correlation": self.correlation,
+            "covariance": [[finite(x) for x in row] for row in np.asarray(self.covariance)],
+            "covariance_units": [["m2", "kg m / s2"], ["kg m / s2", "kg2 / s4"]],
+            "success": self.success,
+            "message": self.message,
+            "evaluations": self.evaluations,
+            "samples": self.samples,
+            "degrees_of_freedom": self.degrees_of_freedom,
+            "rms": self.rms,
+            "chi_square": self.chi_square,
+            "reduced_chi_square": self.reduced_chi_square,
+        }
+
+    def report(self) -> str:
+        """A readable summary, as lmfit's fit_report."""
+        return "\n".join(
+            [
+                f"fit ({self.method}): {'success' if self.success else 'FAILED'}; {self.message}".rstrip("; "),
+                f"  evaluations {self.evaluations}, samples {self.samples}, degrees of freedom "
+                f"{self.degrees_of_freedom}",
+                f"  chi-square {self.chi_square:.4g}, reduced {self.reduced_chi_square:.4g} (record units^2), rms "
+                f"{self.rms:.3g}",
+                f"  d1 = {self.d1:.6g} +- {self.d1_stderr:.2g} m",
+                f"  k  = {self.k:.6g} +- {self.k_stderr:.2g} kg/s2",
+                f"  correlation(d1, k) = {self.correlation:+.3f}",
+            ]
+        )
 
 
 def penetration_window(record: Record, contact: Contact) -> np.ndarray:
@@ -103,8 +164,9 @@ def kinematics(record: Record, contact: Contact, gravity: float, accelerometer: 
     return t, z, v, a
 
 
-def _errors(jacobian, residual, scale):
-    r"""Standard errors and correlation from a least-squares jacobian, scaled by the residual variance.
+def _errors(jacobian, residual, scale, covariance: bool = False):
+    r"""Standard errors and correlation from a least-squares jacobian, scaled by the residual variance (and the
+    covariance of the parameters, times ``scale`` on both sides, with ``covariance``).
 
     The covariance is :math:`\sigma^2 (J^T J)^{-1}` from the singular values of J: a direction the data do not
     constrain (a singular value below ``RANK_RTOL`` times the largest) has infinite variance, so that a parameter
@@ -124,6 +186,9 @@ def _errors(jacobian, residual, scale):
     se = np.sqrt(np.diag(cov)) * scale
     finite = np.all(np.isfinite(cov)) and cov[0, 0] > 0 and cov[1, 1] > 0
     corr = float(cov[0, 1] / np.sqrt(cov[0, 0] * cov[1, 1])) if finite else 0.0
+    if covariance:
+        with np.errstate(invalid="ignore"):  # inf * 0 where a direction is unconstrained and a scale vanishes
+            return se, corr, cov * np.outer(scale, scale)
     return se, corr
 
 
@@ -134,18 +199,23 @@ def fit_linear(record, contact, mass, gravity, accelerometer) -> Fit:
     target = gravity - a
     (inverse_d1, kappa), *_ = np.linalg.lstsq(design, target, rcond=None)
     residual = target - design @ (inverse_d1, kappa)
-    (se_inv, se_kappa), corr = _errors(design, residual, np.ones(2))
     d1 = 1.0 / inverse_d1
-    # d1 = 1/p: its error is se_p / p^2 and its correlation with k changes sign
+    # d1 = 1/p, k = m kappa: d(d1)/dp = -1/p^2, so the errors scale by 1/p^2 and m, and the correlation changes sign
+    jacobian_of_change = np.array([-(d1**2), mass])
+    (se_d1, se_k), corr, cov = _errors(design, residual, np.abs(jacobian_of_change), covariance=True)
+    cov = cov * np.sign(np.outer(jacobian_of_change, jacobian_of_change))
     return Fit(
         "linear",
         d1,
-        se_inv / inverse_d1**2,
+        float(se_d1),
         mass * kappa,
-        mass * se_kappa,
+        float(se_k),
         -corr,
         float(np.sqrt(np.mean(residual**2))),
         int(t.size),
+        covariance=cov,
+        residuals=residual,
+        message="linear least squares (exact solution)",
     )
 
 
@@ -211,16 +281,22 @@ def _nonlinear(method, residual, start, samples) -> Fit:
     if not result.success:
         raise ConvergenceError(f"{method} fit did not converge: {result.message}")
     d1, k = np.exp(result.x)
-    (se_log_d1, se_log_k), corr = _errors(result.jac, result.fun, np.ones(2))
+    # the fit is in (log d1, log k): the errors and covariance of (d1, k) follow by d(d1) = d1 d(log d1)
+    (se_d1, se_k), corr, cov = _errors(result.jac, result.fun, np.array([d1, k]), covariance=True)
     return Fit(
         method,
         float(d1),
-        float(d1 * se_log_d1),
+        float(se_d1),
         float(k),
-        float(k * se_log_k),
+        float(se_k),
         corr,
         float(np.sqrt(np.mean(result.fun**2))),
         samples,
+        covariance=cov,
+        residuals=np.asarray(result.fun),
+        success=bool(result.success),
+        message=str(result.message),
+        evaluations=int(result.nfev),
     )
 
 

@@ -69,6 +69,7 @@ class Inversion:
             "samples": self.fit.samples,
             "contact": self.contact.to_dict(),
             "d1_consistency": self.d1_consistency,
+            "fit": self.fit.to_dict(),
             "dropped_rows": self.record.dropped,
             "free_fall_acceleration": None if self.free_fall is None else self.free_fall.to_dict(),
             "warnings": list(self.warnings),
