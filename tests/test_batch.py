@@ -67,14 +67,52 @@ def test_cli_batch_writes_csv(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "row 3, column 'mass [g]'" in err
     table = pd.read_csv(target)
-    assert list(table.columns[-7:]) == [
+    assert list(table.columns[-15:]) == [
         "d1 [m]",
         "k [kg/s2]",
+        "k_over_ks",
+        "pi_prime",
+        "froude",
         "z_max [m]",
         "t_stop [s]",
         "peak_deceleration [m/s2]",
         "regime",
+        "flow_regime",
+        "never_stops",
+        "buried",
+        "below_seed_depth",
+        "outside_domain",
         "warnings",
     ]
+    computed = table[table["regime"] != "invalid input"]
+    assert set(computed["regime"]) <= {"fracture", "rigid"} and set(computed["flow_regime"]) <= {"inertial", "quasi-static"}
     assert main(["predict", "--scenarios", str(tmp_path / "none.csv")]) == 1
     assert "none.csv: no such file" in capsys.readouterr().err
+
+
+def test_batch_flags_and_regimes_agree_with_predict(catalog, model):
+    """The batch, predict and trade share one row evaluation: the batch's regime, flow regime and domain flag for a
+    scene outside the calibrated domain are predict's, and a value beyond the representable range is a bad cell."""
+    frame = pd.DataFrame(
+        {
+            "mass [kg]": ["10", "1e300"],
+            "gravity [m/s2]": ["1.5e-4", "1.5e-4"],
+            "speed [m/s]": ["0.11", "0.11"],
+            "diameter [m]": ["0.325", "0.325"],
+            "friction": ["0.7", "0.7"],
+            "bulk_density [kg/m3]": ["700", "700"],
+            "grain_strength [Pa]": ["2.4e5", "2.4e5"],
+        }
+    )
+    result = predict_scenarios(frame, model)
+    first = result.table.iloc[0]
+    scene = build_scene(catalog, mass=10, diameter=0.325, gravity=1.5e-4, contact_speed=0.11, friction=0.7,
+                        bulk_density=700, grain_strength=2.4e5)
+    single = predict(scene, model)
+    assert first["regime"] == single.strength_regime and first["flow_regime"] == single.flow_regime
+    assert bool(first["outside_domain"]) == any("far outside the calibrated range" in w for w in single.warnings)
+    assert first["pi_prime"] == pytest.approx(single.pi_prime.value, rel=1e-12)
+    assert result.table.iloc[1]["regime"] == "invalid input"
+    assert [(p.row, p.column) for p in result.problems] == [(2, "mass [kg]")] and "1e-06 to 1e+07 kg" in str(
+        result.problems[0]
+    )

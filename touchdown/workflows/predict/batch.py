@@ -11,11 +11,10 @@ import numpy as np
 import pandas as pd
 
 from ...exceptions import InputError
-from ...kernels import penetration
 from ...physics.constants import ModelConstants
-from ...physics.drag import drag_parameters, strength_regime
 from ...physics.quantities import parse_unit, split_header
-from ...physics.validation import read_text
+from ...physics.validation import check_representable, read_text
+from ..common.rows import evaluate_scenes
 
 #: Input columns: SI unit, and whether zero is allowed.
 COLUMNS = {
@@ -30,7 +29,26 @@ COLUMNS = {
     "k": (u.kg / u.s**2, True),
 }
 REGOLITH_SET = ("diameter", "friction", "bulk_density", "grain_strength")
-OUTPUTS = ("d1 [m]", "k [kg/s2]", "z_max [m]", "t_stop [s]", "peak_deceleration [m/s2]")
+#: Input columns by their name in the representable ranges (physics.validation.REPRESENTABLE).
+_RANGES = {"speed": "contact_speed"}
+#: Numeric outputs: column, and the key of the row evaluation (common.rows.evaluate_scenes).
+OUTPUTS = {
+    "d1 [m]": "d1",
+    "k [kg/s2]": "k",
+    "k_over_ks": "k_over_ks",
+    "pi_prime": "pi_prime",
+    "froude": "froude",
+    "z_max [m]": "z_max",
+    "t_stop [s]": "t_stop",
+    "peak_deceleration [m/s2]": "peak_deceleration",
+}
+#: Flag columns (True where the flag holds; empty for invalid rows), and the warning each gives.
+FLAG_COLUMNS = {
+    "never_stops": "k = 0: never stops",
+    "buried": "z_max exceeds the contact diameter",
+    "below_seed_depth": "z_max below 2 mm, where the seed experiments were not fitted",
+    "outside_domain": "outside the calibrated domain (Pi', rho_p/rho_g or contact speed)",
+}
 
 
 @dataclass(frozen=True)
@@ -106,47 +124,53 @@ def predict_scenarios(frame: pd.DataFrame, model: ModelConstants, source: str = 
                 problems.append(RowProblem(i + 1, header, "value is infinite"))
             elif v < 0 or (v == 0 and not zero_ok):
                 problems.append(RowProblem(i + 1, header, f"must be {'>=' if zero_ok else '>'} 0, got {v:g}"))
+            else:
+                try:
+                    check_representable(_RANGES.get(name, name), values[name][i])
+                except InputError as exc:
+                    problems.append(RowProblem(i + 1, header, str(exc)))
     bad = np.zeros(n, bool)
     for p in problems:
         bad[p.row - 1] = True
     ok = ~bad
-    out = {key: np.full(n, np.nan) for key in OUTPUTS}
+    out = {column: np.full(n, np.nan) for column in OUTPUTS}
     regime = np.full(n, "invalid input", dtype=object)
+    flow = np.full(n, "", dtype=object)
+    flags = {name: np.full(n, None, dtype=object) for name in FLAG_COLUMNS}
     notes = np.full(n, "", dtype=object)
     for p in problems:
         notes[p.row - 1] = (notes[p.row - 1] + "; " if notes[p.row - 1] else "") + str(p)
     if ok.any():
-        v = {k: a[ok] for k, a in values.items()}
-        if given_drag:
-            d1, k = v["d1"], v["k"]
-            regime_ok = np.full(ok.sum(), "given d1 and k", dtype=object)
-        else:
-            drag = drag_parameters(
-                model,
-                v["mass"],
-                v["diameter"],
-                v["gravity"],
-                v["speed"],
-                v["friction"],
-                v["bulk_density"],
-                v["grain_strength"],
-            )
-            d1, k = drag.d1, drag.k
-            regime_ok = strength_regime(model, drag.pi_prime)
-        result = penetration(v["mass"], d1, k, v["gravity"], v["speed"])
-        for key, array in zip(OUTPUTS, (d1, k, result.z_max, result.t_stop, result.peak_deceleration), strict=True):
-            out[key][ok] = np.where(np.isfinite(array), array, np.nan)
-        regime[ok] = regime_ok
-        flags = np.full(ok.sum(), "", dtype=object)
-        flags[~result.stops] = "k = 0: never stops"
-        if "diameter" in v:
-            buried = result.stops & (result.z_max > np.nan_to_num(v["diameter"], nan=np.inf))
-            flags[buried] = "z_max exceeds the contact diameter"
-        notes[ok] = flags
+        v = {name: a[ok] for name, a in values.items()}
+        regolith = {} if given_drag else {name: v[name] for name in ("friction", "bulk_density", "grain_strength")}
+        row = evaluate_scenes(
+            model,
+            mass=v["mass"],
+            diameter=v.get("diameter", np.full(int(ok.sum()), np.nan)),
+            gravity=v["gravity"],
+            contact_speed=v["speed"],
+            d1=v.get("d1") if given_drag else None,
+            k=v.get("k") if given_drag else None,
+            energy=False,
+            **regolith,
+        )
+        for column, key in OUTPUTS.items():
+            out[column][ok] = np.where(np.isfinite(row[key]), row[key], np.nan)
+        regime[ok] = "given d1 and k" if given_drag else np.where(row["fracture"], "fracture", "rigid")
+        flow[ok] = np.where(row["quasi_static"], "quasi-static", "inertial")
+        words = [[] for _ in range(int(ok.sum()))]
+        for name, text in FLAG_COLUMNS.items():
+            flags[name][ok] = row[name]
+            for i in np.flatnonzero(row[name]):
+                words[i].append(text)
+        notes[ok] = ["; ".join(w) for w in words]
     table = frame.copy()
-    for key in OUTPUTS:
-        table[key] = out[key]
+    for column in OUTPUTS:
+        table[column] = out[column]
     table["regime"] = regime
+    table["flow_regime"] = flow
+    for name in FLAG_COLUMNS:
+        table[name] = flags[name]
     table["warnings"] = notes
     return BatchResult(table, tuple(problems))
 

@@ -2,26 +2,20 @@
 
 from __future__ import annotations
 
-import warnings as _warnings
+import warnings as _warnings_module
 from dataclasses import dataclass
 
 import astropy.units as u
 import numpy as np
 
 from ...exceptions import AssumedValueWarning, DomainWarning
-from ...kernels import penetration
-from ...kernels.energy import energy_budget
-from ...kernels.scaling import equivalent_density, froude_number
 from ...kernels.trajectory import Trajectory, trajectory
 from ...physics.constants import ModelConstants
-from ...physics.drag import DragParameters, drag_parameters, flow_regime, outside_by_quantity, strength_regime
 from ...physics.quantities import STANDARD_GRAVITY
 from ...physics.validation import require_finite
 from ..common.montecarlo import check_draws, draw, percentiles
+from ..common.rows import evaluate_scenes
 from ..common.scene import Scene, Spread
-
-#: z_max below this is not resolved by the seed's experiments (their smallest grains, 2 mm).
-SEED_DEPTH_CUT = 2e-3
 
 _UNITS = {
     "d1": u.m,
@@ -174,65 +168,60 @@ def _number(value: float, infinite: str) -> str:
     return f"{value:.3g}" if np.isfinite(value) else infinite
 
 
-def _parameters(scene: Scene, model: ModelConstants, gravity=None, constants=None, regolith=None):
-    """The DragParameters of the scene (d1s, ks, k/ks and Pi' None when d1 and k are both given), with optional
-    arrays replacing gravity, constants or regolith values."""
-    g = scene.gravity if gravity is None else gravity
-    c = constants or {}
-    r = regolith or {}
-    if scene.friction is None:  # both d1 and k given
-        return DragParameters(scene.d1, scene.k, None, None, None, None)
-    drag = drag_parameters(
+def _evaluate(scene: Scene, model: ModelConstants, *, constants=None, energy=True, **draws) -> dict[str, np.ndarray]:
+    """:func:`~touchdown.workflows.common.rows.evaluate_scenes` of the scene; ``draws`` replace its gravity or
+    regolith values, and ``constants`` the model constants, with arrays of Monte Carlo draws."""
+    values = {name: getattr(scene, name) for name in ("gravity", "friction", "bulk_density", "grain_strength")}
+    return evaluate_scenes(
         model,
-        scene.mass,
-        scene.diameter,
-        g,
-        scene.contact_speed,
-        r.get("friction", scene.friction),
-        r.get("bulk_density", scene.bulk_density),
-        r.get("grain_strength", scene.grain_strength),
-        **c,
+        mass=scene.mass,
+        diameter=scene.diameter,
+        contact_speed=scene.contact_speed,
+        d1=scene.d1,
+        k=scene.k,
+        grain_size=scene.grain_size,
+        layer_thickness=scene.layer_thickness,
+        constants=constants,
+        energy=energy,
+        **(values | draws),
     )
-    if scene.d1 is not None:
-        drag = drag._replace(d1=np.broadcast_to(scene.d1, np.shape(drag.d1)) if np.ndim(drag.d1) else scene.d1)
-    if scene.k is not None:
-        drag = drag._replace(k=np.broadcast_to(scene.k, np.shape(drag.k)) if np.ndim(drag.k) else scene.k)
-    return drag
 
 
-def _domain_warnings(scene: Scene, model: ModelConstants, pi_prime, z_max) -> list[str]:
+_DOMAIN_LABELS = {
+    "strength_number": ("Pi'", "", "pi_prime"),
+    "density_ratio": ("rho_p/rho_g", "", "density_ratio"),
+    "contact_speed": ("contact speed", " m/s", None),
+}
+
+
+def _warnings(scene: Scene, model: ModelConstants, row: dict) -> list[str]:
+    """The scene's notes and the warnings its flags raise (:data:`~touchdown.workflows.common.rows.FLAGS`)."""
     out = list(scene.notes)
-    values = {"contact_speed": scene.contact_speed}
-    if pi_prime is not None and np.isfinite(pi_prime):
-        values["strength_number"] = pi_prime
-    if scene.bulk_density is not None:
-        values["density_ratio"] = float(equivalent_density(scene.mass, scene.diameter)) / scene.bulk_density
-    labels = {
-        "strength_number": ("Pi'", ""),
-        "density_ratio": ("rho_p/rho_g", ""),
-        "contact_speed": ("contact speed", " m/s"),
-    }
-    for key, outside in outside_by_quantity(model, **values).items():
-        if outside:
-            (low, high), (name, unit) = model.domain[key], labels[key]
+    for key, (name, unit, column) in _DOMAIN_LABELS.items():
+        if row[f"outside_{key}"]:
+            low, high = model.domain[key]
+            value = float(row[column]) if column else scene.contact_speed
             out.append(
-                f"{name} = {values[key]:.3g}{unit} is far outside the calibrated range {low:g}-{high:g}{unit} "
+                f"{name} = {value:.3g}{unit} is far outside the calibrated range {low:g}-{high:g}{unit} "
                 f"(Okubo & Katsuragi 2022)"
             )
-    if not np.isfinite(z_max):
+    z_max = float(row["z_max"])
+    if row["never_stops"]:
         out.append("k = 0: the depth drag vanishes and the probe never stops in this model")
         return out
-    grain = scene.grain_size
-    if grain is not None and z_max < grain:
-        out.append(f"z_max = {z_max:.3g} m is below the grain size {grain:.3g} m: the continuum drag law does not hold")
-    elif z_max < SEED_DEPTH_CUT:
+    if row["below_grain_size"]:
+        out.append(
+            f"z_max = {z_max:.3g} m is below the grain size {scene.grain_size:.3g} m: the continuum drag law does "
+            "not hold"
+        )
+    elif row["below_seed_depth"]:
         out.append(f"z_max = {z_max:.3g} m is below 2 mm, where the seed experiments were not fitted")
-    if z_max > scene.diameter:
+    if row["buried"]:
         out.append(
             f"z_max = {z_max:.3g} m exceeds the probe's contact size {scene.diameter:.3g} m: the probe is buried "
             "and the equivalent-sphere drag is an extrapolation"
         )
-    if scene.layer_thickness is not None and z_max > scene.layer_thickness:
+    if row["beyond_layer"]:
         out.append(f"z_max = {z_max:.3g} m exceeds the regolith layer thickness {scene.layer_thickness:.3g} m")
     return out
 
@@ -245,62 +234,61 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
     truncated positive). ``seed`` makes it repeatable.
     """
     check_draws(samples)
-    d1, k, d1s, ks, ratio, pi_prime = _parameters(scene, model)
-    result = penetration(scene.mass, d1, k, scene.gravity, scene.contact_speed)
-    z_max, t_stop, peak = (float(x) for x in (result.z_max, result.t_stop, result.peak_deceleration))
-    froude = float(froude_number(scene.contact_speed, scene.gravity, scene.diameter))
+    row = {name: value[()] for name, value in _evaluate(scene, model).items()}  # 0-d arrays to scalars
+    d1, k, z_max, t_stop, peak = (float(row[n]) for n in ("d1", "k", "z_max", "t_stop", "peak_deceleration"))
+    froude, stops = float(row["froude"]), bool(row["stops"])
     checked = {"k": k, "froude": froude} | ({"d1": d1} if scene.d1 is None or np.isfinite(scene.d1) else {})
-    if result.stops:
+    if stops:
         checked |= {"z_max": z_max, "t_stop": t_stop, "peak_deceleration": peak}
     require_finite("prediction", **checked)
 
-    strength = "given d1 and k" if ratio is None else strength_regime(model, pi_prime)
-    if scene.d1 is not None or scene.k is not None:
-        strength += " (d1/k overridden)" if ratio is not None else ""
-    flow = flow_regime(froude)
+    given = scene.friction is None  # both d1 and k given: no regolith, no rigid-grain values
+    strength = "given d1 and k" if given else ("fracture" if row["fracture"] else "rigid")
+    if not given and (scene.d1 is not None or scene.k is not None):
+        strength += " (d1/k overridden)"
     method = (
         "no stop (k = 0)"
-        if not result.stops
+        if not stops
         else "harmonic closed form (d1 = inf)"
         if np.isinf(d1)
         else "closed form (Lambert W)"
     )
 
     energy, shares = {}, {}
-    if result.stops and z_max > 0:
-        budget = energy_budget(scene.mass, d1, k, scene.gravity, scene.contact_speed, z_max)
-        energy = {name: float(getattr(budget, name)) * u.J for name in budget._fields}
-        shares = {name: float(share) for name, share in budget.shares().items()}
+    if stops and z_max > 0:
+        names = ("kinetic", "gravity_work", "inertial_drag", "depth_drag")
+        energy = {name: float(row[f"energy_{name}"]) * u.J for name in names}
+        shares = {name: float(row[f"{name}_share"]) for name in ("inertial_drag", "depth_drag", "gravity_work", "kinetic")}
 
-    messages = _domain_warnings(scene, model, None if pi_prime is None else float(pi_prime), z_max)
+    messages = _warnings(scene, model, row)
     for message in messages:
         category = AssumedValueWarning if message in scene.notes else DomainWarning
-        _warnings.warn(message, category, stacklevel=2)
+        _warnings_module.warn(message, category, stacklevel=2)
 
     table = None
     if samples > 0:
         table = _monte_carlo(scene, model, samples, seed)
 
-    def opt(x, unit):
-        return None if x is None else float(x) * unit
+    def opt(name, unit):
+        return None if given else float(row[name]) * unit
 
     return Prediction(
         scene=scene,
         model=model.name,
-        d1=float(d1) * u.m,
-        k=float(k) * u.kg / u.s**2,
-        d1s=opt(d1s, u.m),
-        ks=opt(ks, u.kg / u.s**2),
-        k_over_ks=opt(ratio, u.one),
-        pi_prime=opt(pi_prime, u.one),
+        d1=d1 * u.m,
+        k=k * u.kg / u.s**2,
+        d1s=opt("d1s", u.m),
+        ks=opt("ks", u.kg / u.s**2),
+        k_over_ks=opt("k_over_ks", u.one),
+        pi_prime=opt("pi_prime", u.one),
         froude=froude * u.one,
         strength_regime=strength,
-        flow_regime=flow,
+        flow_regime="quasi-static" if row["quasi_static"] else "inertial",
         method=method,
         z_max=z_max * u.m,
         t_stop=t_stop * u.s,
         peak_deceleration=peak * u.m / u.s**2,
-        peak_location="contact" if bool(result.peak_at_contact) else "the stop",
+        peak_location="contact" if bool(row["peak_at_contact"]) else "the stop",
         energy=energy,
         energy_shares=shares,
         warnings=tuple(messages),
@@ -313,25 +301,15 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
 def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | None) -> dict[str, dict[str, float]]:
     rng = np.random.default_rng(seed)
     spreads = scene.spreads
-    gravity = draw(rng, scene.gravity, spreads.get("gravity"), samples)
+    draws = {"gravity": draw(rng, scene.gravity, spreads.get("gravity"), samples)}
     constants = {
         name: draw(rng, getattr(model, name).value, Spread(sigma=getattr(model, name).sigma), samples)
         for name in ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
     }
-    regolith = {}
     if scene.friction is not None:
-        regolith = {
+        draws |= {
             name: draw(rng, getattr(scene, name), spreads.get(name), samples)
             for name in ("friction", "bulk_density", "grain_strength")
         }
-    drag = _parameters(scene, model, gravity=gravity, constants=constants, regolith=regolith)
-    d1 = np.broadcast_to(drag.d1, (samples,))
-    k = np.broadcast_to(drag.k, (samples,))
-    result = penetration(scene.mass, d1, k, gravity, scene.contact_speed)
-    return {
-        "z_max": percentiles(result.z_max),
-        "t_stop": percentiles(result.t_stop),
-        "peak_deceleration": percentiles(result.peak_deceleration),
-        "d1": percentiles(d1),
-        "k": percentiles(k),
-    }
+    rows = _evaluate(scene, model, constants=constants, energy=False, **draws)
+    return {name: percentiles(np.asarray(rows[name])) for name in ("z_max", "t_stop", "peak_deceleration", "d1", "k")}

@@ -22,7 +22,8 @@ from scipy.optimize import brentq
 
 from ...exceptions import ConvergenceError
 from ...physics.constants import ModelConstants
-from .study import CONSTANTS, DRAWN, Grid, contact_speed, group_draws, outcome
+from ..common.rows import evaluate_scenes
+from .study import CONSTANTS, DRAWN, Grid, contact_speed, group_draws
 
 #: Upper end of the envelope search in contact speed [m/s] (40 times the seed experiments' fastest drop).
 ENVELOPE_SPEED_CAP = 100.0
@@ -109,20 +110,21 @@ def _metrics(study, model: ModelConstants, group, sample, constants, level):
         for start in range(0, values.size, block):
             part = slice(start, start + block)
             speed = contact_speed(study.variable, values[part, None], sample["gravity"], study.separation_speed)
-            _, result = outcome(
+            result = evaluate_scenes(
                 model,
-                group.mass,
-                group.diameter,
-                sample["gravity"],
-                speed,
-                sample["friction"],
-                sample["bulk_density"],
-                sample["grain_strength"],
-                constants,
+                mass=group.mass,
+                diameter=group.diameter,
+                gravity=sample["gravity"],
+                contact_speed=speed,
+                friction=sample["friction"],
+                bulk_density=sample["bulk_density"],
+                grain_strength=sample["grain_strength"],
+                constants=constants,
                 stopping_time=False,
+                energy=False,
             )
             for name, quantity in _QUANTITY.items():
-                out[name][part] = np.percentile(getattr(result, quantity), level, axis=1)
+                out[name][part] = np.percentile(result[quantity], level, axis=1)
         return out
 
     return metrics

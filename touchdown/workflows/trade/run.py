@@ -16,13 +16,11 @@ import numpy as np
 import pandas as pd
 
 from ...exceptions import InputError
-from ...kernels.energy import energy_budget
-from ...kernels.scaling import equivalent_density, froude_number
 from ...physics.constants import ModelConstants
-from ...physics.drag import QUASI_STATIC_FROUDE, fractured, outside_calibration
 from ...physics.quantities import STANDARD_GRAVITY
+from ..common.rows import evaluate_scenes
 from .envelope import design_envelope, scan_size
-from .study import CONSTANTS, GROUP_FIELDS, Grid, TradeStudy, contact_speed, group_draws, outcome
+from .study import CONSTANTS, GROUP_FIELDS, Grid, TradeStudy, contact_speed, group_draws
 from .tables import STREAMED_FORMATS, records, table_format, write_table
 
 #: Monte Carlo percentiles reported per row.
@@ -90,51 +88,34 @@ def header(name: str) -> str:
 
 def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: TradeStudy, draws=None) -> dict:
     """Outputs of one chunk of rows: ``columns`` holds the group fields gathered per row and the swept ``value``;
-    ``draws`` the Monte Carlo draws gathered per row, (rows, samples). Plain arrays in, plain arrays out."""
+    ``draws`` the Monte Carlo draws gathered per row, (rows, samples). Plain arrays in, plain arrays out: the row
+    evaluation every job shares (:func:`~touchdown.workflows.common.rows.evaluate_scenes`), and the percentiles."""
     c = columns
     speed = contact_speed(study.variable, c["value"], c["gravity"], study.separation_speed)
-    drag, result = outcome(
-        model, c["mass"], c["diameter"], c["gravity"], speed, c["friction"], c["bulk_density"], c["grain_strength"]
+    scene = {name: c[name] for name in ("mass", "diameter", "gravity", "friction", "bulk_density", "grain_strength")}
+    out = evaluate_scenes(
+        model, contact_speed=speed, grain_size=c["grain_size"], layer_thickness=c["layer_thickness"], **scene
     )
-    budget = energy_budget(c["mass"], drag.d1, drag.k, c["gravity"], speed, np.where(result.stops, result.z_max, 0.0))
-    shares = {f"{name}_share": share for name, share in budget.shares().items() if name != "kinetic"}
-    density_ratio = equivalent_density(c["mass"], c["diameter"]) / c["bulk_density"]
-    out = {
-        "contact_speed": speed,
-        "d1": drag.d1,
-        "k": drag.k,
-        "k_over_ks": drag.k_over_ks,
-        "pi_prime": drag.pi_prime,
-        "fracture": fractured(model, drag.pi_prime),
-        "quasi_static": froude_number(speed, c["gravity"], c["diameter"]) < QUASI_STATIC_FROUDE,
-        "z_max": result.z_max,
-        "t_stop": result.t_stop,
-        "peak_deceleration": result.peak_deceleration,
-        "peak_deceleration_g0": result.peak_deceleration / STANDARD_GRAVITY,
-        "peak_force": c["mass"] * result.peak_deceleration,
-        **shares,
-        "buried": result.z_max > c["diameter"],
-        "beyond_layer": result.z_max > c["layer_thickness"],  # NaN thickness (unknown) compares False
-        "below_grain_size": result.z_max < c["grain_size"],
-        "outside_domain": outside_calibration(model, drag.pi_prime, density_ratio, speed),
-    }
+    out["contact_speed"] = speed
+    out["peak_deceleration_g0"] = out["peak_deceleration"] / STANDARD_GRAVITY
+    out["peak_force"] = c["mass"] * out["peak_deceleration"]
     if draws is not None:
         rows, samples = draws["gravity"].shape
-        gravity = draws["gravity"]
-        sampled_speed = contact_speed(study.variable, c["value"][:, None], gravity, study.separation_speed)
-        _, sampled = outcome(
+        sampled_speed = contact_speed(study.variable, c["value"][:, None], draws["gravity"], study.separation_speed)
+        sampled = evaluate_scenes(
             model,
-            c["mass"][:, None],
-            c["diameter"][:, None],
-            gravity,
-            np.broadcast_to(sampled_speed, (rows, samples)),
-            draws["friction"],
-            draws["bulk_density"],
-            draws["grain_strength"],
+            mass=c["mass"][:, None],
+            diameter=c["diameter"][:, None],
+            gravity=draws["gravity"],
+            contact_speed=np.broadcast_to(sampled_speed, (rows, samples)),
+            friction=draws["friction"],
+            bulk_density=draws["bulk_density"],
+            grain_strength=draws["grain_strength"],
             constants={name: draws[name] for name in CONSTANTS},
+            energy=False,
         )
         for name in SAMPLED:
-            levels = np.percentile(getattr(sampled, name), PERCENTILE_LEVELS, axis=1)
+            levels = np.percentile(sampled[name], PERCENTILE_LEVELS, axis=1)
             for level, row in zip(PERCENTILE_LEVELS, levels, strict=True):
                 out[f"{name}_p{level}"] = row
     return out

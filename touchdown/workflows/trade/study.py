@@ -19,9 +19,7 @@ import numpy as np
 
 from ...catalogue import Catalog
 from ...exceptions import InputError
-from ...kernels import penetration
 from ...physics.constants import ModelConstants, read_toml
-from ...physics.drag import drag_parameters
 from ...physics.quantities import parse_quantity
 from ...physics.validation import check_representable
 from ..common.montecarlo import check_draws, draw
@@ -266,16 +264,6 @@ def contact_speed(variable: str, values, gravity, separation_speed):
     if variable == "contact_speed":
         return values
     return np.sqrt(separation_speed**2 + 2.0 * gravity * values)
-
-
-def outcome(
-    model, mass, diameter, gravity, speed, friction, bulk_density, grain_strength, constants=None, stopping_time=True
-):
-    """(DragParameters, Penetration) of SI inputs (arrays broadcast); ``stopping_time=False`` skips t_stop."""
-    drag = drag_parameters(
-        model, mass, diameter, gravity, speed, friction, bulk_density, grain_strength, **(constants or {})
-    )
-    return drag, penetration(mass, drag.d1, drag.k, gravity, speed, stopping_time)
 
 
 #: Keys of a trade file (TOML; also accepted under a [trade] table), the same as the command's options.

@@ -1,0 +1,121 @@
+"""One vectorized evaluation of many scenes: the drag parameters, the penetration, the regimes, the energy shares and
+the flags that predict, a batch file and a trade table report. Plain SI arrays in (broadcast), plain arrays out.
+
+predict renders its warnings from these flags, a batch file and a trade table write them as columns, so the three
+say the same thing of the same scene.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...kernels import penetration
+from ...kernels.energy import energy_budget
+from ...kernels.scaling import equivalent_density, froude_number
+from ...physics.constants import ModelConstants
+from ...physics.drag import QUASI_STATIC_FROUDE, drag_parameters, fractured, outside_by_quantity
+
+#: z_max below this is not resolved by the seed's experiments (their smallest grains, 2 mm).
+SEED_DEPTH_CUT = 2e-3
+#: The flags of a scene, each True where it holds.
+FLAGS = (
+    "never_stops",  # k = 0: the depth drag vanishes
+    "buried",  # z_max beyond the contact diameter: the equivalent sphere is an extrapolation
+    "beyond_layer",  # z_max beyond the regolith layer's thickness (where known)
+    "below_grain_size",  # z_max below the smallest grain (where known): the continuum law does not hold
+    "below_seed_depth",  # z_max below 2 mm, where the seed's drops were not fitted
+    "outside_strength_number",  # Pi', rho_p/rho_g, contact speed: more than the model's outside_factor beyond
+    "outside_density_ratio",  # the calibration experiments' range
+    "outside_contact_speed",
+    "outside_domain",  # any of the three
+)
+
+
+def _nan_if_none(value, shape):
+    return np.full(shape, np.nan) if value is None else np.broadcast_to(np.asarray(value, float), shape)
+
+
+def evaluate_scenes(
+    model: ModelConstants,
+    *,
+    mass,
+    diameter,
+    gravity,
+    contact_speed,
+    friction=None,
+    bulk_density=None,
+    grain_strength=None,
+    d1=None,
+    k=None,
+    grain_size=None,
+    layer_thickness=None,
+    constants: dict | None = None,
+    stopping_time: bool = True,
+    energy: bool = True,
+) -> dict[str, np.ndarray]:
+    """Evaluate scenes (SI arrays, broadcast together; a regolith value or a d1/k override may be None).
+
+    The drag parameters come from the regolith (friction, bulk density, grain strength) unless both ``d1`` and
+    ``k`` are given; either overrides its own. ``constants`` replaces model constants by name (Monte Carlo draws);
+    ``stopping_time=False`` skips t_stop (NaN), ``energy=False`` the energy budget. Returns d1, k, d1s, ks,
+    k_over_ks, pi_prime (NaN without a regolith), froude, density_ratio, fracture and quasi_static (bool), z_max,
+    t_stop, peak_deceleration, peak_at_contact, stops, every flag of :data:`FLAGS`, and with ``energy`` the budget
+    [J] (energy_kinetic, energy_gravity_work, energy_inertial_drag, energy_depth_drag, over the penetration; 0 where
+    the probe does not stop) and the share of each in the energy supplied (inertial_drag_share, ...).
+    """
+    shape = np.broadcast_shapes(*(np.shape(a) for a in (mass, diameter, gravity, contact_speed)))
+    mass, diameter, gravity, contact_speed = (
+        np.broadcast_to(np.asarray(a, float), shape) for a in (mass, diameter, gravity, contact_speed)
+    )
+    if friction is not None and (d1 is None or k is None):
+        drag = drag_parameters(
+            model, mass, diameter, gravity, contact_speed, friction, bulk_density, grain_strength, **(constants or {})
+        )
+        d1s, ks, ratio, pi_prime = (np.broadcast_to(a, shape) for a in drag[2:])
+        d1 = np.broadcast_to(drag.d1 if d1 is None else d1, shape)
+        k = np.broadcast_to(drag.k if k is None else k, shape)
+    else:
+        d1s = ks = ratio = pi_prime = np.full(shape, np.nan)
+        d1, k = np.broadcast_to(np.asarray(d1, float), shape), np.broadcast_to(np.asarray(k, float), shape)
+    result = penetration(mass, d1, k, gravity, contact_speed, stopping_time)
+    stops = result.stops
+    energies = {}
+    if energy:
+        budget = energy_budget(mass, d1, k, gravity, contact_speed, np.where(stops, result.z_max, 0.0))
+        energies = {f"energy_{name}": getattr(budget, name) for name in budget._fields}
+        energies |= {f"{name}_share": share for name, share in budget.shares().items()}
+    froude = froude_number(contact_speed, gravity, diameter)
+    density_ratio = equivalent_density(mass, diameter) / _nan_if_none(bulk_density, shape)
+    outside = outside_by_quantity(
+        model, strength_number=pi_prime, density_ratio=density_ratio, contact_speed=contact_speed
+    )
+    z_max = result.z_max
+    return {
+        "d1": d1,
+        "k": k,
+        "d1s": d1s,
+        "ks": ks,
+        "k_over_ks": ratio,
+        "pi_prime": pi_prime,
+        "froude": froude,
+        "density_ratio": density_ratio,
+        "fracture": fractured(model, pi_prime),
+        "quasi_static": froude < QUASI_STATIC_FROUDE,
+        "z_max": z_max,
+        "t_stop": result.t_stop,
+        "peak_deceleration": result.peak_deceleration,
+        "peak_at_contact": result.peak_at_contact,
+        "stops": stops,
+        **energies,
+        "never_stops": ~stops,
+        "buried": stops & (z_max > diameter),
+        "beyond_layer": stops & (z_max > _nan_if_none(layer_thickness, shape)),  # NaN (unknown) compares False
+        "below_grain_size": stops & (z_max < _nan_if_none(grain_size, shape)),
+        "below_seed_depth": stops & (z_max < SEED_DEPTH_CUT),
+        "outside_strength_number": outside["strength_number"] & np.isfinite(pi_prime),
+        "outside_density_ratio": outside["density_ratio"],
+        "outside_contact_speed": outside["contact_speed"],
+        "outside_domain": (outside["strength_number"] & np.isfinite(pi_prime))
+        | outside["density_ratio"]
+        | outside["contact_speed"],
+    }
