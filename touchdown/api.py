@@ -7,6 +7,7 @@
 
 from __future__ import annotations
 
+from dataclasses import fields
 from pathlib import Path
 
 import astropy.units as u
@@ -62,21 +63,7 @@ def predict(
     >>> result.to_dict()["t_stop"]["unit"]
     's'
     """
-    request = SceneRequest(
-        probe=probe,
-        mass=mass,
-        diameter=diameter,
-        body=body,
-        gravity=gravity,
-        regolith=regolith,
-        friction=friction,
-        bulk_density=bulk_density,
-        grain_strength=grain_strength,
-        contact_speed=speed,
-        d1=d1,
-        k=k,
-    )
-    scene = build_scene(load_catalog(list(catalogs)), request)
+    scene = build_scene(load_catalog(list(catalogs)), _request(locals(), contact_speed=speed))
     return _predict(scene, load_model(model), samples=samples, seed=seed)
 
 
@@ -117,17 +104,7 @@ def invert(
     """
     if not isinstance(record, Record):
         record = read_telemetry(record)
-    request = SceneRequest(
-        probe=probe,
-        mass=mass,
-        diameter=diameter,
-        body=body,
-        gravity=gravity,
-        regolith=regolith,
-        friction=friction,
-        bulk_density=bulk_density,
-        contact_speed=impact_speed if impact_speed is not None else 0.0,  # the record's replaces it
-    )
+    request = _request(locals(), contact_speed=impact_speed if impact_speed is not None else 0.0)  # the record's wins
     scene = build_scene(load_catalog(list(catalogs)), request, strength_known=False, defaults=False)
     speed = as_quantity(impact_speed, u.m / u.s, "impact_speed")
     time = as_quantity(impact_time, u.s, "impact_time")
@@ -235,6 +212,13 @@ def trade(
     meta = {"touchdown": "trade", "samples": study.samples, "seed": study.seed}
     grid = build_grid(catalog, study)
     return run_trade(grid, load_model(model), workers=workers, out=out, fmt=fmt, force=force, meta=meta)
+
+
+def _request(arguments: dict, **renamed) -> SceneRequest:
+    """The SceneRequest of a function's arguments (those named as its fields), with ``renamed`` ones added (the
+    API says ``speed`` where the request says ``contact_speed``)."""
+    names = {f.name for f in fields(SceneRequest)}
+    return SceneRequest(**{name: value for name, value in arguments.items() if name in names}, **renamed)
 
 
 def _text(value):
