@@ -45,19 +45,7 @@ class Scene:
 
     def inputs(self) -> dict[str, u.Quantity | str]:
         """The scene's inputs as Quantities, for reports and JSON."""
-        units = {
-            "mass": u.kg,
-            "diameter": u.m,
-            "gravity": u.m / u.s**2,
-            "contact_speed": u.m / u.s,
-            "friction": u.one,
-            "bulk_density": u.kg / u.m**3,
-            "grain_strength": u.Pa,
-            "d1": u.m,
-            "k": u.kg / u.s**2,
-            "grain_size": u.m,
-            "layer_thickness": u.m,
-        }
+        units = REQUEST_UNITS | {"grain_size": u.m, "layer_thickness": u.m}
         values = {name: getattr(self, name) * unit for name, unit in units.items() if getattr(self, name) is not None}
         return {**values, **{f"{key}_from": text for key, text in self.labels.items()}}
 
