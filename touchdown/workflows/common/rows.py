@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...exceptions import InputError
 from ...kernels import penetration
 from ...kernels.energy import energy_budget
 from ...kernels.scaling import equivalent_density, froude_number
@@ -52,12 +53,14 @@ def evaluate_scenes(
     constants: dict | None = None,
     stopping_time: bool = True,
     energy: bool = True,
+    flags: bool = True,
 ) -> dict[str, np.ndarray]:
     """Evaluate scenes (SI arrays, broadcast together; a regolith value or a d1/k override may be None).
 
     The drag parameters come from the regolith (friction, bulk density, grain strength) unless both ``d1`` and
     ``k`` are given; either overrides its own. ``constants`` replaces model constants by name (Monte Carlo draws);
-    ``stopping_time=False`` skips t_stop (NaN), ``energy=False`` the energy budget. Returns d1, k, d1s, ks,
+    ``stopping_time=False`` skips t_stop (NaN), ``energy=False`` the energy budget, ``flags=False`` the regimes and
+    flags (what a Monte Carlo percentile does not need). Returns d1, k, d1s, ks,
     k_over_ks, pi_prime (NaN without a regolith), froude, density_ratio, fracture and quasi_static (bool), z_max,
     t_stop, peak_deceleration, peak_at_contact, stops, every flag of :data:`FLAGS`, and with ``energy`` the budget
     [J] (energy_kinetic, energy_gravity_work, energy_inertial_drag, energy_depth_drag, over the penetration; 0 where
@@ -75,6 +78,8 @@ def evaluate_scenes(
         d1 = np.broadcast_to(drag.d1 if d1 is None else d1, shape)
         k = np.broadcast_to(drag.k if k is None else k, shape)
     else:
+        if d1 is None or k is None:
+            raise InputError("give the regolith (`friction`, `bulk_density`, `grain_strength`) or both `d1` and `k`")
         d1s = ks = ratio = pi_prime = np.full(shape, np.nan)
         d1, k = np.broadcast_to(np.asarray(d1, float), shape), np.broadcast_to(np.asarray(k, float), shape)
     result = penetration(mass, d1, k, gravity, contact_speed, stopping_time)
@@ -84,38 +89,46 @@ def evaluate_scenes(
         budget = energy_budget(mass, d1, k, gravity, contact_speed, np.where(stops, result.z_max, 0.0))
         energies = {f"energy_{name}": getattr(budget, name) for name in budget._fields}
         energies |= {f"{name}_share": share for name, share in budget.shares().items()}
-    froude = froude_number(contact_speed, gravity, diameter)
-    density_ratio = equivalent_density(mass, diameter) / _nan_if_none(bulk_density, shape)
-    outside = outside_by_quantity(
-        model, strength_number=pi_prime, density_ratio=density_ratio, contact_speed=contact_speed
-    )
-    z_max = result.z_max
-    return {
+    out = {
         "d1": d1,
         "k": k,
         "d1s": d1s,
         "ks": ks,
         "k_over_ks": ratio,
         "pi_prime": pi_prime,
-        "froude": froude,
-        "density_ratio": density_ratio,
-        "fracture": fractured(model, pi_prime),
-        "quasi_static": froude < QUASI_STATIC_FROUDE,
-        "z_max": z_max,
+        "z_max": result.z_max,
         "t_stop": result.t_stop,
         "peak_deceleration": result.peak_deceleration,
         "peak_at_contact": result.peak_at_contact,
         "stops": stops,
         **energies,
+    }
+    if flags:
+        out |= _flags(model, out, diameter, gravity, contact_speed, mass, bulk_density, grain_size, layer_thickness)
+    return out
+
+
+def _flags(model, out, diameter, gravity, contact_speed, mass, bulk_density, grain_size, layer_thickness) -> dict:
+    """Regimes and :data:`FLAGS` of evaluated scenes ``out``."""
+    shape, z_max, stops, pi_prime = out["z_max"].shape, out["z_max"], out["stops"], out["pi_prime"]
+    froude = froude_number(contact_speed, gravity, diameter)
+    density_ratio = equivalent_density(mass, diameter) / _nan_if_none(bulk_density, shape)
+    outside = outside_by_quantity(
+        model, strength_number=pi_prime, density_ratio=density_ratio, contact_speed=contact_speed
+    )
+    strength_outside = outside["strength_number"] & np.isfinite(pi_prime)
+    return {
+        "froude": froude,
+        "density_ratio": density_ratio,
+        "fracture": fractured(model, pi_prime),
+        "quasi_static": froude < QUASI_STATIC_FROUDE,
         "never_stops": ~stops,
         "buried": stops & (z_max > diameter),
         "beyond_layer": stops & (z_max > _nan_if_none(layer_thickness, shape)),  # NaN (unknown) compares False
         "below_grain_size": stops & (z_max < _nan_if_none(grain_size, shape)),
         "below_seed_depth": stops & (z_max < SEED_DEPTH_CUT),
-        "outside_strength_number": outside["strength_number"] & np.isfinite(pi_prime),
+        "outside_strength_number": strength_outside,
         "outside_density_ratio": outside["density_ratio"],
         "outside_contact_speed": outside["contact_speed"],
-        "outside_domain": (outside["strength_number"] & np.isfinite(pi_prime))
-        | outside["density_ratio"]
-        | outside["contact_speed"],
+        "outside_domain": strength_outside | outside["density_ratio"] | outside["contact_speed"],
     }

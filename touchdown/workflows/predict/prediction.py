@@ -168,7 +168,9 @@ def _number(value: float, infinite: str) -> str:
     return f"{value:.3g}" if np.isfinite(value) else infinite
 
 
-def _evaluate(scene: Scene, model: ModelConstants, *, constants=None, energy=True, **draws) -> dict[str, np.ndarray]:
+def _evaluate(
+    scene: Scene, model: ModelConstants, *, constants=None, energy=True, flags=True, **draws
+) -> dict[str, np.ndarray]:
     """:func:`~touchdown.workflows.common.rows.evaluate_scenes` of the scene; ``draws`` replace its gravity or
     regolith values, and ``constants`` the model constants, with arrays of Monte Carlo draws."""
     values = {name: getattr(scene, name) for name in ("gravity", "friction", "bulk_density", "grain_strength")}
@@ -183,6 +185,7 @@ def _evaluate(scene: Scene, model: ModelConstants, *, constants=None, energy=Tru
         layer_thickness=scene.layer_thickness,
         constants=constants,
         energy=energy,
+        flags=flags,
         **(values | draws),
     )
 
@@ -311,5 +314,5 @@ def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | 
             name: draw(rng, getattr(scene, name), spreads.get(name), samples)
             for name in ("friction", "bulk_density", "grain_strength")
         }
-    rows = _evaluate(scene, model, constants=constants, energy=False, **draws)
+    rows = _evaluate(scene, model, constants=constants, energy=False, flags=False, **draws)
     return {name: percentiles(np.asarray(rows[name])) for name in ("z_max", "t_stop", "peak_deceleration", "d1", "k")}

@@ -122,6 +122,7 @@ def _metrics(study, model: ModelConstants, group, sample, constants, level):
                 constants=constants,
                 stopping_time=False,
                 energy=False,
+                flags=False,
             )
             for name, quantity in _QUANTITY.items():
                 out[name][part] = np.percentile(result[quantity], level, axis=1)

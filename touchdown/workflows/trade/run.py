@@ -113,6 +113,7 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
             grain_strength=draws["grain_strength"],
             constants={name: draws[name] for name in CONSTANTS},
             energy=False,
+            flags=False,
         )
         for name in SAMPLED:
             levels = np.percentile(sampled[name], PERCENTILE_LEVELS, axis=1)
@@ -292,6 +293,9 @@ def run_trade(
         raise InputError(f"chunk size must be >= 1, got {chunk_size}")
     if workers < 1:
         raise InputError(f"workers must be >= 1, got {workers}")
+    for name, limit in (("max_evaluations", max_evaluations), ("max_memory", max_memory)):
+        if not limit > 0:  # NaN too; inf lifts the limit
+            raise InputError(f"`{name}` must be a positive limit (inf for none), got {limit:g}")
     streamed = out is not None and table_format(out, fmt) in STREAMED_FORMATS
     size = trade_size(grid, in_memory=not streamed, workers=workers, chunk_size=chunk_size)
     if size.evaluations > max_evaluations or size.memory > max_memory:
