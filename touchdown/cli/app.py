@@ -108,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the CLI; return the exit code (0 success, 2 usage error, 1 data or physics error)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     named = _register(argv)
-    if named in KERNEL_COMMANDS and "--help" not in argv:
+    if named in KERNEL_COMMANDS and "--help" not in argv and sys.stderr.isatty():  # for people, not for pipes
         from ..kernels import compiled
 
         if not compiled():

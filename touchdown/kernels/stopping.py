@@ -222,9 +222,12 @@ def compiled() -> bool:
     """Whether the compiled kernel is cached on disk for this Python (else its first call compiles it, in about
     15 s). Reads numba's cache index of :func:`penetration`'s compiled pass; does not compile anything."""
     dispatcher = _compiled.penetrations
-    line = dispatcher.py_func.__code__.co_firstlineno
-    index = f"{dispatcher.py_func.__module__.rsplit('.', 1)[-1]}.penetrations-{line}.py{sys.version_info[0]}{sys.version_info[1]}.nbi"
-    return (Path(dispatcher.stats.cache_path) / index).is_file()
+    try:  # numba's cache layout (index file name, stats.cache_path) is not public API: if it changes, say True
+        line = dispatcher.py_func.__code__.co_firstlineno
+        name = f"_compiled.penetrations-{line}.py{sys.version_info[0]}{sys.version_info[1]}.nbi"
+        return (Path(dispatcher.stats.cache_path) / name).is_file()
+    except (AttributeError, OSError, TypeError):
+        return True
 
 
 def penetration(mass, d1, k, gravity, contact_speed, stopping_time: bool = True) -> Penetration:
