@@ -142,3 +142,15 @@ def test_explicit_values_replace_assumptions(catalog, model):
 def test_body_without_analogue_asks_for_a_regolith(catalog):
     with pytest.raises(InputError, match="body 'eros' has no regolith analogue"):
         build_scene(catalog, probe="near_shoemaker")
+
+
+def test_the_froude_number_belongs_to_the_calibrated_domain(catalog, model):
+    """Issue 13: the seed's drops span Fr = v0^2/(g D_p) of about 1 to 50; Philae at 1 m/s on 67P (Fr ~ 4000) is
+    far outside (x10: above 502) and says so, MASCOT at 0.11 m/s on Ryugu (Fr ~ 250) is not."""
+    assert model.domain["froude"] == [0.984, 50.2]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        philae = predict(build_scene(catalog, probe="philae"), model)
+        mascot = predict(build_scene(catalog, probe="mascot"), model)
+    assert philae.froude.value > 502 and any("Froude number" in w for w in philae.warnings)
+    assert 50.2 < mascot.froude.value < 502 and not any("Froude number" in w for w in mascot.warnings)

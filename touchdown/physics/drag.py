@@ -73,14 +73,14 @@ def strength_regime(model: ModelConstants, pi_prime):
     return str(regime) if regime.ndim == 0 else regime.astype(object)
 
 
-#: The quantities checked against the calibration experiments' ranges, by their key in the model's [domain] table.
-DOMAIN_KEYS = ("strength_number", "density_ratio", "contact_speed")
+#: The quantities checked against the calibration experiments' ranges, by their key in the model's [domain] table:
+#: Pi', rho_p/rho_g, the contact speed [m/s] and the Froude number v0^2/(g D_p).
+DOMAIN_KEYS = ("strength_number", "density_ratio", "contact_speed", "froude")
 
 
 def outside_by_quantity(model: ModelConstants, **values) -> dict[str, np.ndarray]:
-    """For each domain key given (``strength_number`` Pi', ``density_ratio`` rho_p/rho_g, ``contact_speed`` [m/s]),
-    True where the value lies more than the domain's ``outside_factor`` beyond the calibration experiments' range;
-    NaN and keys without a range are never outside."""
+    """For each domain key given (:data:`DOMAIN_KEYS`), True where the value lies more than the domain's
+    ``outside_factor`` beyond the calibration experiments' range; NaN and keys without a range are never outside."""
     domain, factor = model.domain, float(model.domain.get("outside_factor", 10.0))
     out = {}
     for key, value in values.items():
@@ -88,11 +88,3 @@ def outside_by_quantity(model: ModelConstants, **values) -> dict[str, np.ndarray
         value = np.asarray(value, float)
         out[key] = np.zeros(value.shape, bool) if low is None else (value < low / factor) | (value > high * factor)
     return out
-
-
-def outside_calibration(model: ModelConstants, pi_prime, density_ratio, contact_speed):
-    """True where Pi', rho_p/rho_g or the contact speed is outside the calibrated domain (:func:`outside_by_quantity`)."""
-    flags = outside_by_quantity(
-        model, strength_number=pi_prime, density_ratio=density_ratio, contact_speed=contact_speed
-    )
-    return np.logical_or.reduce(list(flags.values()))

@@ -23,7 +23,7 @@ from ..._resources import catalog_dir
 from ...catalogue import Catalog
 from ...exceptions import ConvergenceError, InputError
 from ...kernels import penetration
-from ...kernels.scaling import equivalent_density
+from ...kernels.scaling import equivalent_density, froude_number
 from ...physics.constants import ModelConstants
 from ...physics.drag import drag_parameters
 from ...physics.validation import readable_file
@@ -376,10 +376,12 @@ def calibrate(
     }
     _, _, pi_prime = _rigid_parameters(data, model)
     rho_p = float(equivalent_density(data.mass, data.diameter))
+    froude = froude_number(data.contact_speed, data.gravity, data.diameter)
     domain = {
         "strength_number": [float(np.min(pi_prime)), float(np.max(pi_prime))],
         "density_ratio": [float(np.min(rho_p / data.bulk_density)), float(np.max(rho_p / data.bulk_density))],
         "contact_speed": [float(np.min(data.contact_speed)), float(np.max(data.contact_speed))],
+        "froude": [float(np.min(froude)), float(np.max(froude))],
         "outside_factor": float(model.domain.get("outside_factor", 10.0)),
     }
     warnings = []

@@ -25,10 +25,11 @@ FLAGS = (
     "beyond_layer",  # z_max beyond the regolith layer's thickness (where known)
     "below_grain_size",  # z_max below the smallest grain (where known): the continuum law does not hold
     "below_seed_depth",  # z_max below 2 mm, where the seed's drops were not fitted
-    "outside_strength_number",  # Pi', rho_p/rho_g, contact speed: more than the model's outside_factor beyond
-    "outside_density_ratio",  # the calibration experiments' range
+    "outside_strength_number",  # Pi', rho_p/rho_g, contact speed, Froude number: more than the model's
+    "outside_density_ratio",  # outside_factor beyond the calibration experiments' range
     "outside_contact_speed",
-    "outside_domain",  # any of the three
+    "outside_froude",
+    "outside_domain",  # any of the four
 )
 
 
@@ -114,7 +115,7 @@ def _flags(model, out, diameter, gravity, contact_speed, mass, bulk_density, gra
     froude = froude_number(contact_speed, gravity, diameter)
     density_ratio = equivalent_density(mass, diameter) / _nan_if_none(bulk_density, shape)
     outside = outside_by_quantity(
-        model, strength_number=pi_prime, density_ratio=density_ratio, contact_speed=contact_speed
+        model, strength_number=pi_prime, density_ratio=density_ratio, contact_speed=contact_speed, froude=froude
     )
     strength_outside = outside["strength_number"] & np.isfinite(pi_prime)
     return {
@@ -130,5 +131,6 @@ def _flags(model, out, diameter, gravity, contact_speed, mass, bulk_density, gra
         "outside_strength_number": strength_outside,
         "outside_density_ratio": outside["density_ratio"],
         "outside_contact_speed": outside["contact_speed"],
-        "outside_domain": strength_outside | outside["density_ratio"] | outside["contact_speed"],
+        "outside_froude": outside["froude"],
+        "outside_domain": strength_outside | outside["density_ratio"] | outside["contact_speed"] | outside["froude"],
     }

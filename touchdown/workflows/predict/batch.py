@@ -47,7 +47,7 @@ FLAG_COLUMNS = {
     "never_stops": "k = 0: never stops",
     "buried": "z_max exceeds the contact diameter",
     "below_seed_depth": "z_max below 2 mm, where the seed experiments were not fitted",
-    "outside_domain": "outside the calibrated domain (Pi', rho_p/rho_g or contact speed)",
+    "outside_domain": "outside the calibrated domain (Pi', rho_p/rho_g, contact speed or Froude number)",
 }
 
 

@@ -194,6 +194,7 @@ _DOMAIN_LABELS = {
     "strength_number": ("Pi'", "", "pi_prime"),
     "density_ratio": ("rho_p/rho_g", "", "density_ratio"),
     "contact_speed": ("contact speed", " m/s", None),
+    "froude": ("Froude number v0^2/(g D_p)", "", "froude"),
 }
 
 
