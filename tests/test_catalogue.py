@@ -1,5 +1,6 @@
 """Catalogues: every row loads with units and matches the reference tables; malformed files are rejected clearly."""
 
+import json
 import math
 from pathlib import Path
 
@@ -225,3 +226,32 @@ def test_catalogues_are_not_read_at_import():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "ok"
+
+
+def test_low_gravity_evidence_and_real_touchdowns_are_catalogued(capsys):
+    """Issue 13: the low-gravity studies and the real touchdowns, with units, status and source per row, listed by
+    `touchdown catalog list evidence|touchdowns` (CSV and JSON without NaN: unknown values are empty or null)."""
+    from touchdown.catalogue.evidence import read_reference
+    from touchdown.cli import main
+
+    evidence = read_reference("evidence")
+    assert len(evidence) == 9 and evidence["gravity_min"].unit == u.m / u.s**2
+    murdoch = evidence[list(evidence["study"]).index("murdoch2017")]
+    assert (murdoch["gravity_min"], murdoch["gravity_max"], murdoch["speed_max"]) == (0.2, 1.0, 0.4)
+    assert "independent of the effective gravity" in murdoch["finding"] and murdoch["status"].startswith("R ")
+    touchdowns = read_reference("touchdowns")
+    assert list(touchdowns["event"]) == [
+        "huygens_titan",
+        "philae_td1_agilkia",
+        "philae_td2_skulltop",
+        "osiris_rex_tag_bennu",
+        "mascot_ryugu",
+    ]
+    philae = touchdowns[1]
+    assert philae["surface_strength"] == 1700 and "upper bound" in philae["strength_status"]
+    assert touchdowns["contact_speed"].unit == u.m / u.s and all(touchdowns["caveat"])
+    assert main(["catalog", "list", "touchdowns", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["touchdowns"][0]["contact_diameter"] == {"value": None, "unit": "m"}
+    assert main(["catalog", "list", "evidence", "--csv"]) == 0
+    assert capsys.readouterr().out.splitlines()[0].startswith("study,kind,projectile,target,gravity_range,gravity_min [m / s2]")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import fields
 
 import astropy.units as u
@@ -86,7 +87,9 @@ def show_fields(entry) -> list[dict]:
 
 
 def jsonable(value):
-    """Quantities as {"value", "unit"}; everything else unchanged."""
+    """Quantities as {"value", "unit"} (a value that is not known, NaN, as None: JSON has no NaN); everything else
+    unchanged."""
     if isinstance(value, u.Quantity):
-        return {"value": float(value.value), "unit": value.unit.to_string()}
+        number = float(value.value)
+        return {"value": number if math.isfinite(number) else None, "unit": value.unit.to_string()}
     return value

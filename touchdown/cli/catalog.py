@@ -14,6 +14,7 @@ from rich.console import Console
 from rich.table import Table
 
 from ..catalogue import KINDS, load_catalog, read_table
+from ..catalogue.evidence import LISTED, REFERENCES, read_reference
 from ..catalogue.summary import jsonable, list_rows, show_fields
 from .app import app
 
@@ -33,14 +34,23 @@ def _cell(value) -> str:
 
 @catalog_app.command("list")
 def list_command(
-    kind: Annotated[str | None, typer.Argument(help="regolith, bodies or probes (default: all three).")] = None,
+    kind: Annotated[
+        str | None,
+        typer.Argument(
+            help="regolith, bodies or probes (default: all three); or the reference tables evidence (low-gravity "
+            "studies) and touchdowns (real contacts)."
+        ),
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV.")] = False,
     catalog: CatalogOption = None,
 ):
     """List catalogue entries with their key values; assumed and placeholder values are flagged."""
+    if kind in REFERENCES:
+        _list_reference(kind, as_json, as_csv)
+        return
     if kind is not None and kind not in KINDS:
-        raise typer.BadParameter(f"'{kind}' is not one of {', '.join(KINDS)}", param_hint="KIND")
+        raise typer.BadParameter(f"'{kind}' is not one of {', '.join((*KINDS, *REFERENCES))}", param_hint="KIND")
     cat = load_catalog(catalog or [])
     kinds = [kind] if kind else list(KINDS)
     rows = {k: list_rows(cat, k) for k in kinds}
@@ -69,6 +79,34 @@ def list_command(
         for r in rs:
             table.add_row(*(_cell(v) for v in r.values()))
         console.print(table)
+
+
+def _list_reference(kind: str, as_json: bool, as_csv: bool) -> None:
+    """A reference table: every column as CSV or JSON (units in the headers), its key columns as a table."""
+    table = read_reference(kind)
+    headers = {name: f"{name} [{table[name].unit:s}]" if table[name].unit else name for name in table.colnames}
+    if as_json:
+        rows = [{name: jsonable(row[name] * table[name].unit if table[name].unit else row[name]) for name in table.colnames}
+                for row in table]
+        typer.echo(json.dumps({kind: rows, "description": table.meta.get("description", "")}, indent=2))
+        return
+    if as_csv:
+        buffer = io.StringIO()
+        writer = csv.writer(buffer)
+        writer.writerow(headers.values())
+        for row in table:
+            writer.writerow(["" if v != v else v for v in (row[name] for name in table.colnames)])
+        typer.echo(buffer.getvalue().rstrip("\n"))
+        return
+    shown = Table(title=f"{kind} ({len(table)}): {table.meta.get('title', '')}", show_lines=False)
+    for name in LISTED[kind]:
+        shown.add_column(headers[name], overflow="fold")
+    for row in table:
+        shown.add_row(*("" if row[name] != row[name] else f"{row[name]:.4g}" if table[name].unit else str(row[name])
+                        for name in LISTED[kind]))
+    console = Console(width=160)
+    console.print(shown)
+    console.print(table.meta.get("description", ""))
 
 
 @catalog_app.command("show")

@@ -1,0 +1,69 @@
+"""The reference tables a low-gravity model is held against: what experiments and simulations report about how
+impact drag changes with gravity (``evidence``), and real touchdowns of probes and spacecraft (``touchdowns``).
+
+Read on demand from ``catalogs/experiments/`` (ECSV with units, a status and a source per value), checked for the
+columns and units they must have. They enter no scene: they are bounds and trends, never fitting targets.
+"""
+
+from __future__ import annotations
+
+import astropy.units as u
+from astropy.table import Table
+
+from .._resources import catalog_dir
+from ..exceptions import CatalogError
+
+#: Each reference table: its file, and the columns it must have with their units (None: text).
+REFERENCES = {
+    "evidence": (
+        "lowg_evidence.ecsv",
+        {
+            "study": None,
+            "kind": None,
+            "gravity_min": u.m / u.s**2,
+            "gravity_max": u.m / u.s**2,
+            "speed_min": u.m / u.s,
+            "speed_max": u.m / u.s,
+            "finding": None,
+            "status": None,
+            "what_the_law_predicts": None,
+            "source": None,
+        },
+    ),
+    "touchdowns": (
+        "touchdowns.ecsv",
+        {
+            "event": None,
+            "body": None,
+            "mass": u.kg,
+            "contact_diameter": u.m,
+            "contact_speed": u.m / u.s,
+            "penetration": u.m,
+            "contact_duration": u.s,
+            "rebound_speed": u.m / u.s,
+            "surface_strength": u.Pa,
+            "caveat": None,
+            "sources": None,
+        },
+    ),
+}
+#: The columns a listing shows of each table.
+LISTED = {
+    "evidence": ("study", "kind", "gravity_min", "gravity_max", "speed_min", "speed_max", "status"),
+    "touchdowns": ("event", "body", "mass", "contact_speed", "penetration", "contact_duration", "surface_strength"),
+}
+
+
+def read_reference(name: str) -> Table:
+    """The reference table ``name`` ('evidence' or 'touchdowns'), with its units checked."""
+    if name not in REFERENCES:
+        raise CatalogError(f"unknown reference table '{name}'; known: {', '.join(REFERENCES)}")
+    filename, columns = REFERENCES[name]
+    path = catalog_dir() / "experiments" / filename
+    table = Table.read(path, format="ascii.ecsv")
+    for column, unit in columns.items():
+        if column not in table.colnames:
+            raise CatalogError(f"{path}: missing column '{column}'")
+        if unit is not None and (table[column].unit is None or not table[column].unit.is_equivalent(unit)):
+            raise CatalogError(f"{path}: column '{column}' needs a unit convertible to {unit:s}")
+    return table
