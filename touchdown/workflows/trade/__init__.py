@@ -1,7 +1,8 @@
 """Job: mission trade tables (grid of bodies, probes, regoliths, gravity cases and speeds; evaluation in chunks;
 design envelope; table writers; the Dask backend)."""
 
-from .run import TradeResult, run_trade
+from .result import TradeResult
+from .run import run_trade
 from .study import TradeStudy, build_grid, load_study
 
 __all__ = ["TradeResult", "TradeStudy", "build_grid", "load_study", "run_trade"]

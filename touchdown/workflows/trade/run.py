@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -20,13 +20,10 @@ from ...physics.constants import ModelConstants
 from ...physics.quantities import STANDARD_GRAVITY
 from ..common.rows import evaluate_scenes
 from .envelope import design_envelope, scan_size
+from .result import FLAGS, PERCENTILE_LEVELS, SAMPLED, UNITS, TradeResult, header
 from .study import CONSTANTS, GROUP_FIELDS, Grid, TradeStudy, contact_speed, group_draws
-from .tables import STREAMED_FORMATS, records, table_format, write_table
+from .tables import STREAMED_FORMATS, table_format, write_table
 
-#: Monte Carlo percentiles reported per row.
-PERCENTILE_LEVELS = (5, 50, 95)
-#: Quantities with Monte Carlo percentiles.
-SAMPLED = ("z_max", "t_stop", "peak_deceleration")
 #: Scene evaluations per chunk (rows x Monte Carlo draws) unless a chunk size is given.
 EVALUATIONS_PER_CHUNK = 200_000
 #: Chunks pending per worker of an executor.
@@ -45,46 +42,6 @@ BYTES_PER_EVALUATION = 400
 BASE_MEMORY = 350e6
 #: Kernel time per scene evaluation on one core [s] (docs/performance.md: about 1 us, percentiles included).
 SECONDS_PER_EVALUATION = 1.2e-6
-
-#: Output columns and their units ('' for dimensionless, None for labels and flags), in table order.
-UNITS = {
-    "body": None,
-    "gravity_case": None,
-    "probe": None,
-    "regolith": None,
-    "drop_height": "m",
-    "contact_speed": "m/s",
-    "gravity": "m/s2",
-    "d1": "m",
-    "k": "kg/s2",
-    "k_over_ks": "",
-    "pi_prime": "",
-    "regime": None,
-    "flow_regime": None,
-    "z_max": "m",
-    "t_stop": "s",
-    "peak_deceleration": "m/s2",
-    "peak_deceleration_g0": "g0",
-    "peak_force": "N",
-    "inertial_drag_share": "",
-    "depth_drag_share": "",
-    "gravity_work_share": "",
-    "buried": None,
-    "beyond_layer": None,
-    "below_grain_size": None,
-    "outside_domain": None,
-}
-for _name in SAMPLED:
-    for _level in PERCENTILE_LEVELS:
-        UNITS[f"{_name}_p{_level}"] = UNITS[_name]
-FLAGS = ("buried", "beyond_layer", "below_grain_size", "outside_domain")
-
-
-def header(name: str) -> str:
-    """Column header with its unit, e.g. 'z_max [m]'; labels, flags and dimensionless numbers have none."""
-    unit = UNITS.get(name)
-    return f"{name} [{unit}]" if unit else name
-
 
 def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: TradeStudy, draws=None) -> dict:
     """Outputs of one chunk of rows: ``columns`` holds the group fields gathered per row and the swept ``value``;
@@ -124,91 +81,6 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
 
 def _chunks(rows: int, size: int) -> list[slice]:
     return [slice(start, min(start + size, rows)) for start in range(0, rows, size)]
-
-
-@dataclass(frozen=True)
-class TradeResult:
-    """A trade table (long layout: one row per scene, units in the headers), its envelope, and notes."""
-
-    table: pd.DataFrame
-    envelope: pd.DataFrame | None
-    variable: str
-    samples: int
-    seed: int
-    model: str
-    notes: tuple[str, ...] = ()
-    rows: int = 0
-    flag_counts: dict[str, int] = field(default_factory=dict)
-    streamed: bool = False  # the rows went to a file as they were evaluated; ``table`` keeps the first ones
-
-    def wide(self, value: str = "z_max") -> pd.DataFrame:
-        """A pivot for people: ``value`` by the swept quantity (columns) for each body, gravity case, regolith
-        and probe (rows)."""
-        if self.streamed:
-            raise InputError("the wide layout needs the whole table in memory: it cannot be made of a streamed run")
-        name = header(value)
-        if name not in self.table.columns or UNITS.get(value) is None:
-            numeric = [n for n, unit in UNITS.items() if unit is not None and header(n) in self.table.columns]
-            raise InputError(f"cannot pivot '{value}': choose one of {', '.join(numeric)}")
-        swept = header(self.variable)
-        keys = ["body", "gravity_case", "regolith", "probe"]
-        pivot = self.table.pivot_table(index=keys, columns=swept, values=name, observed=True, sort=False)
-        unit = UNITS[self.variable]
-        pivot.columns = [f"{name} at {self.variable} = {v:.4g} {unit}" for v in pivot.columns]
-        return pivot.reset_index()
-
-    def report(self, max_rows: int = 40) -> str:
-        """A readable summary: the grid's size, the table's main columns, the envelope and the notes."""
-        shown = [
-            "body",
-            "gravity_case",
-            "probe",
-            "regolith",
-            self.variable,
-            "regime",
-            "z_max",
-            "t_stop",
-            "peak_deceleration_g0",
-        ]
-        if self.samples:
-            shown += ["z_max_p5", "z_max_p95"]
-        columns = [header(n) for n in shown if header(n) in self.table.columns]
-        lines = [
-            f"touchdown trade: {self.rows} scenes"
-            + (f", {self.samples} Monte Carlo draws each (seed {self.seed})" if self.samples else "")
-            + f"; model {self.model}"
-        ]
-        lines.append(self.table[columns].head(max_rows).to_string(index=False, float_format=lambda x: f"{x:.4g}"))
-        if self.rows > max_rows:
-            lines.append(
-                f"... {self.rows - max_rows} more rows"
-                + (" in the output file" if self.streamed else ": write them all to a file (out)")
-            )
-        if any(self.flag_counts.values()):
-            lines.append("flags: " + ", ".join(f"{flag} {n}" for flag, n in self.flag_counts.items() if n))
-        if self.envelope is not None:
-            lines.append("design envelope:")
-            lines.append(self.envelope.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
-        lines += [f"note: {note}" for note in self.notes]
-        return "\n".join(lines)
-
-    def to_dict(self) -> dict:
-        """JSON-ready: the table (and envelope) as column units plus row records, with the study's settings."""
-        out = {
-            "variable": self.variable,
-            "samples": self.samples,
-            "seed": self.seed,
-            "model": self.model,
-            "notes": list(self.notes),
-            "rows": self.rows,
-            "flag_counts": dict(self.flag_counts),
-            "table": records(self.table),
-        }
-        if self.streamed:
-            out["table_note"] = f"the first {len(self.table)} of {self.rows} rows; all of them are in the output file"
-        if self.envelope is not None:
-            out["envelope"] = records(self.envelope)
-        return out
 
 
 #: Label columns of the table (categorical), in order.
