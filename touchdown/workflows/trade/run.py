@@ -1,6 +1,6 @@
 """Evaluating a trade grid: the table of every scene, with Monte Carlo percentiles and flags, and its envelope.
 
-:func:`run_trade` evaluates the rows of a :class:`~touchdown.workflows.study.Grid` in chunks (serially, on threads
+:func:`run_trade` evaluates the rows of a :class:`~touchdown.workflows.trade.study.Grid` in chunks (serially, on threads
 or on a Dask cluster, with the same results) and solves the design envelope if the study sets limits.
 """
 
