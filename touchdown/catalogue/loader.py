@@ -316,8 +316,7 @@ def _records(kind: str, table: Table, origin: str) -> dict:
 def _regolith(t, i, origin) -> Regolith:
     packing = _value(t, i, "packing_fraction") if _q(t, i, "packing_fraction") is not None else None
     return Regolith(
-        name=_s(t, i, "name"),
-        display_name=_s(t, i, "display_name") or _s(t, i, "name"),
+        **_labels(t, i, origin),
         kind=_s(t, i, "kind"),
         friction=_value(t, i, "friction"),
         bulk_density=_value(t, i, "bulk_density"),
@@ -329,15 +328,18 @@ def _regolith(t, i, origin) -> Regolith:
         layer_thickness=_q(t, i, "layer_thickness"),
         layer_thickness_status=_s(t, i, "layer_thickness_status"),
         flags=_s(t, i, "flags"),
-        notes=_s(t, i, "notes"),
-        origin=origin,
     )
+
+
+def _labels(t, i, origin) -> dict:
+    """The fields every record has: name, display name, notes and the file it came from."""
+    name = _s(t, i, "name")
+    return {"name": name, "display_name": _s(t, i, "display_name") or name, "notes": _s(t, i, "notes"), "origin": origin}
 
 
 def _body(t, i, origin) -> Body:
     return Body(
-        name=_s(t, i, "name"),
-        display_name=_s(t, i, "display_name") or _s(t, i, "name"),
+        **_labels(t, i, origin),
         gravity=_value(t, i, "gravity", source_column="sources"),
         gravity_min=_q(t, i, "gravity_min"),
         gravity_max=_q(t, i, "gravity_max"),
@@ -346,17 +348,14 @@ def _body(t, i, origin) -> Body:
         bulk_density=_q(t, i, "bulk_density"),
         escape_speed=_q(t, i, "escape_speed"),
         rotation_period=_q(t, i, "rotation_period"),
-        notes=_s(t, i, "notes"),
         sources=_s(t, i, "sources"),
-        origin=origin,
     )
 
 
 def _probe(t, i, origin) -> Probe:
     speed = _q(t, i, "contact_speed")
     return Probe(
-        name=_s(t, i, "name"),
-        display_name=_s(t, i, "display_name") or _s(t, i, "name"),
+        **_labels(t, i, origin),
         body=_s(t, i, "body"),
         mass=_value(t, i, "mass", source_column="sources"),
         contact_diameter=_value(t, i, "contact_diameter", status_column="diameter_status", source_column="sources"),
@@ -366,7 +365,5 @@ def _probe(t, i, origin) -> Probe:
         else _value(t, i, "contact_speed", status_column="speed_status", source_column="sources"),
         contact_speed_min=_q(t, i, "contact_speed_min"),
         contact_speed_max=_q(t, i, "contact_speed_max"),
-        notes=_s(t, i, "notes"),
         sources=_s(t, i, "sources"),
-        origin=origin,
     )
