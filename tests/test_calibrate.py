@@ -10,7 +10,8 @@ from touchdown.exceptions import InputError
 from touchdown.kernels import penetration
 from touchdown.physics import load_model
 from touchdown.physics.drag import drag_parameters
-from touchdown.workflows.calibrate.calibration import calibrate, load_experiments
+from touchdown.workflows.calibrate.calibration import calibrate
+from touchdown.workflows.calibrate.experiments import load_experiments
 
 #: Okubo & Katsuragi (2022), Eq. 7.
 C_PAPER, C_ERR, ALPHA_PAPER, ALPHA_ERR = 2.4, 0.3, 0.32, 0.03

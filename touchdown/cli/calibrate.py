@@ -10,7 +10,8 @@ import typer
 
 from ..catalogue import load_catalog
 from ..physics import load_model
-from ..workflows.calibrate.calibration import calibrate, load_experiments
+from ..workflows.calibrate.calibration import calibrate
+from ..workflows.calibrate.experiments import load_experiments
 from ..workflows.common.files import check_target, write_text_atomically
 from .app import app
 

@@ -11,7 +11,8 @@ from ...catalogue import Catalog
 from ...kernels import penetration
 from ...physics.constants import ModelConstants
 from ...physics.drag import strength_regime
-from .calibration import Calibration, calibrate, load_experiments
+from .calibration import Calibration, calibrate
+from .experiments import load_experiments
 
 
 @dataclass(frozen=True)
