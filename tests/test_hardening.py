@@ -33,7 +33,7 @@ def _results(model, mass, diameter, gravity, speed, friction, density, strength)
 
 
 def test_every_corner_of_the_representable_box_is_finite(model):
-    """The box of REPRESENTABLE is what the kernels represent: at each of its 128 corners (with a contact speed of 0,
+    """The box of REPRESENTABLE is what the kernels represent: at each of its 192 corners (with a contact speed of 0,
     1e-9 and the top), d1, k, z_max, t_stop and the peak deceleration are finite and z_max > 0 when the probe moves."""
     ranges = [REPRESENTABLE[name][:2] for name in SCENE_INPUTS]
     ranges[3] = (0.0, 1e-9, REPRESENTABLE["contact_speed"][1])
