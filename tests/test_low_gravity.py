@@ -6,6 +6,8 @@ t_stop (g/D_p)^(1/2) depend on the Froude number Fr = v0^2/(g D_p) (and Pi') onl
 lambda^(1/2) and Y_g by lambda (Pi' fixed) must leave them unchanged, to rounding.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -62,3 +64,59 @@ def test_at_a_fixed_speed_the_depth_depends_on_gravity(model):
     assert np.all(np.diff(depth) < 0) and depth[0] / depth[-1] > 1.2
     murdoch = next(row for row in read_reference("evidence") if row["study"] == "murdoch2017")
     assert "independent of the effective gravity" in murdoch["finding"]
+
+
+def test_the_exponent_option_leaves_the_seed_law_at_n_one_and_frees_k_from_g_at_n_zero(model):
+    """k_s(g) = k_s(g_lab) (g/g_lab)^n: n = 1 is the seed's law to the last bit; n = 0 gives the same k at any g."""
+    scene = dict(mass=10.0, diameter=0.325, contact_speed=0.11, friction=0.7, bulk_density=700.0, grain_strength=2.4e5)
+    gravity = np.array([1e-5, 1.5e-4, 0.2, 1.0, 9.8])
+    seed = drag_parameters(model, gravity=gravity, **scene)
+    same = drag_parameters(model.with_gravity_exponent(1.0), gravity=gravity, **scene)
+    np.testing.assert_array_equal(same.k, seed.k)
+    free = drag_parameters(model.with_gravity_exponent(0.0), gravity=gravity, **scene)
+    np.testing.assert_allclose(free.k, free.k[-1], rtol=1e-14)  # independent of g ...
+    assert free.k[-1] == seed.k[-1]  # ... and equal to the seed's at the laboratory's 9.8 m/s2
+    np.testing.assert_array_equal(free.d1, seed.d1)  # d1 never depended on g
+    half = drag_parameters(model.with_gravity_exponent(0.5), gravity=gravity, **scene)
+    np.testing.assert_allclose(half.k, seed.k[-1] * np.sqrt(gravity / 9.8), rtol=1e-13)
+
+
+def test_at_murdochs_setup_n_zero_moves_toward_the_observed_trends(model):
+    """Murdoch et al. (2017): depth proportional to the speed, duration independent of it, at 0.2-1 m/s2. At 0.2 m/s2
+    the seed's law gives a log-slope of z_max in v0 of about 0.2 and of t_stop of about -0.23 (0.02-0.4 m/s); with
+    k independent of g (n = 0) they become about 0.8 and -0.09 (docs/model.md), while the sink 2 m g/k keeps the
+    depth from being exactly proportional. The figures are the model's, checked here to move the right way."""
+    mass, diameter, speed = 2700 * np.pi / 6 * 0.1**3, 0.1, np.array([0.02, 0.05, 0.1, 0.2, 0.4])
+
+    def slopes(constants, gravity):
+        drag = drag_parameters(constants, mass, diameter, gravity, speed, 0.6, 1550.0, 1e9)
+        result = penetration(mass, drag.d1, drag.k, gravity, speed)
+        return [np.polyfit(np.log(speed), np.log(q), 1)[0] for q in (result.z_max, result.t_stop)]
+
+    seed_depth, seed_time = slopes(model, 0.2)
+    free_depth, free_time = slopes(model.with_gravity_exponent(0.0), 0.2)
+    assert seed_depth < 0.3 and free_depth > 0.75
+    assert seed_time < -0.2 and abs(free_time) < 0.1
+
+
+def test_the_gravity_exponent_in_a_model_file_and_its_spread(tmp_path, catalog):
+    import warnings
+
+    from touchdown.exceptions import InputError
+    from touchdown.physics import load_model
+    from touchdown.workflows import build_scene
+    from touchdown.workflows.predict import predict
+
+    shipped = Path(load_model().path).read_text()
+    path = tmp_path / "n.toml"
+    path.write_text(shipped + '\n[constants.gravity_exponent]\nvalue = 0.5\nsigma = 0.3\nsource = "a question"\n')
+    model = load_model(path)
+    assert model.gravity_model == "exponent" and model.label.endswith("k ~ g^0.5 (+- 0.3)")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        spread = predict(build_scene(catalog), model, samples=400, seed=1).percentiles["k"]
+        fixed = predict(build_scene(catalog), model.with_gravity_exponent(0.5), samples=400, seed=1).percentiles["k"]
+    assert spread["p95"] / spread["p5"] > 3 * fixed["p95"] / fixed["p5"]  # n's spread widens k at 1.5e-4 m/s2
+    path.write_text(shipped + "\n[constants.gravity_exponent]\nvalue = 1.5\n")
+    with pytest.raises(InputError, match="between 0 and 1"):
+        load_model(path)

@@ -11,7 +11,6 @@ import astropy.units as u
 import typer
 
 from ..catalogue import load_catalog
-from ..physics import load_model
 from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_target, write_figure
 from ..workflows.common.scene import SceneRequest, build_scene
@@ -57,6 +56,8 @@ def invert_command(
     seed: Annotated[int | None, typer.Option(min=0, help="Seed of the Monte Carlo.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
     model: so.Model = None,
+    gravity_model: so.GravityModel = None,
+    gravity_exponent: so.GravityExponent = None,
     catalog: so.Catalogs = None,
 ):
     """Fit a recorded touchdown for d1 and k and read off the strength of the regolith grains."""
@@ -70,7 +71,7 @@ def invert_command(
     result = invert(
         record,
         scene,
-        load_model(model),
+        so.load_model_with(model, gravity_model, gravity_exponent),
         method=method,
         accelerometer=accelerometer,
         impact_time=None if time is None else time.value,

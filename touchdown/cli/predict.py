@@ -9,7 +9,6 @@ from typing import Annotated
 import typer
 
 from ..catalogue import load_catalog
-from ..physics import load_model
 from ..workflows.common.files import check_target, write_figure, write_text_atomically
 from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.predict import predict
@@ -31,6 +30,8 @@ def predict_command(
         Path | None, typer.Option(help="Write the trajectory (time, depth, velocity, acceleration) as CSV here.")
     ] = None,
     model: so.Model = None,
+    gravity_model: so.GravityModel = None,
+    gravity_exponent: so.GravityExponent = None,
     catalog: so.Catalogs = None,
     scenarios: Annotated[
         Path | None, typer.Option(help="Batch: CSV of scenarios with 'name [unit]' headers (see docs/usage.md).")
@@ -62,7 +63,9 @@ def predict_command(
             )
         from ..workflows.predict.batch import predict_scenarios, read_scenarios
 
-        batch = predict_scenarios(read_scenarios(scenarios), load_model(model), source=str(scenarios))
+        batch = predict_scenarios(
+            read_scenarios(scenarios), so.load_model_with(model, gravity_model, gravity_exponent), source=str(scenarios)
+        )
         for problem in batch.problems:
             typer.echo(f"touchdown: warning: {scenarios}: {problem} (row flagged, not computed)", err=True)
         if out is None:
@@ -75,7 +78,8 @@ def predict_command(
         raise typer.BadParameter(
             "--out is the output of --scenarios (batch); for one scene use --trajectory or --plot", param_hint="--out"
         )
-    result = predict(build_scene(load_catalog(catalog or []), scene), load_model(model), samples=samples, seed=seed)
+    constants = so.load_model_with(model, gravity_model, gravity_exponent)
+    result = predict(build_scene(load_catalog(catalog or []), scene), constants, samples=samples, seed=seed)
     if plot is not None:
         from ..plots import plot_prediction
 

@@ -29,6 +29,34 @@ SCENE_OPTIONS = {
 }
 
 Model = Annotated[Path | None, typer.Option(help="Model-constants TOML file (default: the shipped okubo2022.toml).")]
+GravityModel = Annotated[
+    str | None,
+    typer.Option(
+        help="How the depth drag scales with gravity: lithostatic (k ~ g, the seed's; the default) or exponent "
+        "(k ~ g^n, with --gravity-exponent)."
+    ),
+]
+GravityExponent = Annotated[
+    float | None, typer.Option(help="n of --gravity-model exponent, 0 to 1 (0: k independent of g).")
+]
+
+
+def load_model_with(path, gravity_model: str | None, gravity_exponent: float | None):
+    """The model file's constants, with the gravity scaling the options choose (see docs/model.md)."""
+    from ..physics import load_model
+
+    constants = load_model(path)
+    if gravity_model not in (None, "lithostatic", "exponent"):
+        raise typer.BadParameter(f"'{gravity_model}' is not lithostatic or exponent", param_hint="--gravity-model")
+    if gravity_model == "lithostatic":
+        if gravity_exponent is not None:
+            raise typer.BadParameter("applies to --gravity-model exponent only", param_hint="--gravity-exponent")
+        return constants.with_gravity_exponent(1.0)
+    if gravity_model == "exponent" and gravity_exponent is None:
+        raise typer.BadParameter("--gravity-model exponent needs --gravity-exponent N (0 to 1)", param_hint="--gravity-exponent")
+    if gravity_exponent is not None:
+        return constants.with_gravity_exponent(gravity_exponent)
+    return constants
 Catalogs = Annotated[list[Path] | None, typer.Option("--catalog", help="Extra ECSV catalogue (repeatable).")]
 
 

@@ -9,7 +9,6 @@ import astropy.units as u
 import typer
 
 from ..catalogue import load_catalog
-from ..physics import load_model
 from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_target, write_text_atomically
 from ..workflows.common.scene import SceneRequest, build_scene
@@ -33,6 +32,8 @@ def simulate_command(
     out: Annotated[Path | None, typer.Option(help="Write the CSV here (default: standard output).")] = None,
     force: Annotated[bool, typer.Option(help="Overwrite --out if it exists.")] = False,
     model: so.Model = None,
+    gravity_model: so.GravityModel = None,
+    gravity_exponent: so.GravityExponent = None,
     catalog: so.Catalogs = None,
 ):
     """Write synthetic probe telemetry (time and one recorded quantity) from the forward model."""
@@ -42,7 +43,7 @@ def simulate_command(
     if out is not None:
         check_target(out, force)
     record = simulate(
-        predict(build_scene(load_catalog(catalog or []), scene), load_model(model)),
+        predict(build_scene(load_catalog(catalog or []), scene), so.load_model_with(model, gravity_model, gravity_exponent)),
         quantity=quantity,
         accelerometer=accelerometer,
         rate=parse_quantity(rate, u.Hz, "--rate").value,

@@ -13,7 +13,6 @@ import astropy.units as u
 import typer
 
 from ..catalogue import load_catalog
-from ..physics import load_model
 from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_target, write_figure
 from ..workflows.trade.run import MAX_EVALUATIONS, run_trade
@@ -96,6 +95,8 @@ def trade_command(
         str, typer.Option(help="Refuse a trade whose estimated memory is larger, e.g. '8 GiB' (bare: bytes).")
     ] = "2 GiB",
     model: so.Model = None,
+    gravity_model: so.GravityModel = None,
+    gravity_exponent: so.GravityExponent = None,
     catalog: so.Catalogs = None,
 ):
     """Trade table of predicted penetration over bodies x probes x regolith x speeds, with optional envelope."""
@@ -129,7 +130,7 @@ def trade_command(
     grid = build_grid(catalogue, study)
     # the rows stream to --out unless the whole table is needed in memory (wide layout, a figure, JSON)
     stream = out is not None and layout == "long" and plot is None and not as_json
-    constants = load_model(model)
+    constants = so.load_model_with(model, gravity_model, gravity_exponent)
     meta = {"touchdown": "trade", "model": constants.name, "samples": study.samples, "seed": study.seed}
     bar = _progress_bar(len(grid))
     with bar or nullcontext():

@@ -39,6 +39,26 @@ class ModelConstants:
     domain: dict
     name: str = ""
     path: str = ""
+    gravity_exponent: Constant = Constant(1.0, 0.0, "the seed's law: k proportional to g (lithostatic)")
+
+    @property
+    def gravity_model(self) -> str:
+        """'lithostatic' (k proportional to g, the seed's) or 'exponent' (k proportional to g^n, n < 1)."""
+        return "lithostatic" if self.gravity_exponent.value == 1.0 and self.gravity_exponent.sigma == 0 else "exponent"
+
+    @property
+    def label(self) -> str:
+        """The model's name, with its gravity scaling when it is not the seed's (e.g. 'okubo2022, k ~ g^0')."""
+        n = self.gravity_exponent
+        if self.gravity_model == "lithostatic":
+            return self.name
+        return f"{self.name}, k ~ g^{n.value:g}" + (f" (+- {n.sigma:g})" if n.sigma else "")
+
+    def with_gravity_exponent(self, exponent: float, sigma: float = 0.0) -> ModelConstants:
+        """A copy whose depth drag scales as g^exponent (0 <= exponent <= 1; see docs/model.md, Gravity scaling)."""
+        check_gravity_exponent(exponent, sigma, "`gravity_exponent`")
+        source = "k proportional to g" if exponent == 1 and sigma == 0 else f"k proportional to g^{exponent:g}"
+        return replace(self, gravity_exponent=Constant(float(exponent), float(sigma), source + " (chosen)"))
 
     def with_values(self, **values: float) -> ModelConstants:
         """A copy with some constants' values replaced (spreads and sources kept), e.g. for Monte Carlo draws."""
@@ -49,6 +69,12 @@ class ModelConstants:
         return {
             f.name: getattr(self, f.name).value for f in fields(self) if isinstance(getattr(self, f.name), Constant)
         }
+
+
+def check_gravity_exponent(exponent: float, sigma: float, where: str) -> None:
+    """:class:`InputError` unless 0 <= exponent <= 1 and sigma >= 0 (both finite)."""
+    if not (0.0 <= exponent <= 1.0) or not (0.0 <= sigma < float("inf")):
+        raise InputError(f"{where}: the gravity exponent must be between 0 and 1 with sigma >= 0, got {exponent} +- {sigma}")
 
 
 def read_toml(path: str | Path, what: str) -> dict:
@@ -94,6 +120,14 @@ def load_model(path: str | Path | None = None) -> ModelConstants:
         constants[key] = Constant(value, sigma, str(entry.get("source", "")))
     domain = dict(data.get("domain", {}))
     domain.setdefault("outside_factor", 10.0)
+    entry = table.get("gravity_exponent")
+    if entry is not None:  # optional: the lithostatic law (n = 1) without it
+        try:
+            exponent, sigma = float(entry["value"]), float(entry.get("sigma", 0.0))
+        except (KeyError, TypeError, ValueError):
+            raise InputError(f"model file {source}: constants.gravity_exponent needs a numeric 'value'") from None
+        check_gravity_exponent(exponent, sigma, f"model file {source}: constants.gravity_exponent")
+        constants["gravity_exponent"] = Constant(exponent, sigma, str(entry.get("source", "")))
     return ModelConstants(
         **constants, domain=domain, name=str(data.get("model", {}).get("name", source.stem)), path=str(source)
     )

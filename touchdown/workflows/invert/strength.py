@@ -16,6 +16,7 @@ import numpy as np
 from ...exceptions import InputError
 from ...kernels import scaling
 from ...physics.constants import ModelConstants
+from ...physics.drag import rigid_depth_drag
 from ..common.montecarlo import draw
 from ..common.scene import Scene, Spread
 
@@ -89,14 +90,15 @@ def invert_strength(
         for n in ("strength_coefficient", "strength_exponent", "rigid_ratio")
     )
     rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
-    ks = scaling.depth_drag_rigid(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter)
+    n = model.gravity_exponent.value
+    ks = rigid_depth_drag(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter, n)
     ratio = k_draws / ks
     pressure = model.reference_pressure.value * rho_p * scene.contact_speed**2
     crossover = (coefficient / plateau) ** (1 / exponent) * pressure  # Y_g where the law meets the plateau
     rigid = ratio <= plateau
     rigid_share = float(rigid.mean())
     nominal_ks = float(
-        scaling.depth_drag_rigid(scene.friction, scene.bulk_density, rho_p, scene.mass, scene.gravity, scene.diameter)
+        rigid_depth_drag(scene.friction, scene.bulk_density, rho_p, scene.mass, scene.gravity, scene.diameter, n)
     )
     with np.errstate(divide="ignore", over="ignore"):
         fractured = (ratio / coefficient) ** (-1 / exponent) * pressure

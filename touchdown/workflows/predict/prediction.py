@@ -126,6 +126,7 @@ class Prediction:
             ),
             f"  contact speed      {self.scene.contact_speed:.4g} m/s   gravity {self.scene.gravity:.4g} m/s2",
             f"  probe              m = {self.scene.mass:.4g} kg, D_p = {self.scene.diameter:.4g} m",
+            f"  model              {self.model}",
             f"  regime             {self.regime} (Froude {self.froude.value:.3g}"
             + (f", Pi' {_number(self.pi_prime.value, 'no dynamic pressure')}" if self.pi_prime is not None else "")
             + ")",
@@ -278,7 +279,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
 
     return Prediction(
         scene=scene,
-        model=model.name,
+        model=model.label,
         d1=d1 * u.m,
         k=k * u.kg / u.s**2,
         d1s=opt("d1s", u.m),
@@ -315,5 +316,8 @@ def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | 
             name: draw(rng, getattr(scene, name), spreads.get(name), samples)
             for name in ("friction", "bulk_density", "grain_strength")
         }
+    exponent = model.gravity_exponent
+    if exponent.sigma > 0:  # drawn last, so that a model without a spread of n draws what it always drew
+        constants["gravity_exponent"] = np.clip(draw(rng, exponent.value, Spread(sigma=exponent.sigma), samples), 0, 1)
     rows = _evaluate(scene, model, constants=constants, energy=False, flags=False, **draws)
     return {name: percentiles(np.asarray(rows[name])) for name in ("z_max", "t_stop", "peak_deceleration", "d1", "k")}

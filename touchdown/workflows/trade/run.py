@@ -227,7 +227,7 @@ def run_trade(
         study.variable,
         study.samples,
         study.seed,
-        model.name,
+        model.label,
         grid.notes,
         rows=rows,
         flag_counts=summary.flags,

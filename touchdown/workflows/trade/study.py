@@ -232,7 +232,7 @@ GROUP_FIELDS = (
     "layer_thickness",
 )
 DRAWN = ("friction", "bulk_density", "grain_strength", "gravity")
-CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
+CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor", "gravity_exponent")
 
 
 def group_key(group: Group) -> int:
@@ -254,9 +254,10 @@ def group_draws(grid: Grid, model: ModelConstants, groups) -> dict[str, np.ndarr
         rng = np.random.default_rng([grid.study.seed, group_key(group)])
         for name in DRAWN:
             out[name][row] = draw(rng, getattr(group, name), group.spreads.get(name), samples)
-        for name in CONSTANTS:
+        for name in CONSTANTS:  # the gravity exponent last: adding it left the earlier draws as they were
             constant = getattr(model, name)
             out[name][row] = draw(rng, constant.value, Spread(sigma=constant.sigma), samples)
+        out["gravity_exponent"][row] = np.clip(out["gravity_exponent"][row], 0.0, 1.0)
     return out
 
 
