@@ -135,7 +135,8 @@ def test_a_streamed_trade_writes_every_row_and_keeps_the_first(catalog, model, t
     out = tmp_path / f"t.{fmt}"
     streamed = run_trade(grid, model, chunk_size=7, out=out)
     assert streamed.streamed and streamed.rows == len(whole) == 240 and len(streamed.table) == REPORT_ROWS
-    assert streamed.flag_counts == {flag: int(whole[flag].sum()) for flag in streamed.flag_counts}
+    counts = {flag: int(whole[flag].sum()) for flag in streamed.flag_counts if flag != "model_limited"}
+    assert streamed.flag_counts == counts | {"model_limited": int((whole["model_robustness"] == "limited").sum())}
     if fmt == "csv":
         written = pd.read_csv(out)
     elif fmt == "parquet":

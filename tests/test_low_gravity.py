@@ -120,3 +120,27 @@ def test_the_gravity_exponent_in_a_model_file_and_its_spread(tmp_path, catalog):
     path.write_text(shipped + "\n[constants.gravity_exponent]\nvalue = 1.5\n")
     with pytest.raises(InputError, match="between 0 and 1"):
         load_model(path)
+
+
+def test_model_cases_say_when_the_answer_depends_on_the_gravity_scaling(catalog, model):
+    """Issue 13, item 3: predict evaluates a scene under k ~ g and k independent of g. At 1 g they coincide (robust);
+    MASCOT at Ryugu's 1.5e-4 m/s2 is model-limited (a warning names the evidence); trade has the same columns."""
+    import warnings
+
+    from touchdown.workflows import build_scene
+    from touchdown.workflows.predict import predict
+    from touchdown.workflows.trade import build_grid, load_study, run_trade
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        lab = predict(build_scene(catalog, probe="okubo2022_sphere", regolith="wet", contact_speed="1 m/s"), model)
+        mascot = predict(build_scene(catalog, probe="mascot"), model)
+        free = predict(build_scene(catalog, probe="mascot"), model.with_gravity_exponent(0.0))
+    assert lab.model_robustness == "robust"
+    assert mascot.model_robustness == "limited" and any("model-limited" in w and "Murdoch" in w for w in mascot.warnings)
+    cases = mascot.model_cases
+    assert cases["lithostatic"]["z_max"] == mascot.z_max and cases["n0"]["z_max"] == free.z_max
+    assert set(mascot.to_dict()["model_cases"]) == {"lithostatic", "n0"}
+    table = run_trade(build_grid(catalog, load_study(catalog, probe="mascot", speed="0.11")), model).table
+    assert table["z_max_n0 [m]"].iloc[0] == pytest.approx(free.z_max.value, rel=1e-12)
+    assert list(table["model_robustness"]) == ["limited"] and table["model_spread"].iloc[0] > 2

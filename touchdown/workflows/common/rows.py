@@ -18,6 +18,13 @@ from ...physics.drag import QUASI_STATIC_FROUDE, drag_parameters, fractured, out
 
 #: z_max below this is not resolved by the seed's experiments (their smallest grains, 2 mm).
 SEED_DEPTH_CUT = 2e-3
+#: The gravity scalings a scene is also evaluated under (model cases): the seed's k ~ g, and k independent of g.
+MODEL_CASES = {"lithostatic": 1.0, "n0": 0.0}
+#: The model cases agree (robust) when z_max, t_stop and the peak deceleration differ by less than this share
+#: between them; they differ by more than MODEL_LIMITED_FACTOR, the answer depends on the open question (limited).
+ROBUST_RTOL = 0.1
+MODEL_LIMITED_FACTOR = 2.0
+_CASE_QUANTITIES = ("z_max", "t_stop", "peak_deceleration")
 #: The flags of a scene, each True where it holds.
 FLAGS = (
     "never_stops",  # k = 0: the depth drag vanishes
@@ -55,6 +62,7 @@ def evaluate_scenes(
     stopping_time: bool = True,
     energy: bool = True,
     flags: bool = True,
+    cases: bool = False,
 ) -> dict[str, np.ndarray]:
     """Evaluate scenes (SI arrays, broadcast together; a regolith value or a d1/k override may be None).
 
@@ -65,8 +73,12 @@ def evaluate_scenes(
     k_over_ks, pi_prime (NaN without a regolith), froude, density_ratio, fracture and quasi_static (bool), z_max,
     t_stop, peak_deceleration, peak_at_contact, stops, every flag of :data:`FLAGS`, and with ``energy`` the budget
     [J] (energy_kinetic, energy_gravity_work, energy_inertial_drag, energy_depth_drag, over the penetration; 0 where
-    the probe does not stop) and the share of each in the energy supplied (inertial_drag_share, ...).
+    the probe does not stop) and the share of each in the energy supplied (inertial_drag_share, ...). With ``cases``
+    (and a regolith), also z_max, t_stop and peak_deceleration under each of :data:`MODEL_CASES` (``z_max_n0``,
+    ...; the lithostatic case is the scene itself when the model is), their largest ratio ``model_spread`` and
+    ``model_robustness`` (0 robust, 1 sensitive, 2 limited; see :data:`ROBUST_RTOL`).
     """
+    d1_given, k_given = d1, k
     shape = np.broadcast_shapes(*(np.shape(a) for a in (mass, diameter, gravity, contact_speed)))
     mass, diameter, gravity, contact_speed = (
         np.broadcast_to(np.asarray(a, float), shape) for a in (mass, diameter, gravity, contact_speed)
@@ -106,7 +118,31 @@ def evaluate_scenes(
     }
     if flags:
         out |= _flags(model, out, diameter, gravity, contact_speed, mass, bulk_density, grain_size, layer_thickness)
+    if cases and friction is not None and d1_given is None and k_given is None:
+        regolith = {"friction": friction, "bulk_density": bulk_density, "grain_strength": grain_strength}
+        scene = {"mass": mass, "diameter": diameter, "gravity": gravity, "contact_speed": contact_speed} | regolith
+        out |= _model_cases(model, out, scene, constants or {}, stopping_time)
     return out
+
+
+def _model_cases(model, out, scene: dict, constants: dict, stopping_time: bool) -> dict:
+    """z_max, t_stop and peak deceleration under each gravity scaling of :data:`MODEL_CASES`, and how they agree."""
+    cases = {}
+    for name, exponent in MODEL_CASES.items():
+        if model.gravity_exponent.value == exponent and model.gravity_exponent.sigma == 0:
+            cases[name] = {q: out[q] for q in _CASE_QUANTITIES}  # the scene's own model
+            continue
+        drag = drag_parameters(model, **scene, **(constants | {"gravity_exponent": exponent}))
+        result = penetration(scene["mass"], drag.d1, drag.k, scene["gravity"], scene["contact_speed"], stopping_time)
+        cases[name] = {q: getattr(result, q) for q in _CASE_QUANTITIES}
+    values = {f"{q}_{name}": case[q] for name, case in cases.items() for q in _CASE_QUANTITIES}
+    compared = [q for q in _CASE_QUANTITIES if stopping_time or q != "t_stop"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratios = [cases["lithostatic"][q] / cases["n0"][q] for q in compared]
+        ratios = [np.maximum(r, 1 / r) for r in ratios]
+    spread = np.nanmax(np.stack(ratios), axis=0)
+    robustness = np.where(spread <= 1 + ROBUST_RTOL, 0, np.where(spread <= MODEL_LIMITED_FACTOR, 1, 2))
+    return values | {"model_spread": spread, "model_robustness": robustness}
 
 
 def _flags(model, out, diameter, gravity, contact_speed, mass, bulk_density, grain_size, layer_thickness) -> dict:

@@ -57,6 +57,8 @@ class Prediction:
     percentiles: dict[str, dict[str, float]] | None = None
     samples: int = 0
     seed: int | None = None
+    model_cases: dict[str, dict[str, u.Quantity]] | None = None  # by gravity scaling: z_max, t_stop, peak
+    model_robustness: str | None = None  # robust, sensitive or limited: how much the cases differ
 
     @property
     def kernel_inputs(self) -> tuple[float, float, float, float, float]:
@@ -105,6 +107,11 @@ class Prediction:
             warnings=list(self.warnings),
             inputs={k: (q(v) if isinstance(v, u.Quantity) else v) for k, v in self.scene.inputs().items()},
         )
+        if self.model_cases is not None:
+            out["model_cases"] = {
+                name: {quantity: q(value) for quantity, value in case.items()} for name, case in self.model_cases.items()
+            }
+            out["model_robustness"] = self.model_robustness
         if self.percentiles is not None:
             out["percentiles"] = {
                 name: {**{k: _finite(v) for k, v in levels.items()}, "unit": _UNITS[name].si.to_string()}
@@ -144,6 +151,12 @@ class Prediction:
                 f"  energy             inertial drag {s['inertial_drag']:.1%}, depth drag {s['depth_drag']:.1%}"
                 f" (gravity work supplied {s['gravity_work']:.1%} of the input)"
             )
+        if self.model_cases is not None:
+            cases = "; ".join(
+                f"{CASE_LABELS[name]}: z_max {_fmt(case['z_max'], u.m)}, t_stop {_fmt(case['t_stop'], u.s)}"
+                for name, case in self.model_cases.items()
+            )
+            lines.append(f"  model cases        {cases} ({self.model_robustness})")
         if self.percentiles:
             lines.append(f"  Monte Carlo        {self.samples} draws (seed {self.seed}): 5 / 50 / 95 %")
             for name in ("z_max", "t_stop", "peak_deceleration"):
@@ -152,6 +165,11 @@ class Prediction:
         for warning in self.warnings:
             lines.append(f"  warning: {warning}")
         return "\n".join(lines)
+
+
+#: How the report names each gravity scaling of the model cases, and what each robustness level says.
+CASE_LABELS = {"lithostatic": "k ~ g", "n0": "k independent of g"}
+ROBUSTNESS = ("robust", "sensitive", "limited")
 
 
 def _finite(x):
@@ -170,7 +188,7 @@ def _number(value: float, infinite: str) -> str:
 
 
 def _evaluate(
-    scene: Scene, model: ModelConstants, *, constants=None, energy=True, flags=True, **draws
+    scene: Scene, model: ModelConstants, *, constants=None, energy=True, flags=True, cases=False, **draws
 ) -> dict[str, np.ndarray]:
     """:func:`~touchdown.workflows.common.rows.evaluate_scenes` of the scene; ``draws`` replace its gravity or
     regolith values, and ``constants`` the model constants, with arrays of Monte Carlo draws."""
@@ -187,6 +205,7 @@ def _evaluate(
         constants=constants,
         energy=energy,
         flags=flags,
+        cases=cases,
         **(values | draws),
     )
 
@@ -228,6 +247,13 @@ def _warnings(scene: Scene, model: ModelConstants, row: dict) -> list[str]:
         )
     if row["beyond_layer"]:
         out.append(f"z_max = {z_max:.3g} m exceeds the regolith layer thickness {scene.layer_thickness:.3g} m")
+    if "model_robustness" in row and int(row["model_robustness"]) == 2:
+        out.append(
+            f"model-limited: z_max is {float(row['z_max_lithostatic']):.3g} m with k ~ g and "
+            f"{float(row['z_max_n0']):.3g} m with k independent of g (the results differ by a factor "
+            f"{float(row['model_spread']):.3g}); the low-gravity evidence is split (Sunday et al. 2022 support the "
+            "first, Murdoch et al. 2017 the second: touchdown catalog list evidence)"
+        )
     return out
 
 
@@ -239,7 +265,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
     truncated positive). ``seed`` makes it repeatable.
     """
     check_draws(samples)
-    row = {name: value[()] for name, value in _evaluate(scene, model).items()}  # 0-d arrays to scalars
+    row = {name: value[()] for name, value in _evaluate(scene, model, cases=True).items()}  # 0-d arrays to scalars
     d1, k, z_max, t_stop, peak = (float(row[n]) for n in ("d1", "k", "z_max", "t_stop", "peak_deceleration"))
     froude, stops = float(row["froude"]), bool(row["stops"])
     checked = {"k": k, "froude": froude} | ({"d1": d1} if scene.d1 is None or np.isfinite(scene.d1) else {})
@@ -265,6 +291,13 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
         energy = {name: float(row[f"energy_{name}"]) * u.J for name in names}
         shares = {name: float(row[f"{name}_share"]) for name in ("inertial_drag", "depth_drag", "gravity_work", "kinetic")}
 
+    model_cases = robustness = None
+    if "model_spread" in row:
+        units = {"z_max": u.m, "t_stop": u.s, "peak_deceleration": u.m / u.s**2}
+        model_cases = {
+            name: {q: float(row[f"{q}_{name}"]) * unit for q, unit in units.items()} for name in CASE_LABELS
+        }
+        robustness = ROBUSTNESS[int(row["model_robustness"])]
     messages = _warnings(scene, model, row)
     for message in messages:
         category = AssumedValueWarning if message in scene.notes else DomainWarning
@@ -300,6 +333,8 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
         percentiles=table,
         samples=samples,
         seed=seed,
+        model_cases=model_cases,
+        model_robustness=robustness,
     )
 
 

@@ -41,6 +41,14 @@ UNITS = {
     "beyond_layer": None,
     "below_grain_size": None,
     "outside_domain": None,
+    "z_max_lithostatic": "m",
+    "t_stop_lithostatic": "s",
+    "peak_deceleration_lithostatic": "m/s2",
+    "z_max_n0": "m",
+    "t_stop_n0": "s",
+    "peak_deceleration_n0": "m/s2",
+    "model_spread": "",
+    "model_robustness": None,
 }
 for _name in SAMPLED:
     for _level in PERCENTILE_LEVELS:

@@ -43,6 +43,7 @@ BASE_MEMORY = 350e6
 #: Kernel time per scene evaluation on one core [s] (docs/performance.md: about 1 us, percentiles included).
 SECONDS_PER_EVALUATION = 1.2e-6
 
+
 def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: TradeStudy, draws=None) -> dict:
     """Outputs of one chunk of rows: ``columns`` holds the group fields gathered per row and the swept ``value``;
     ``draws`` the Monte Carlo draws gathered per row, (rows, samples). Plain arrays in, plain arrays out: the row
@@ -51,7 +52,12 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
     speed = contact_speed(study.variable, c["value"], c["gravity"], study.separation_speed)
     scene = {name: c[name] for name in ("mass", "diameter", "gravity", "friction", "bulk_density", "grain_strength")}
     out = evaluate_scenes(
-        model, contact_speed=speed, grain_size=c["grain_size"], layer_thickness=c["layer_thickness"], **scene
+        model,
+        contact_speed=speed,
+        grain_size=c["grain_size"],
+        layer_thickness=c["layer_thickness"],
+        cases=True,
+        **scene,
     )
     out["contact_speed"] = speed
     out["peak_deceleration_g0"] = out["peak_deceleration"] / STANDARD_GRAVITY
@@ -243,11 +249,12 @@ class _Summary:
         self.keep_all = keep_all
         self.frames: list[pd.DataFrame] = []
         self.kept = 0
-        self.flags = dict.fromkeys(FLAGS, 0)
+        self.flags = dict.fromkeys((*FLAGS, "model_limited"), 0)
 
     def add(self, frame: pd.DataFrame) -> pd.DataFrame:
         for flag in FLAGS:
             self.flags[flag] += int(frame[header(flag)].sum())
+        self.flags["model_limited"] += int((frame["model_robustness"] == "limited").sum())
         if self.keep_all or self.kept < REPORT_ROWS:
             self.frames.append(frame if self.keep_all else frame.iloc[: REPORT_ROWS - self.kept])
             self.kept += len(self.frames[-1])
@@ -271,6 +278,9 @@ def _assemble(grid: Grid, part: slice, values: dict[str, np.ndarray], labels: di
     values["regime"] = pd.Categorical.from_codes(values.pop("fracture").astype(int), categories=["rigid", "fracture"])
     values["flow_regime"] = pd.Categorical.from_codes(
         values.pop("quasi_static").astype(int), categories=["inertial", "quasi-static"]
+    )
+    values["model_robustness"] = pd.Categorical.from_codes(
+        values["model_robustness"].astype(int), categories=["robust", "sensitive", "limited"]
     )
     for name in UNITS:
         if name in values and name not in columns:
