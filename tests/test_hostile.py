@@ -152,6 +152,8 @@ CASES = [
     (["trade", "--probe", "mascot", "--max-deceleration", "nan"], 1, "max_deceleration"),
     (["trade", "--probe", "mascot", "--max-depth", "5 kg"], 2, "is not a length"),
     (["trade", "--probe", "mascot", "--max-depth", "1 cm", "--envelope-resolution", "0"], 1, "envelope_resolution"),
+    (["trade", "--probe", "mascot", "--envelope-resolution", "0.001"], 1, "--envelope-resolution apply to the design"),
+    (["trade", "--probe", "mascot", "--percentile", "50"], 1, "--percentile apply to the design envelope"),
     (["trade", "--probe", "mascot", "--speed", ""], 1, "at least one value"),
     (["trade", "--probe", "mascot", "--speed", "log:0:1:5"], 1, "start > 0"),
     (["trade", "--probe", "mascot", "--speed", "1:0:3"], 1, "below start"),

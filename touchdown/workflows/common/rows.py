@@ -140,7 +140,7 @@ def _model_cases(model, out, scene: dict, constants: dict, stopping_time: bool) 
     with np.errstate(divide="ignore", invalid="ignore"):
         ratios = [cases["lithostatic"][q] / cases["n0"][q] for q in compared]
         ratios = [np.maximum(r, 1 / r) for r in ratios]
-    spread = np.nanmax(np.stack(ratios), axis=0)
+    spread = np.nanmax(np.stack([np.ones_like(ratios[0]), *ratios]), axis=0)  # a case that does not move: 1
     robustness = np.where(spread <= 1 + ROBUST_RTOL, 0, np.where(spread <= MODEL_LIMITED_FACTOR, 1, 2))
     return values | {"model_spread": spread, "model_robustness": robustness}
 

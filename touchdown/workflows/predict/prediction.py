@@ -250,8 +250,8 @@ def _warnings(scene: Scene, model: ModelConstants, row: dict) -> list[str]:
     if "model_robustness" in row and int(row["model_robustness"]) == 2:
         out.append(
             f"model-limited: z_max is {float(row['z_max_lithostatic']):.3g} m with k ~ g and "
-            f"{float(row['z_max_n0']):.3g} m with k independent of g (the results differ by a factor "
-            f"{float(row['model_spread']):.3g}); the low-gravity evidence is split (Sunday et al. 2022 support the "
+            f"{float(row['z_max_n0']):.3g} m with k independent of g (z_max, t_stop and the peak deceleration differ "
+            f"by up to a factor {float(row['model_spread']):.3g}); the low-gravity evidence is split (Sunday et al. 2022 support the "
             "first, Murdoch et al. 2017 the second: touchdown catalog list evidence)"
         )
     return out

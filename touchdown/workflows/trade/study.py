@@ -356,7 +356,7 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
     cases = [c.strip().lower() for c in (cases.split(",") if isinstance(cases, str) else cases)]
     speed = settings.get("speed")
     nominal = isinstance(speed, str) and speed.strip().lower() == "nominal"
-    return TradeStudy(
+    study = TradeStudy(
         probes=parse_names(catalog, "probes", settings.get("probe", ALL), "probe"),
         bodies=parse_names(catalog, "bodies", settings.get("body", HOME), "body", keywords=(HOME,)),
         regoliths=parse_names(catalog, "regolith", settings.get("regolith", HOME), "regolith", keywords=(HOME,)),
@@ -373,3 +373,10 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
         percentile=float(settings.get("percentile", 95.0)),
         envelope_resolution=float(settings.get("envelope_resolution", 0.01)),
     )
+    given = [key for key in ("percentile", "envelope_resolution") if key in settings]
+    if given and study.max_depth is None and study.max_deceleration is None:
+        raise InputError(
+            f"{' and '.join(f'`{key}`' for key in given)} apply to the design envelope: give `max_depth` "
+            "or `max_deceleration` too"
+        )
+    return study
