@@ -144,3 +144,17 @@ def test_model_cases_say_when_the_answer_depends_on_the_gravity_scaling(catalog,
     table = run_trade(build_grid(catalog, load_study(catalog, probe="mascot", speed="0.11")), model).table
     assert table["z_max_n0 [m]"].iloc[0] == pytest.approx(free.z_max.value, rel=1e-12)
     assert list(table["model_robustness"]) == ["limited"] and table["model_spread"].iloc[0] > 2
+
+
+def test_the_inverted_strength_carries_the_gravity_exponent_and_its_spread(catalog, model):
+    """The strength inversion converts k to k/k_s with the model's k_s(g): the same k means another Y_g under n = 0,
+    and a spread of n widens the interval."""
+    from touchdown.workflows import build_scene
+    from touchdown.workflows.invert.strength import invert_strength
+
+    scene = build_scene(catalog, probe="mascot", strength_known=False)
+    k = 0.5  # kg/s2: above the rigid plateau at Ryugu's gravity with k ~ g
+    seed = invert_strength(scene, model, k, 0.01 * k, seed=1)
+    spread = invert_strength(scene, model.with_gravity_exponent(1.0, 0.1), k, 0.01 * k, seed=1)
+    assert seed.regime == spread.regime == "fracture"
+    assert spread.high95 / spread.low95 > 1.5 * seed.high95 / seed.low95

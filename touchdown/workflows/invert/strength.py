@@ -90,15 +90,26 @@ def invert_strength(
         for n in ("strength_coefficient", "strength_exponent", "rigid_ratio")
     )
     rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
-    n = model.gravity_exponent.value
-    ks = rigid_depth_drag(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter, n)
+    gravity_exponent = model.gravity_exponent.value
+    if model.gravity_exponent.sigma > 0:  # a spread of the gravity scaling widens the strength (drawn last)
+        spread = Spread(sigma=model.gravity_exponent.sigma)
+        gravity_exponent = np.clip(draw(rng, gravity_exponent, spread, samples), 0.0, 1.0)
+    ks = rigid_depth_drag(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter, gravity_exponent)
     ratio = k_draws / ks
     pressure = model.reference_pressure.value * rho_p * scene.contact_speed**2
     crossover = (coefficient / plateau) ** (1 / exponent) * pressure  # Y_g where the law meets the plateau
     rigid = ratio <= plateau
     rigid_share = float(rigid.mean())
     nominal_ks = float(
-        rigid_depth_drag(scene.friction, scene.bulk_density, rho_p, scene.mass, scene.gravity, scene.diameter, n)
+        rigid_depth_drag(
+            scene.friction,
+            scene.bulk_density,
+            rho_p,
+            scene.mass,
+            scene.gravity,
+            scene.diameter,
+            model.gravity_exponent.value,
+        )
     )
     with np.errstate(divide="ignore", over="ignore"):
         fractured = (ratio / coefficient) ** (-1 / exponent) * pressure
