@@ -46,6 +46,7 @@ _OPTIONAL: dict[str, dict[str, tuple[u.UnitBase, str | None]]] = {
             for s in ("err", "low", "high")
         },
         "packing_fraction": (u.one, "nonnegative"),
+        **{f"bulk_strength{s}": (u.Pa, "nonnegative") for s in ("", "_low", "_high")},
         "grain_size_min": (u.m, "nonnegative"),
         "grain_size_max": (u.m, "nonnegative"),
         "layer_thickness": (u.m, "nonnegative"),
@@ -69,7 +70,8 @@ _SHIPPED = {"regolith": "regolith.ecsv", "bodies": "bodies.ecsv", "probes": "pro
 #: Nominal values and the columns of their range: the nominal must lie within it, the low end below the high.
 _RANGES = {
     "regolith": {
-        name: (f"{name}_low", f"{name}_high") for name in ("friction", "bulk_density", "grain_strength", "packing_fraction")
+        name: (f"{name}_low", f"{name}_high")
+        for name in ("friction", "bulk_density", "grain_strength", "packing_fraction", "bulk_strength")
     },
     "bodies": {"gravity": ("gravity_min", "gravity_max")},
     "probes": {"contact_speed": ("contact_speed_min", "contact_speed_max")},
@@ -315,6 +317,7 @@ def _records(kind: str, table: Table, origin: str) -> dict:
 
 def _regolith(t, i, origin) -> Regolith:
     packing = _value(t, i, "packing_fraction") if _q(t, i, "packing_fraction") is not None else None
+    bulk = _value(t, i, "bulk_strength") if _q(t, i, "bulk_strength") is not None else None
     return Regolith(
         **_labels(t, i, origin),
         kind=_s(t, i, "kind"),
@@ -322,6 +325,7 @@ def _regolith(t, i, origin) -> Regolith:
         bulk_density=_value(t, i, "bulk_density"),
         grain_strength=_value(t, i, "grain_strength"),
         packing_fraction=packing,
+        bulk_strength=bulk,
         grain_size_min=_q(t, i, "grain_size_min"),
         grain_size_max=_q(t, i, "grain_size_max"),
         grain_size_status=_s(t, i, "grain_size_status"),

@@ -55,6 +55,7 @@ class Regolith:
     bulk_density: Value
     grain_strength: Value
     packing_fraction: Value | None = None
+    bulk_strength: Value | None = None  # the bearing pressure p_b of the bulk-strength gravity model (NaN: None)
     grain_size_min: u.Quantity | None = None
     grain_size_max: u.Quantity | None = None
     grain_size_status: str = ""

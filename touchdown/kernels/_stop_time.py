@@ -179,17 +179,13 @@ def depth_to_u(fraction):
 
 
 @jit
-def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar, shift, scratch):
-    """Kronrod estimate and QUADPACK error estimate of the integral on [lo, hi]; ``scratch`` holds >= 14 values."""
-    center, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    middle = integrand_scalar(center, beta, gamma, x_star, exp_neg_xstar, shift)
+def kronrod_rule(middle, left, right, half):
+    """Kronrod 15-point estimate and QUADPACK error estimate of an integral over a panel of half-width ``half``, from
+    the integrand at its centre (``middle``) and at the 7 nodes either side (``left``, ``right``: centre -/+ half
+    times _XGK[:7])."""
     kronrod = _WGK[7] * middle
     gauss = _WG[3] * middle
-    left = scratch[:7]
-    right = scratch[7:14]
     for i in range(7):
-        left[i] = integrand_scalar(center - half * _XGK[i], beta, gamma, x_star, exp_neg_xstar, shift)
-        right[i] = integrand_scalar(center + half * _XGK[i], beta, gamma, x_star, exp_neg_xstar, shift)
         kronrod += _WGK[i] * (left[i] + right[i])
         if i % 2 == 1:
             gauss += _WG[i // 2] * (left[i] + right[i])
@@ -205,6 +201,19 @@ def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar, shift, scratch):
         ratio = 200.0 * error / resasc
         error = resasc * min(1.0, ratio * math.sqrt(ratio))  # ratio**1.5 without pow
     return kronrod, max(error, 50.0 * _EPS * abs(kronrod))
+
+
+@jit
+def _gauss_kronrod(lo, hi, beta, gamma, x_star, exp_neg_xstar, shift, scratch):
+    """Kronrod estimate and QUADPACK error estimate of the integral on [lo, hi]; ``scratch`` holds >= 14 values."""
+    center, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    left = scratch[:7]
+    right = scratch[7:14]
+    for i in range(7):
+        left[i] = integrand_scalar(center - half * _XGK[i], beta, gamma, x_star, exp_neg_xstar, shift)
+        right[i] = integrand_scalar(center + half * _XGK[i], beta, gamma, x_star, exp_neg_xstar, shift)
+    middle = integrand_scalar(center, beta, gamma, x_star, exp_neg_xstar, shift)
+    return kronrod_rule(middle, left, right, half)
 
 
 @jit

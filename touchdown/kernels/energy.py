@@ -4,6 +4,10 @@ From contact to the stop, :math:`\tfrac12 m v_0^2 + m g z_* = W_{inertial} + \tf
 :math:`W_{inertial} = \int_0^{z_*} m v^2/d_1\,dz = \tfrac{m b}{2}\int_0^{x_*} H\,dx` and
 :math:`\int_0^{x_*} H\,dx = \beta(1-e^{-x_*}) + \gamma\varphi(x_*) + (\varphi(x_*) - x_*^2/2)`.
 The inertial work is integrated in closed form, not taken as the remainder, so the balance is a real check.
+With a bulk strength (:func:`touchdown.kernels.scaling.bulk_resistance`) its work
+:math:`W_{bulk} = \int_0^{z_*} F_b\,dz = \pi p_b (D z^2/2 - z^3/3)` to :math:`z = D/2`, then
+:math:`\pi p_b (D^3/12 + (z - D/2) D^2/4)`, enters the balance, and the inertial work is its remainder (in that law
+the balance is the integral of the equation of motion, which the kernel solves exactly).
 """
 
 from __future__ import annotations
@@ -35,20 +39,22 @@ class EnergyBudget(NamedTuple):
     gravity_work: np.ndarray
     inertial_drag: np.ndarray
     depth_drag: np.ndarray
+    bulk_resistance: np.ndarray | float = 0.0
 
     def shares(self) -> dict[str, np.ndarray]:
         """Each energy as a share of the energy supplied (kinetic at contact plus gravity work): the inertial and
-        depth drag shares add up to 1; NaN where nothing is supplied."""
+        depth drag shares (and the bulk resistance's) add up to 1; NaN where nothing is supplied."""
         with np.errstate(invalid="ignore", divide="ignore"):
             supplied = np.asarray(self.kinetic + self.gravity_work, float)
             return {
                 name: np.asarray(getattr(self, name)) / supplied
-                for name in ("inertial_drag", "depth_drag", "gravity_work", "kinetic")
+                for name in ("inertial_drag", "depth_drag", "bulk_resistance", "gravity_work", "kinetic")
             }
 
 
-def energy_budget(mass, d1, k, gravity, contact_speed, z_max) -> EnergyBudget:
-    """Kinetic energy at contact, gravity work, and the work of the inertial and depth drags up to ``z_max``.
+def energy_budget(mass, d1, k, gravity, contact_speed, z_max, bulk_strength=None, diameter=None) -> EnergyBudget:
+    """Kinetic energy at contact, gravity work, and the work of the inertial and depth drags up to ``z_max`` (and of
+    the bulk resistance, given ``bulk_strength`` [Pa] and the probe's ``diameter`` [m]).
 
     Inputs as in :func:`touchdown.kernels.penetration` (k > 0) plus ``z_max`` [m] from it; energies in J.
     """
@@ -66,4 +72,11 @@ def energy_budget(mass, d1, k, gravity, contact_speed, z_max) -> EnergyBudget:
         inertial = 0.5 * m * b * integral
     # no inertial drag at d1 = inf, no work without motion; k = 0 never stops and has no finite budget
     inertial = np.where(np.isinf(d1) | (z == 0), 0.0, inertial)
-    return EnergyBudget(kinetic, gravity_work, inertial, depth)
+    if bulk_strength is None:
+        return EnergyBudget(kinetic, gravity_work, inertial, depth, np.zeros_like(depth))
+    p_b, diameter = np.broadcast_arrays(np.asarray(bulk_strength, float), np.asarray(diameter, float))
+    half = 0.5 * diameter
+    within = np.minimum(z, half)
+    bulk = np.pi * p_b * (within**2 * (0.5 * diameter - within / 3.0) + np.maximum(z - half, 0.0) * half**2)
+    inertial = np.where(np.isinf(d1) | (z == 0), 0.0, kinetic + gravity_work - depth - bulk)
+    return EnergyBudget(kinetic, gravity_work, inertial, depth, bulk)

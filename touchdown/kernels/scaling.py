@@ -185,3 +185,63 @@ def froude_number(contact_speed, gravity, diameter):
     """
     with np.errstate(divide="ignore"):
         return np.asarray(contact_speed, float) ** 2 / (np.asarray(gravity, float) * diameter)
+
+
+#: Bearing capacity factor of a deep circular footing on a cohesive (undrained) soil, Skempton (1951); the same
+#: factor as the mean pressure under a plastic spherical indenter, about 3 times the yield stress 2c (Tabor 1951).
+BEARING_FACTOR = 6.0
+
+
+def bearing_pressure(cohesion, bearing_factor=BEARING_FACTOR):
+    r"""Bulk (bearing) pressure of a cohesive regolith on a penetrating probe, :math:`p_b = N_c\,c`.
+
+    Parameters
+    ----------
+    cohesion : array_like
+        Cohesion :math:`c` of the regolith [Pa], >= 0.
+    bearing_factor : array_like
+        :math:`N_c` (dimensionless), 6 by default (:data:`BEARING_FACTOR`).
+
+    Returns
+    -------
+    ndarray
+        :math:`p_b` [Pa].
+
+    Notes
+    -----
+    The pressure at which a cohesive soil yields under a circular punch well below its surface: Prandtl (1920) gives
+    :math:`N_c = \pi + 2 = 5.14` for a strip at the surface, Skempton (1951) about 6 for a circle and up to 9 at
+    depth; the mean pressure under a plastically indenting sphere is about 3 times the uniaxial yield stress
+    (Tabor 1951), 3 x 2c for a Tresca material. Valid where the grains' cohesion, not their weight, sets the
+    failure: at small-body gravity :math:`\rho_g g z \ll c` (docs/model.md, Bulk strength). The catalogue's
+    bulk strengths from a cohesion are this with :math:`N_c = 6`.
+    """
+    return np.asarray(bearing_factor, float) * np.asarray(cohesion, float)
+
+
+def bulk_resistance(bulk_strength, diameter, depth):
+    r"""Force of the bulk pressure on a sphere's contact cross-section,
+    :math:`F_b = p_b\,\pi(D z - z^2)` for :math:`z \le D/2`, :math:`p_b\,\pi D^2/4` beyond.
+
+    Parameters
+    ----------
+    bulk_strength : array_like
+        Bulk (bearing) pressure :math:`p_b` [Pa], >= 0.
+    diameter : array_like
+        Sphere diameter :math:`D` [m], > 0.
+    depth : array_like
+        Depth :math:`z` of the sphere's lowest point below the surface [m], >= 0.
+
+    Returns
+    -------
+    ndarray
+        :math:`F_b` [N].
+
+    Notes
+    -----
+    :math:`\pi(Dz - z^2)` is the area of the circle where a sphere sunk to depth z cuts the surface plane; beyond
+    the equator the section is the full disc. The pressure acts on the projected area, as in spherical indentation
+    (Tabor 1951) and the bearing capacity of a footing (Terzaghi 1943), without the rise of N_c with depth.
+    """
+    z = np.minimum(np.asarray(depth, float), 0.5 * np.asarray(diameter, float))
+    return np.asarray(bulk_strength, float) * np.pi * (diameter * z - z * z)

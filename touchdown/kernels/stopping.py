@@ -33,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..exceptions import ConvergenceError
-from . import _compiled, _depth, _stop_time
+from . import _bulk, _compiled, _depth, _stop_time
 
 #: Relative tolerance of the Newton polish of the stopping depth, and most Newton (and Halley) steps allowed.
 ROOT_RTOL = _depth.ROOT_RTOL
@@ -230,8 +230,11 @@ def compiled() -> bool:
         return True
 
 
-def penetration(mass, d1, k, gravity, contact_speed, stopping_time: bool = True) -> Penetration:
-    r"""Stopping depth, stopping time and peak deceleration of :math:`m\ddot z = mg - m\dot z^2/d_1 - kz`.
+def penetration(
+    mass, d1, k, gravity, contact_speed, stopping_time: bool = True, bulk_strength=None, diameter=None
+) -> Penetration:
+    r"""Stopping depth, stopping time and peak deceleration of :math:`m\ddot z = mg - m\dot z^2/d_1 - kz`
+    (the seed's law), or of that law plus a bulk resistance :math:`p_b A(z)` independent of gravity.
 
     Vectorized over broadcastable numpy arrays or floats, all in SI.
 
@@ -250,6 +253,12 @@ def penetration(mass, d1, k, gravity, contact_speed, stopping_time: bool = True)
     stopping_time : bool
         False skips the stopping-time quadrature (most of the cost) where it is needed: ``t_stop`` is then NaN
         in the general case, for callers that read only the depth and the deceleration.
+    bulk_strength : array_like, optional
+        Bulk (bearing) pressure :math:`p_b` [Pa], >= 0, acting on the contact cross-section of a sphere,
+        :math:`A(z) = \pi(D z - z^2)` up to :math:`z = D/2` and :math:`\pi D^2/4` beyond (docs/model.md, Bulk
+        strength). None (or 0) is the seed's law, to the last bit.
+    diameter : array_like, optional
+        Probe diameter :math:`D` [m], > 0; required with ``bulk_strength``.
 
     Returns
     -------
@@ -263,13 +272,24 @@ def penetration(mass, d1, k, gravity, contact_speed, stopping_time: bool = True)
     :math:`k = 0` never stops; :math:`d_1 = \infty` is the harmonic oscillator
     :math:`z_{max} = (g + \sqrt{g^2 + \kappa v_0^2})/\kappa`,
     :math:`t_{stop} = (\pi - \operatorname{atan2}(v_0\sqrt{\kappa}, g))/\sqrt{\kappa}`, :math:`\kappa = k/m`.
-    Inputs are not validated here; :mod:`touchdown.physics` does that.
+    With a bulk strength, :math:`v^2(z)` is in closed form in each of the two phases (:mod:`touchdown.kernels._bulk`),
+    the stop is its zero by bracketed Newton steps to ``ROOT_RTOL``, and the time the same quadrature to
+    ``TIME_RTOL``; beyond :math:`D/2` it is the seed's law from there, under the gravity
+    :math:`g - kD/(2m) - \pi p_b D^2/(4m)`, which may be negative. Inputs are not validated here; :mod:`touchdown.physics` does that.
     """
-    arrays = np.broadcast_arrays(*(np.asarray(a, float) for a in (mass, d1, k, gravity, contact_speed)))
+    inputs = [mass, d1, k, gravity, contact_speed]
+    if bulk_strength is not None:
+        if diameter is None:
+            raise TypeError("penetration() with bulk_strength needs the probe diameter")
+        inputs += [bulk_strength, diameter]
+    arrays = np.broadcast_arrays(*(np.asarray(a, float) for a in inputs))
     shape = arrays[0].shape
-    z_max, t_stop, peak, at_contact, stops, depth_ok, time_ok = _compiled.penetrations(
-        *(np.ascontiguousarray(a).ravel() for a in arrays), TIME_RTOL, stopping_time
-    )
+    flat = [np.ascontiguousarray(a).ravel() for a in arrays]
+    if bulk_strength is None:
+        results = _compiled.penetrations(*flat, TIME_RTOL, stopping_time)
+    else:
+        results = _bulk.bulk_penetrations(*flat, TIME_RTOL, stopping_time)
+    z_max, t_stop, peak, at_contact, stops, depth_ok, time_ok = results
     _require_depth_converged(depth_ok)
     _require_time_converged(time_ok)
     return Penetration(*(a.reshape(shape) for a in (z_max, t_stop, peak, at_contact, stops)))

@@ -40,10 +40,14 @@ class ModelConstants:
     name: str = ""
     path: str = ""
     gravity_exponent: Constant = Constant(1.0, 0.0, "the seed's law: k proportional to g (lithostatic)")
+    bulk_resistance: bool = False
 
     @property
     def gravity_model(self) -> str:
-        """'lithostatic' (k proportional to g, the seed's) or 'exponent' (k proportional to g^n, n < 1)."""
+        """'lithostatic' (k proportional to g, the seed's), 'exponent' (k proportional to g^n, n < 1) or
+        'bulk-strength' (the lithostatic k plus the scene's bulk pressure on the contact section)."""
+        if self.bulk_resistance:
+            return "bulk-strength"
         return "lithostatic" if self.gravity_exponent.value == 1.0 and self.gravity_exponent.sigma == 0 else "exponent"
 
     @property
@@ -52,13 +56,22 @@ class ModelConstants:
         n = self.gravity_exponent
         if self.gravity_model == "lithostatic":
             return self.name
+        if self.gravity_model == "bulk-strength":
+            return f"{self.name} + bulk strength"
         return f"{self.name}, k ~ g^{n.value:g}" + (f" (+- {n.sigma:g})" if n.sigma else "")
 
+    def with_bulk_resistance(self) -> ModelConstants:
+        """A copy with the bulk-strength gravity model: the lithostatic k (n = 1) plus the force of the scene's bulk
+        pressure p_b on the probe's contact section (docs/model.md, Bulk strength)."""
+        return replace(self.with_gravity_exponent(1.0), bulk_resistance=True)
+
     def with_gravity_exponent(self, exponent: float, sigma: float = 0.0) -> ModelConstants:
-        """A copy whose depth drag scales as g^exponent (0 <= exponent <= 1; see docs/model.md, Gravity scaling)."""
+        """A copy whose depth drag scales as g^exponent (0 <= exponent <= 1; see docs/model.md, Gravity scaling),
+        without a bulk resistance."""
         check_gravity_exponent(exponent, sigma, "`gravity_exponent`")
         source = "k proportional to g" if exponent == 1 and sigma == 0 else f"k proportional to g^{exponent:g}"
-        return replace(self, gravity_exponent=Constant(float(exponent), float(sigma), source + " (chosen)"))
+        exponent = Constant(float(exponent), float(sigma), source + " (chosen)")
+        return replace(self, gravity_exponent=exponent, bulk_resistance=False)
 
     def with_values(self, **values: float) -> ModelConstants:
         """A copy with some constants' values replaced (spreads and sources kept), e.g. for Monte Carlo draws."""
@@ -128,6 +141,19 @@ def load_model(path: str | Path | None = None) -> ModelConstants:
             raise InputError(f"model file {source}: constants.gravity_exponent needs a numeric 'value'") from None
         check_gravity_exponent(exponent, sigma, f"model file {source}: constants.gravity_exponent")
         constants["gravity_exponent"] = Constant(exponent, sigma, str(entry.get("source", "")))
+    gravity_model = data.get("model", {}).get("gravity_model", "lithostatic" if entry is None else "exponent")
+    if gravity_model not in ("lithostatic", "exponent", "bulk-strength"):
+        raise InputError(
+            f"model file {source}: model.gravity_model must be lithostatic, exponent or bulk-strength, got {gravity_model!r}"
+        )
+    bulk = gravity_model == "bulk-strength"
+    exponent = constants.get("gravity_exponent")
+    if bulk and exponent is not None and (exponent.value != 1.0 or exponent.sigma != 0.0):
+        raise InputError(f"model file {source}: the bulk-strength gravity model takes the lithostatic k (gravity exponent 1)")
     return ModelConstants(
-        **constants, domain=domain, name=str(data.get("model", {}).get("name", source.stem)), path=str(source)
+        **constants,
+        domain=domain,
+        name=str(data.get("model", {}).get("name", source.stem)),
+        path=str(source),
+        bulk_resistance=bulk,
     )

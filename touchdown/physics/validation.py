@@ -23,6 +23,7 @@ REPRESENTABLE = {
     "friction": (1e-3, 1e2, ""),
     "bulk_density": (0.1, 1e5, "kg/m3"),
     "grain_strength": (1e-6, 1e13, "Pa"),
+    "bulk_strength": (0.0, 1e10, "Pa"),  # 0: no bulk resistance (the bulk-strength model is then the seed's)
     "d1": (1e-9, 1e9, "m"),  # or inf: no inertial drag
     "k": (0.0, 1e18, "kg/s2"),
 }

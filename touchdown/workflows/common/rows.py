@@ -18,8 +18,10 @@ from ...physics.drag import QUASI_STATIC_FROUDE, drag_parameters, fractured, out
 
 #: z_max below this is not resolved by the seed's experiments (their smallest grains, 2 mm).
 SEED_DEPTH_CUT = 2e-3
-#: The gravity scalings a scene is also evaluated under (model cases): the seed's k ~ g, and k independent of g.
-MODEL_CASES = {"lithostatic": 1.0, "n0": 0.0}
+#: The gravity scalings a scene is also evaluated under (model cases), by name: the seed's k ~ g, k independent of g,
+#: and k ~ g plus the regolith's bulk pressure on the contact section (where the scene has one), as (the gravity
+#: exponent n, whether the bulk resistance acts).
+MODEL_CASES = {"lithostatic": (1.0, False), "n0": (0.0, False), "bulk_strength": (1.0, True)}
 #: The model cases agree (robust) when z_max, t_stop and the peak deceleration differ by less than this share
 #: between them; they differ by more than MODEL_LIMITED_FACTOR, the answer depends on the open question (limited).
 ROBUST_RTOL = 0.1
@@ -54,6 +56,7 @@ def evaluate_scenes(
     friction=None,
     bulk_density=None,
     grain_strength=None,
+    bulk_strength=None,
     d1=None,
     k=None,
     grain_size=None,
@@ -69,14 +72,17 @@ def evaluate_scenes(
     The drag parameters come from the regolith (friction, bulk density, grain strength) unless both ``d1`` and
     ``k`` are given; either overrides its own. ``constants`` replaces model constants by name (Monte Carlo draws);
     ``stopping_time=False`` skips t_stop (NaN), ``energy=False`` the energy budget, ``flags=False`` the regimes and
-    flags (what a Monte Carlo percentile does not need). Returns d1, k, d1s, ks,
+    flags (what a Monte Carlo percentile does not need). ``bulk_strength`` [Pa] is the regolith's bearing pressure
+    p_b (NaN where unknown): it acts when the model is the bulk-strength one (then it must be known) and in that
+    model case. Returns d1, k, d1s, ks,
     k_over_ks, pi_prime (NaN without a regolith), froude, density_ratio, fracture and quasi_static (bool), z_max,
     t_stop, peak_deceleration, peak_at_contact, stops, every flag of :data:`FLAGS`, and with ``energy`` the budget
     [J] (energy_kinetic, energy_gravity_work, energy_inertial_drag, energy_depth_drag, over the penetration; 0 where
     the probe does not stop) and the share of each in the energy supplied (inertial_drag_share, ...). With ``cases``
     (and a regolith), also z_max, t_stop and peak_deceleration under each of :data:`MODEL_CASES` (``z_max_n0``,
-    ...; the lithostatic case is the scene itself when the model is), their largest ratio ``model_spread`` and
-    ``model_robustness`` (0 robust, 1 sensitive, 2 limited; see :data:`ROBUST_RTOL`).
+    ...; NaN in the bulk-strength case where p_b is unknown; a case is the scene itself when the model is), their
+    largest ratio ``model_spread`` and ``model_robustness`` (0 robust, 1 sensitive, 2 limited; see
+    :data:`ROBUST_RTOL`).
     """
     d1_given, k_given = d1, k
     shape = np.broadcast_shapes(*(np.shape(a) for a in (mass, diameter, gravity, contact_speed)))
@@ -95,11 +101,23 @@ def evaluate_scenes(
             raise InputError("give the regolith (`friction`, `bulk_density`, `grain_strength`) or both `d1` and `k`")
         d1s = ks = ratio = pi_prime = np.full(shape, np.nan)
         d1, k = np.broadcast_to(np.asarray(d1, float), shape), np.broadcast_to(np.asarray(k, float), shape)
-    result = penetration(mass, d1, k, gravity, contact_speed, stopping_time)
+    bulk = None
+    if bulk_strength is not None:
+        bulk = np.broadcast_to(np.asarray(bulk_strength, float), shape)
+    if model.bulk_resistance:
+        if bulk is None or np.any(np.isnan(bulk)):
+            raise InputError(
+                "the bulk-strength gravity model needs the regolith's `bulk_strength` (p_b): the catalogue has none "
+                "for this regolith; give it"
+            )
+        result = penetration(mass, d1, k, gravity, contact_speed, stopping_time, bulk, diameter)
+    else:
+        result = penetration(mass, d1, k, gravity, contact_speed, stopping_time)
     stops = result.stops
     energies = {}
     if energy:
-        budget = energy_budget(mass, d1, k, gravity, contact_speed, np.where(stops, result.z_max, 0.0))
+        own_bulk = (bulk, diameter) if model.bulk_resistance else (None, None)
+        budget = energy_budget(mass, d1, k, gravity, contact_speed, np.where(stops, result.z_max, 0.0), *own_bulk)
         energies = {f"energy_{name}": getattr(budget, name) for name in budget._fields}
         energies |= {f"{name}_share": share for name, share in budget.shares().items()}
     out = {
@@ -121,26 +139,43 @@ def evaluate_scenes(
     if cases and friction is not None and d1_given is None and k_given is None:
         regolith = {"friction": friction, "bulk_density": bulk_density, "grain_strength": grain_strength}
         scene = {"mass": mass, "diameter": diameter, "gravity": gravity, "contact_speed": contact_speed} | regolith
-        out |= _model_cases(model, out, scene, constants or {}, stopping_time)
+        out |= _model_cases(model, out, scene, bulk, constants or {}, stopping_time)
     return out
 
 
-def _model_cases(model, out, scene: dict, constants: dict, stopping_time: bool) -> dict:
-    """z_max, t_stop and peak deceleration under each gravity scaling of :data:`MODEL_CASES`, and how they agree."""
+def _model_cases(model, out, scene: dict, bulk, constants: dict, stopping_time: bool) -> dict:
+    """z_max, t_stop and peak deceleration under each gravity scaling of :data:`MODEL_CASES`, and how they agree:
+    the largest ratio between any two cases that have a value (the bulk-strength case has none without p_b)."""
     cases = {}
-    for name, exponent in MODEL_CASES.items():
-        if model.gravity_exponent.value == exponent and model.gravity_exponent.sigma == 0:
+    shape = out["z_max"].shape
+    own = model.gravity_exponent
+    for name, (exponent, with_bulk) in MODEL_CASES.items():
+        if own.value == exponent and own.sigma == 0 and model.bulk_resistance == with_bulk:
             cases[name] = {q: out[q] for q in _CASE_QUANTITIES}  # the scene's own model
             continue
+        known = np.zeros(shape, bool) if bulk is None else ~np.isnan(bulk)
+        if with_bulk and not np.any(known):
+            cases[name] = {q: np.full(shape, np.nan) for q in _CASE_QUANTITIES}
+            continue
         drag = drag_parameters(model, **scene, **(constants | {"gravity_exponent": exponent}))
-        result = penetration(scene["mass"], drag.d1, drag.k, scene["gravity"], scene["contact_speed"], stopping_time)
-        cases[name] = {q: getattr(result, q) for q in _CASE_QUANTITIES}
+        kernel_inputs = (scene["mass"], drag.d1, drag.k, scene["gravity"], scene["contact_speed"], stopping_time)
+        if with_bulk:
+            result = penetration(*kernel_inputs, np.where(known, bulk, 0.0), scene["diameter"])
+            cases[name] = {q: np.where(known, getattr(result, q), np.nan) for q in _CASE_QUANTITIES}
+        else:
+            result = penetration(*kernel_inputs)
+            cases[name] = {q: getattr(result, q) for q in _CASE_QUANTITIES}
     values = {f"{q}_{name}": case[q] for name, case in cases.items() for q in _CASE_QUANTITIES}
     compared = [q for q in _CASE_QUANTITIES if stopping_time or q != "t_stop"]
+    names = list(cases)
+    ratios = []
     with np.errstate(divide="ignore", invalid="ignore"):
-        ratios = [cases["lithostatic"][q] / cases["n0"][q] for q in compared]
-        ratios = [np.maximum(r, 1 / r) for r in ratios]
-    spread = np.nanmax(np.stack([np.ones_like(ratios[0]), *ratios]), axis=0)  # a case that does not move: 1
+        for i, first in enumerate(names):
+            for second in names[i + 1 :]:
+                for q in compared:
+                    r = cases[first][q] / cases[second][q]
+                    ratios.append(np.maximum(r, 1 / r))
+    spread = np.nanmax(np.stack([np.ones(shape), *ratios]), axis=0)  # a case that does not move: 1
     robustness = np.where(spread <= 1 + ROBUST_RTOL, 0, np.where(spread <= MODEL_LIMITED_FACTOR, 1, 2))
     return values | {"model_spread": spread, "model_robustness": robustness}
 

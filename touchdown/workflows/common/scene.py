@@ -35,6 +35,7 @@ class Scene:
     friction: float | None = None
     bulk_density: float | None = None  # kg/m3
     grain_strength: float | None = None  # Pa
+    bulk_strength: float | None = None  # Pa, bearing pressure p_b (the bulk-strength gravity model's)
     d1: float | None = None  # m, override
     k: float | None = None  # kg/s2, override
     grain_size: float | None = None  # m, smallest typical grain
@@ -74,6 +75,7 @@ class SceneRequest:
     friction: object = None  # dimensionless
     bulk_density: object = None  # kg/m3
     grain_strength: object = None  # Pa
+    bulk_strength: object = None  # Pa, bearing pressure p_b; replaces the regolith's
     contact_speed: object = None  # m/s
     d1: object = None  # m, override of the inertial drag length
     k: object = None  # kg/s2, override of the depth-drag coefficient
@@ -87,6 +89,7 @@ REQUEST_UNITS = {
     "friction": u.one,
     "bulk_density": u.kg / u.m**3,
     "grain_strength": u.Pa,
+    "bulk_strength": u.Pa,
     "contact_speed": u.m / u.s,
     "d1": u.m,
     "k": u.kg / u.s**2,
@@ -173,6 +176,7 @@ def build_scene(
         labels["contact_speed"] = f"nominal speed of {probe_entry.name}"
     speed_si = to_si("contact_speed", contact_speed, u.m / u.s, allow_zero=True)
 
+    bulk_si = None if given["bulk_strength"] is None else to_si("bulk_strength", given["bulk_strength"], u.Pa, allow_zero=True)
     d1_si = None if d1 is None else to_si("d1", d1, u.m, allow_inf=True)
     k_si = None if k is None else to_si("k", k, u.kg / u.s**2, allow_zero=True)
     regolith_values: dict[str, float | None] = {"friction": None, "bulk_density": None, "grain_strength": None}
@@ -201,6 +205,9 @@ def build_scene(
             labels["regolith"] = entry.name
             if entry.flags:
                 notes.append(f"regolith {entry.name}: {entry.flags}")
+            if bulk_si is None and entry.bulk_strength is not None:
+                bulk_si = to_si("bulk_strength", entry.bulk_strength.quantity, u.Pa, allow_zero=True)
+                spreads["bulk_strength"] = spread_of(entry.bulk_strength)
             grain_size = None if entry.grain_size_min is None else float(entry.grain_size_min.si.value)
             layer = None if entry.layer_thickness is None else float(entry.layer_thickness.si.value)
         units = {"friction": u.one, "bulk_density": u.kg / u.m**3, "grain_strength": u.Pa}
@@ -220,6 +227,7 @@ def build_scene(
         diameter=diameter_si,
         gravity=gravity_si,
         contact_speed=speed_si,
+        bulk_strength=bulk_si,
         d1=d1_si,
         k=k_si,
         grain_size=grain_size,

@@ -149,7 +149,8 @@ class Prediction:
             s = self.energy_shares
             lines.append(
                 f"  energy             inertial drag {s['inertial_drag']:.1%}, depth drag {s['depth_drag']:.1%}"
-                f" (gravity work supplied {s['gravity_work']:.1%} of the input)"
+                + (f", bulk strength {s['bulk_resistance']:.1%}" if "bulk_resistance" in s else "")
+                + f" (gravity work supplied {s['gravity_work']:.1%} of the input)"
             )
         if self.model_cases is not None:
             cases = "; ".join(
@@ -168,7 +169,7 @@ class Prediction:
 
 
 #: How the report names each gravity scaling of the model cases, and what each robustness level says.
-CASE_LABELS = {"lithostatic": "k ~ g", "n0": "k independent of g"}
+CASE_LABELS = {"lithostatic": "k ~ g", "n0": "k independent of g", "bulk_strength": "k ~ g plus bulk strength"}
 ROBUSTNESS = ("robust", "sensitive", "limited")
 
 
@@ -192,7 +193,8 @@ def _evaluate(
 ) -> dict[str, np.ndarray]:
     """:func:`~touchdown.workflows.common.rows.evaluate_scenes` of the scene; ``draws`` replace its gravity or
     regolith values, and ``constants`` the model constants, with arrays of Monte Carlo draws."""
-    values = {name: getattr(scene, name) for name in ("gravity", "friction", "bulk_density", "grain_strength")}
+    names = ("gravity", "friction", "bulk_density", "grain_strength", "bulk_strength")
+    values = {name: getattr(scene, name) for name in names}
     return evaluate_scenes(
         model,
         mass=scene.mass,
@@ -248,11 +250,16 @@ def _warnings(scene: Scene, model: ModelConstants, row: dict) -> list[str]:
     if row["beyond_layer"]:
         out.append(f"z_max = {z_max:.3g} m exceeds the regolith layer thickness {scene.layer_thickness:.3g} m")
     if "model_robustness" in row and int(row["model_robustness"]) == 2:
+        depths = [
+            f"{float(row[f'z_max_{name}']):.3g} m with {label}"
+            for name, label in CASE_LABELS.items()
+            if not np.isnan(row[f"z_max_{name}"])
+        ]
         out.append(
-            f"model-limited: z_max is {float(row['z_max_lithostatic']):.3g} m with k ~ g and "
-            f"{float(row['z_max_n0']):.3g} m with k independent of g (z_max, t_stop and the peak deceleration differ "
-            f"by up to a factor {float(row['model_spread']):.3g}); the low-gravity evidence is split (Sunday et al. 2022 support the "
-            "first, Murdoch et al. 2017 the second: touchdown catalog list evidence)"
+            f"model-limited: z_max is {', '.join(depths)} (z_max, t_stop and the peak deceleration differ by up to a "
+            f"factor {float(row['model_spread']):.3g}); the low-gravity evidence is split (Sunday et al. 2022 support "
+            "k ~ g, Murdoch et al. 2017 k independent of g, and real touchdowns a strength that gravity does not "
+            "load: touchdown catalog list evidence)"
         )
     return out
 
@@ -282,20 +289,24 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
         if not stops
         else "harmonic closed form (d1 = inf)"
         if np.isinf(d1)
+        else "closed form in two phases (bulk strength)"
+        if model.bulk_resistance
         else "closed form (Lambert W)"
     )
 
     energy, shares = {}, {}
     if stops and z_max > 0:
-        names = ("kinetic", "gravity_work", "inertial_drag", "depth_drag")
-        energy = {name: float(row[f"energy_{name}"]) * u.J for name in names}
-        shares = {name: float(row[f"{name}_share"]) for name in ("inertial_drag", "depth_drag", "gravity_work", "kinetic")}
+        resisted = ("inertial_drag", "depth_drag") + (("bulk_resistance",) if model.bulk_resistance else ())
+        energy = {name: float(row[f"energy_{name}"]) * u.J for name in ("kinetic", "gravity_work", *resisted)}
+        shares = {name: float(row[f"{name}_share"]) for name in (*resisted, "gravity_work", "kinetic")}
 
     model_cases = robustness = None
     if "model_spread" in row:
         units = {"z_max": u.m, "t_stop": u.s, "peak_deceleration": u.m / u.s**2}
         model_cases = {
-            name: {q: float(row[f"{q}_{name}"]) * unit for q, unit in units.items()} for name in CASE_LABELS
+            name: {q: float(row[f"{q}_{name}"]) * unit for q, unit in units.items()}
+            for name in CASE_LABELS
+            if not np.isnan(row[f"z_max_{name}"])  # NaN: the bulk-strength case without a bulk strength
         }
         robustness = ROBUSTNESS[int(row["model_robustness"])]
     messages = _warnings(scene, model, row)

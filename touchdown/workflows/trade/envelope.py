@@ -119,6 +119,7 @@ def _metrics(study, model: ModelConstants, group, sample, constants, level):
                 friction=sample["friction"],
                 bulk_density=sample["bulk_density"],
                 grain_strength=sample["grain_strength"],
+                bulk_strength=group.bulk_strength,
                 constants=constants,
                 stopping_time=False,
                 energy=False,

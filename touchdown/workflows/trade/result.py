@@ -47,6 +47,9 @@ UNITS = {
     "z_max_n0": "m",
     "t_stop_n0": "s",
     "peak_deceleration_n0": "m/s2",
+    "z_max_bulk_strength": "m",
+    "t_stop_bulk_strength": "s",
+    "peak_deceleration_bulk_strength": "m/s2",
     "model_spread": "",
     "model_robustness": None,
 }

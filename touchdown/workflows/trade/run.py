@@ -50,7 +50,10 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
     evaluation every job shares (:func:`~touchdown.workflows.common.rows.evaluate_scenes`), and the percentiles."""
     c = columns
     speed = contact_speed(study.variable, c["value"], c["gravity"], study.separation_speed)
-    scene = {name: c[name] for name in ("mass", "diameter", "gravity", "friction", "bulk_density", "grain_strength")}
+    scene = {
+        name: c[name]
+        for name in ("mass", "diameter", "gravity", "friction", "bulk_density", "grain_strength", "bulk_strength")
+    }
     out = evaluate_scenes(
         model,
         contact_speed=speed,
@@ -74,6 +77,7 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
             friction=draws["friction"],
             bulk_density=draws["bulk_density"],
             grain_strength=draws["grain_strength"],
+            bulk_strength=c["bulk_strength"][:, None],
             constants={name: draws[name] for name in CONSTANTS},
             energy=False,
             flags=False,

@@ -94,6 +94,7 @@ class Group:
     friction: float
     bulk_density: float
     grain_strength: float
+    bulk_strength: float  # Pa, NaN where the regolith has none
     grain_size: float
     layer_thickness: float
     values: np.ndarray = field(compare=False)  # the swept speeds [m/s] or drop heights [m] (shared, not copied)
@@ -161,6 +162,7 @@ def _group(body, case, gravity, gravity_spread, probe, regolith, values) -> Grou
         friction=_si(regolith.friction.quantity),
         bulk_density=_si(regolith.bulk_density.quantity),
         grain_strength=_si(regolith.grain_strength.quantity),
+        bulk_strength=_si(None if regolith.bulk_strength is None else regolith.bulk_strength.quantity),
         grain_size=_si(regolith.grain_size_min),
         layer_thickness=_si(regolith.layer_thickness),
         values=values,
@@ -228,6 +230,7 @@ GROUP_FIELDS = (
     "friction",
     "bulk_density",
     "grain_strength",
+    "bulk_strength",
     "grain_size",
     "layer_thickness",
 )
