@@ -30,6 +30,7 @@ from .app import app
     "regolith",
     "friction",
     "bulk_density",
+    "bulk_strength",
     help={"probe": "Probe name (required, or --mass and --diameter).", "body": "Body name (required, or --gravity)."},
 )
 def invert_command(
@@ -71,7 +72,7 @@ def invert_command(
     result = invert(
         record,
         scene,
-        so.load_model_with(model, gravity_model, gravity_exponent),
+        so.load_model_with(model, gravity_model, gravity_exponent, request.bulk_strength),
         method=method,
         accelerometer=accelerometer,
         impact_time=None if time is None else time.value,

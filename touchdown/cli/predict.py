@@ -64,7 +64,7 @@ def predict_command(
         from ..workflows.predict.batch import predict_scenarios, read_scenarios
 
         batch = predict_scenarios(
-            read_scenarios(scenarios), so.load_model_with(model, gravity_model, gravity_exponent), source=str(scenarios)
+            read_scenarios(scenarios), so.load_model_with(model, gravity_model, gravity_exponent, scene.bulk_strength), source=str(scenarios)
         )
         for problem in batch.problems:
             typer.echo(f"touchdown: warning: {scenarios}: {problem} (row flagged, not computed)", err=True)
@@ -78,7 +78,7 @@ def predict_command(
         raise typer.BadParameter(
             "--out is the output of --scenarios (batch); for one scene use --trajectory or --plot", param_hint="--out"
         )
-    constants = so.load_model_with(model, gravity_model, gravity_exponent)
+    constants = so.load_model_with(model, gravity_model, gravity_exponent, scene.bulk_strength)
     result = predict(build_scene(load_catalog(catalog or []), scene), constants, samples=samples, seed=seed)
     if plot is not None:
         from ..plots import plot_prediction

@@ -23,6 +23,11 @@ SCENE_OPTIONS = {
     "friction": ("--friction", "Friction coefficient mu (dimensionless)."),
     "bulk_density": ("--bulk-density", "Bulk density, e.g. '1.5 g/cm3' (bare: kg/m3)."),
     "grain_strength": ("--grain-strength", "Grain strength Y_g, e.g. '240 kPa' (bare: Pa)."),
+    "bulk_strength": (
+        "--bulk-strength",
+        "Bulk (bearing) pressure p_b of the regolith, e.g. '1 kPa' (bare: Pa; default: the regolith's); implies "
+        "--gravity-model bulk-strength.",
+    ),
     "contact_speed": ("--speed", "Contact speed, e.g. '0.11 m/s' (bare: m/s; default: the probe's nominal)."),
     "d1": ("--d1", "Override the inertial drag length d1 (bare: m)."),
     "k": ("--k", "Override the depth-drag coefficient k (bare: kg/s2)."),
@@ -32,8 +37,9 @@ Model = Annotated[Path | None, typer.Option(help="Model-constants TOML file (def
 GravityModel = Annotated[
     str | None,
     typer.Option(
-        help="How the depth drag scales with gravity: lithostatic (k ~ g, the seed's; the default) or exponent "
-        "(k ~ g^n, with --gravity-exponent)."
+        help="How the drag depends on gravity: lithostatic (k ~ g, the seed's; the default), exponent (k ~ g^n, with "
+        "--gravity-exponent) or bulk-strength (k ~ g plus the regolith's bulk pressure on the contact section, "
+        "which gravity does not load; --bulk-strength or the catalogue's)."
     ),
 ]
 GravityExponent = Annotated[
@@ -41,22 +47,15 @@ GravityExponent = Annotated[
 ]
 
 
-def load_model_with(path, gravity_model: str | None, gravity_exponent: float | None):
-    """The model file's constants, with the gravity scaling the options choose (see docs/model.md)."""
+def load_model_with(path, gravity_model: str | None, gravity_exponent: float | None, bulk_strength=None):
+    """The model file's constants, with the gravity scaling the options choose (see docs/model.md);
+    ``bulk_strength`` is the --bulk-strength given, if any."""
     from ..physics import load_model
+    from ..physics.constants import choose_gravity_model
 
-    constants = load_model(path)
-    if gravity_model not in (None, "lithostatic", "exponent"):
-        raise typer.BadParameter(f"'{gravity_model}' is not lithostatic or exponent", param_hint="--gravity-model")
-    if gravity_model == "lithostatic":
-        if gravity_exponent is not None:
-            raise typer.BadParameter("applies to --gravity-model exponent only", param_hint="--gravity-exponent")
-        return constants.with_gravity_exponent(1.0)
-    if gravity_model == "exponent" and gravity_exponent is None:
-        raise typer.BadParameter("--gravity-model exponent needs --gravity-exponent N (0 to 1)", param_hint="--gravity-exponent")
-    if gravity_exponent is not None:
-        return constants.with_gravity_exponent(gravity_exponent)
-    return constants
+    return choose_gravity_model(load_model(path), gravity_model, gravity_exponent, bulk_strength is not None)
+
+
 Catalogs = Annotated[list[Path] | None, typer.Option("--catalog", help="Extra ECSV catalogue (repeatable).")]
 
 

@@ -43,7 +43,7 @@ def simulate_command(
     if out is not None:
         check_target(out, force)
     record = simulate(
-        predict(build_scene(load_catalog(catalog or []), scene), so.load_model_with(model, gravity_model, gravity_exponent)),
+        predict(build_scene(load_catalog(catalog or []), scene), so.load_model_with(model, gravity_model, gravity_exponent, scene.bulk_strength)),
         quantity=quantity,
         accelerometer=accelerometer,
         rate=parse_quantity(rate, u.Hz, "--rate").value,

@@ -26,13 +26,14 @@ by the seed's kernel itself.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
 from ._compiled import scene
 from ._depth import ROOT_RTOL
-from ._jit import jit
+from ._jit import jit, vectorize
 from ._stop_time import _XGK, EXPONENTIAL_OFFSETS, MAX_PANELS, MIN_EDGE_GAP, TRANSIENT_OFFSETS, kronrod_rule
 
 #: Fingerprints of the kernel modules whose compiled code this module's cache holds (see _jit.py).
@@ -386,3 +387,86 @@ def bulk_penetrations(mass, d1, k, gravity, contact_speed, pressure, diameter, r
             mass[i], d1[i], k[i], gravity[i], contact_speed[i], pressure[i], diameter[i], rtol, with_time, work
         )
     return z_max, t_stop, peak, at_contact, stops, depth_ok, time_ok
+
+
+@jit
+def speed_squared(depth, m, d1, k, g, v0, pressure, diameter):
+    """v^2 [m2/s2] at ``depth`` below the contact point in the closed form of its phase; 0 beyond the stop."""
+    kappa, a = k / m, math.pi * pressure / m
+    lam = 0.0 if math.isinf(d1) else 2.0 / d1
+    half = 0.5 * diameter
+    if depth <= half:
+        return max(w_start(depth, v0 * v0, g, kappa + a * diameter, a, lam), 0.0)
+    w_half = w_start(half, v0 * v0, g, kappa + a * diameter, a, lam)
+    if w_half <= 0.0:
+        return 0.0
+    return max(w_start(depth - half, w_half, g - kappa * half - a * half * half, kappa, 0.0, lam), 0.0)
+
+
+@jit
+def _phase_path(phase, end, s_zero, shift, has_zero, offset, t0, points, times, depths, speeds, first):
+    """Write ``points`` samples of one phase (its time from t0, depth from ``offset``) from index ``first``, the
+    time being the running Gauss-Kronrod integral over the panels between samples; returns the time at its end."""
+    span = (s_zero if has_zero else end) + shift
+    u_lo = smoothstep_inverse(shift / span)
+    u_hi = 1.0 if has_zero and end == s_zero else smoothstep_inverse((end + shift) / span)
+    scratch = np.empty(14)
+    t, previous = t0, u_lo
+    for j in range(points):
+        u = u_lo + (u_hi - u_lo) * j / (points - 1)
+        if j > 0:
+            t += _panel(previous, u, phase, s_zero, shift, span, has_zero, scratch)[0]
+        previous = u
+        times[first + j] = t
+        depths[first + j] = offset + min(max(span * _smoothstep(u) - shift, 0.0), end)
+        speeds[first + j] = math.sqrt(max(_w_mapped(u, phase, s_zero, shift, span, has_zero), 0.0))
+    speeds[first + points - 1] = 0.0 if has_zero and end == s_zero else speeds[first + points - 1]
+    return t
+
+
+@jit
+def bulk_path(m, d1, k, g, v0, pressure, diameter, samples):
+    """(time, depth, speed) of one penetration with the bulk resistance at about ``samples`` points from contact to
+    the stop, sampled evenly in u of each phase's smoothstep map (dense where the motion starts and ends); the phases
+    as in :func:`bulk_scene`, phase 2 in its own closed form whatever the sign of its shifted gravity. Requires a
+    stop. Returns arrays (SI)."""
+    kappa, a = k / m, math.pi * pressure / m
+    lam = 0.0 if math.isinf(d1) else 2.0 / d1
+    half = 0.5 * diameter
+    first = (v0 * v0, g, kappa + a * diameter, a, lam)
+    w_half = w_start(half, v0 * v0, g, kappa + a * diameter, a, lam)
+    count = samples if w_half <= 0.0 else samples // 2
+    times, depths, speeds = np.empty(samples), np.empty(samples), np.empty(samples)
+    if w_half <= 0.0:
+        z_stop, _ = zero_between(0.0, half, v0 * v0, g, kappa + a * diameter, a, lam)
+        shift, _ = start_zero(first, z_stop)
+        _phase_path(first, z_stop, z_stop, shift, True, 0.0, 0.0, count, times, depths, speeds, 0)
+        return times, depths, speeds
+    shift, _ = start_zero(first, half)
+    zero, found, _ = end_zero(first, half)
+    t_half = _phase_path(first, half, zero if found else half, shift, found, 0.0, 0.0, count, times, depths, speeds, 0)
+    second = (w_half, g - kappa * half - a * half * half, kappa, 0.0, lam)
+    z2, _ = falling_zero(second) if second[1] < 0.0 else _rising_zero(second)
+    shift, _ = start_zero(second, z2)
+    rest = samples - count
+    _phase_path(second, z2, z2, shift, True, half, t_half, rest + 1, times, depths, speeds, count - 1)
+    return times, depths, speeds
+
+
+@jit
+def _rising_zero(phase):
+    """The stop of a phase whose W may rise first (shifted gravity >= 0, kappa > 0): W is unimodal, so the zero
+    bracketed by doubling is the only one."""
+    w0, ge, ke, a3, lam = phase
+    hi = max(math.sqrt(w0 / ke), 2.0 * ge / ke)
+    for _ in range(ROOT_STEPS):
+        if w_start(hi, w0, ge, ke, a3, lam) < 0.0:
+            return zero_between(0.0, hi, w0, ge, ke, a3, lam)
+        hi *= 2.0
+    return hi, False
+
+
+@functools.cache
+def speed_squared_ufunc():
+    """:func:`speed_squared` as a numpy ufunc (built on first use, about 50 ms; cached on disk)."""
+    return vectorize(["float64(" + ", ".join(["float64"] * 8) + ")"])(speed_squared.py_func)

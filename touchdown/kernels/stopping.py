@@ -180,12 +180,13 @@ def stop_time_dimensionless(beta, gamma, x_star):
     return tau.reshape(shape)
 
 
-def speed_at_depth(mass, d1, k, gravity, contact_speed, depth):
+def speed_at_depth(mass, d1, k, gravity, contact_speed, depth, bulk_strength=None, diameter=None):
     r"""Speed at a depth below the contact point, from the closed form of the drag law (the seed's Eq. 2).
 
     .. math:: v^2 = v_0^2 e^{-x} + (g d_1 + b)(1 - e^{-x}) - b x, \qquad x = 2z/d_1, \quad b = k d_1^2/(2m),
 
-    that is :math:`v^2 = bH(x)` in the dimensionless form above.
+    that is :math:`v^2 = bH(x)` in the dimensionless form above; with a bulk strength, the closed form of its phase
+    (:mod:`touchdown.kernels._bulk`).
 
     Parameters
     ----------
@@ -201,6 +202,8 @@ def speed_at_depth(mass, d1, k, gravity, contact_speed, depth):
         Speed at contact :math:`v_0` [m/s], >= 0.
     depth : array_like
         Depth :math:`z` [m], >= 0.
+    bulk_strength, diameter : array_like, optional
+        Bulk pressure :math:`p_b` [Pa] and probe diameter :math:`D` [m], as in :func:`penetration`.
 
     Returns
     -------
@@ -212,6 +215,11 @@ def speed_at_depth(mass, d1, k, gravity, contact_speed, depth):
     Valid from contact to the stop, while the probe moves down (Okubo & Katsuragi 2022, Eq. 2; Katsuragi & Durian
     2013). ``expm1`` keeps :math:`1 - e^{-x}` exact at shallow depths.
     """
+    if bulk_strength is not None:
+        arrays = np.broadcast_arrays(
+            *(np.asarray(a, float) for a in (depth, mass, d1, k, gravity, contact_speed, bulk_strength, diameter))
+        )
+        return np.sqrt(_bulk.speed_squared_ufunc()(*arrays))
     x = 2.0 * np.asarray(depth, float) / d1
     b = k * np.asarray(d1, float) ** 2 / (2.0 * mass)
     squared = contact_speed**2 * np.exp(-x) - (gravity * d1 + b) * np.expm1(-x) - b * x

@@ -12,8 +12,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import _bulk
 from ._compiled import ufunc
 from ._stop_time import GK_NODES, GK_WEIGHTS, feature_edges, start_shift
+from .scaling import bulk_resistance
 from .stopping import penetration, stop_depth_dimensionless
 
 
@@ -26,13 +28,20 @@ class Trajectory(NamedTuple):
     acceleration: np.ndarray  #: [m/s2], down positive (negative while decelerating)
 
 
-def trajectory(mass, d1, k, gravity, contact_speed, samples=400) -> Trajectory:
+def trajectory(mass, d1, k, gravity, contact_speed, samples=400, bulk_strength=None, diameter=None) -> Trajectory:
     """Trajectory of one scene (scalars, SI) at ``samples`` points, denser where the motion changes fastest.
 
-    Requires k > 0 (a stop). ``d1 = inf`` gives the harmonic oscillator in closed form.
+    Requires a stop (k > 0, or a bulk strength that stops the probe). ``d1 = inf`` gives the harmonic oscillator in
+    closed form. With ``bulk_strength`` [Pa] and ``diameter`` [m], the law with the bulk resistance
+    (:func:`touchdown.kernels._bulk.bulk_path`): the time is the running quadrature of each phase's closed-form
+    speed, and the deceleration includes :func:`~touchdown.kernels.scaling.bulk_resistance` / m.
     """
     m, d1, k, g, v0 = (float(a) for a in (mass, d1, k, gravity, contact_speed))
     kappa = k / m
+    if bulk_strength is not None and float(bulk_strength) > 0.0:
+        t, z, v = _bulk.bulk_path(m, d1, k, g, v0, float(bulk_strength), float(diameter), max(int(samples), 4))
+        inertial = 0.0 if np.isinf(d1) else v**2 / d1
+        return Trajectory(t, z, v, g - inertial - kappa * z - bulk_resistance(bulk_strength, diameter, z) / m)
     if np.isinf(d1):
         omega = np.sqrt(kappa)
         t_stop = penetration(m, d1, k, g, v0).t_stop
@@ -65,9 +74,10 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400) -> Trajectory:
     return Trajectory(t, z, v, g - v**2 / d1 - kappa * z)
 
 
-def sample_motion(mass, d1, k, gravity, contact_speed, times):
+def sample_motion(mass, d1, k, gravity, contact_speed, times, bulk_strength=None, diameter=None):
     """Depth [m], velocity [m/s] and kinematic acceleration [m/s2] at ``times`` [s], contact at t = 0: free fall
-    under gravity before it, the penetration, and rest at the stop after it (the model has no rebound).
+    under gravity before it, the penetration, and rest at the stop after it (the model has no rebound); with
+    ``bulk_strength`` and ``diameter``, the law with the bulk resistance.
 
     Inside the penetration the closed-form trajectory (:func:`trajectory`, 2000 samples) is interpolated by cubic
     Hermite splines through its exact (time, depth, velocity) and (time, velocity, acceleration) samples; the
@@ -76,7 +86,7 @@ def sample_motion(mass, d1, k, gravity, contact_speed, times):
     from scipy.interpolate import CubicHermiteSpline
 
     m, g, v0 = float(mass), float(gravity), float(contact_speed)
-    path = trajectory(m, d1, k, g, v0, samples=2000)
+    path = trajectory(m, d1, k, g, v0, 2000, bulk_strength, diameter)
     t_stop, z_stop = float(path.time[-1]), float(path.depth[-1])
     times = np.asarray(times, float)
     depth, velocity, acceleration = (np.empty_like(times) for _ in range(3))
@@ -89,5 +99,7 @@ def sample_motion(mass, d1, k, gravity, contact_speed, times):
     td = times[during]
     depth[during], velocity[during] = z_of_t(td), v_of_t(td)
     acceleration[during] = g - velocity[during] ** 2 / d1 - k / m * depth[during]
+    if bulk_strength is not None:
+        acceleration[during] -= bulk_resistance(bulk_strength, diameter, depth[during]) / m
     depth[after], velocity[after], acceleration[after] = z_stop, 0.0, 0.0
     return depth, velocity, acceleration

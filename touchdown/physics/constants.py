@@ -84,6 +84,36 @@ class ModelConstants:
         }
 
 
+#: The gravity scalings of the depth drag a model can take (docs/model.md, Gravity scaling).
+GRAVITY_MODELS = ("lithostatic", "exponent", "bulk-strength")
+
+
+def choose_gravity_model(
+    constants: ModelConstants, gravity_model: str | None = None, gravity_exponent=None, bulk_strength: bool = False
+) -> ModelConstants:
+    """``constants`` with the gravity scaling a user chose: by name (one of :data:`GRAVITY_MODELS`), by an exponent
+    (``exponent``, or an exponent alone), or by giving a bulk strength (``bulk_strength`` True: the scene has an
+    explicit p_b, which only the bulk-strength model uses). None keeps the model file's. An option that the chosen
+    model would ignore is an :class:`InputError` naming it."""
+    if gravity_model is not None and gravity_model not in GRAVITY_MODELS:
+        raise InputError(f"`gravity_model` '{gravity_model}' is not one of {', '.join(GRAVITY_MODELS)}")
+    if gravity_model is None and bulk_strength:
+        gravity_model = "bulk-strength"
+    if bulk_strength and gravity_model != "bulk-strength":
+        raise InputError(f"`bulk_strength` applies to the bulk-strength gravity model only, not to {gravity_model}")
+    if gravity_exponent is not None and gravity_model not in (None, "exponent"):
+        raise InputError(f"`gravity_exponent` applies to the exponent gravity model only, not to {gravity_model}")
+    if gravity_model == "lithostatic":
+        return constants.with_gravity_exponent(1.0)
+    if gravity_model == "bulk-strength":
+        return constants.with_bulk_resistance()
+    if gravity_model == "exponent" and gravity_exponent is None:
+        raise InputError("the exponent gravity model needs `gravity_exponent` (0 to 1)")
+    if gravity_exponent is not None:
+        return constants.with_gravity_exponent(float(gravity_exponent))
+    return constants
+
+
 def check_gravity_exponent(exponent: float, sigma: float, where: str) -> None:
     """:class:`InputError` unless 0 <= exponent <= 1 and sigma >= 0 (both finite)."""
     if not (0.0 <= exponent <= 1.0) or not (0.0 <= sigma < float("inf")):

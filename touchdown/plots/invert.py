@@ -21,13 +21,14 @@ def plot_inversion(inversion):
         axes[0].plot(1e3 * z, v, ".", ms=3, label="record (reconstructed)")
     except Exception:  # a record too flat for the spline still gets the other panels
         pass
-    zm, vm, _ = sample_motion(mass, fit.d1, fit.k, gravity, contact.speed, dense - contact.time)
+    bulk = () if inversion.bulk is None else inversion.bulk
+    zm, vm, _ = sample_motion(mass, fit.d1, fit.k, gravity, contact.speed, dense - contact.time, *bulk)
     axes[0].plot(1e3 * zm, vm, "-", label="fit")
     axes[0].set(xlabel="depth z [mm]", ylabel="speed v [m/s]", title="v(z)")
     axes[0].legend(fontsize=8)
 
     def fitted(times):
-        return model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times)
+        return model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times, inversion.bulk)
 
     axes[1].plot(record.time, record.values, ".", ms=3, label="record")
     axes[1].plot(dense, fitted(dense), "-", label=f"fit ({fit.method})")

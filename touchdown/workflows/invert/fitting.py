@@ -20,6 +20,7 @@ from scipy.optimize import least_squares
 
 from ...exceptions import ConvergenceError, InputError
 from ...kernels import speed_at_depth
+from ...kernels.scaling import bulk_resistance
 from ...kernels.trajectory import sample_motion
 from .contact import Contact
 from .telemetry import Record
@@ -192,11 +193,21 @@ def _errors(jacobian, residual, scale, covariance: bool = False):
     return se, corr
 
 
-def fit_linear(record, contact, mass, gravity, accelerometer) -> Fit:
-    """Method 1: linear least squares of g - a = v^2/d1 + (k/m) z."""
+def _bulk_deceleration(bulk, mass, depth):
+    """F_b(z)/m of a known bulk resistance ``bulk`` = (p_b [Pa], D [m]), or 0 without one."""
+    return 0.0 if bulk is None else bulk_resistance(bulk[0], bulk[1], depth) / mass
+
+
+def _bulk_arguments(bulk) -> tuple:
+    return () if bulk is None else tuple(bulk)
+
+
+def fit_linear(record, contact, mass, gravity, accelerometer, bulk=None) -> Fit:
+    """Method 1: linear least squares of g - a - F_b(z)/m = v^2/d1 + (k/m) z (F_b = 0 without ``bulk``, the
+    known (p_b, D) of the bulk-strength model: the fit stays linear in 1/d1 and k/m)."""
     t, z, v, a = kinematics(record, contact, gravity, accelerometer)
     design = np.column_stack([v**2, z])
-    target = gravity - a
+    target = gravity - a - _bulk_deceleration(bulk, mass, z)
     (inverse_d1, kappa), *_ = np.linalg.lstsq(design, target, rcond=None)
     residual = target - design @ (inverse_d1, kappa)
     d1 = 1.0 / inverse_d1
@@ -219,12 +230,12 @@ def fit_linear(record, contact, mass, gravity, accelerometer) -> Fit:
     )
 
 
-def _start(record, contact, mass, gravity, accelerometer):
+def _start(record, contact, mass, gravity, accelerometer, bulk=None):
     """Starting values of (log d1, log k) from the linear fit, with guards for an unphysical start."""
     step = max(1, int(np.ceil(penetration_window(record, contact).sum() / START_SAMPLES)))
     thinned = replace(record, time=record.time[::step], values=record.values[::step])  # the start needs no more
     try:
-        first = fit_linear(thinned, contact, mass, gravity, accelerometer)
+        first = fit_linear(thinned, contact, mass, gravity, accelerometer, bulk)
         d1, k = first.d1, first.k
     except (InputError, np.linalg.LinAlgError):
         d1 = k = np.nan
@@ -236,34 +247,40 @@ def _start(record, contact, mass, gravity, accelerometer):
     return np.log([d1, k])
 
 
-def fit_vz(record, contact, mass, gravity, accelerometer) -> Fit:
-    """Method 2: the closed-form v(z) of the seed's Eq. 2 against the record's v(z)."""
+def fit_vz(record, contact, mass, gravity, accelerometer, bulk=None) -> Fit:
+    """Method 2: the closed-form v(z) of the seed's Eq. 2 (with ``bulk``, of the bulk-strength law) against the
+    record's v(z)."""
     _, z, v, _ = kinematics(record, contact, gravity, accelerometer)
     v0 = contact.speed
 
     def residual(p):
         d1, k = np.exp(p)
-        return speed_at_depth(mass, d1, k, gravity, v0, z) - v
+        return speed_at_depth(mass, d1, k, gravity, v0, z, *_bulk_arguments(bulk)) - v
 
-    return _nonlinear("vz", residual, _start(record, contact, mass, gravity, accelerometer), z.size)
+    return _nonlinear("vz", residual, _start(record, contact, mass, gravity, accelerometer, bulk), z.size)
 
 
-def fit_trajectory(record, contact, mass, gravity, accelerometer) -> Fit:
+def fit_trajectory(record, contact, mass, gravity, accelerometer, bulk=None) -> Fit:
     """Method 3: the recorded quantity against time, against the forward model (from contact to the stop)."""
     window = penetration_window(record, contact)
     times, recorded = record.time[window], record.values[window]
 
     def residual(p):
         d1, k = np.exp(p)
-        return model_quantity(record, contact, mass, gravity, accelerometer, d1, k, times) - recorded
+        return model_quantity(record, contact, mass, gravity, accelerometer, d1, k, times, bulk) - recorded
 
-    return _nonlinear("trajectory", residual, _start(record, contact, mass, gravity, accelerometer), times.size)
+    start = _start(record, contact, mass, gravity, accelerometer, bulk)
+    return _nonlinear("trajectory", residual, start, times.size)
 
 
-def model_quantity(record: Record, contact: Contact, mass, gravity, accelerometer, d1, k, times) -> np.ndarray:
-    """The record's quantity at ``times`` as the drag law with (d1, k) predicts it (depth offset to the record's
-    depth at contact; accelerometer readings as a - g)."""
-    depth, velocity, acceleration = sample_motion(mass, d1, k, gravity, contact.speed, times - contact.time)
+def model_quantity(
+    record: Record, contact: Contact, mass, gravity, accelerometer, d1, k, times, bulk=None
+) -> np.ndarray:
+    """The record's quantity at ``times`` as the drag law with (d1, k) (and the bulk resistance ``bulk``) predicts
+    it (depth offset to the record's depth at contact; accelerometer readings as a - g)."""
+    depth, velocity, acceleration = sample_motion(
+        mass, d1, k, gravity, contact.speed, times - contact.time, *_bulk_arguments(bulk)
+    )
     if record.quantity == "depth":
         return depth + float(np.interp(contact.time, record.time, record.values))
     if record.quantity == "velocity":
@@ -314,7 +331,15 @@ class Bootstrap:
 
 
 def residual_bootstrap(
-    record: Record, contact: Contact, fit: Fit, mass, gravity, accelerometer, resamples: int, seed: int | None = None
+    record: Record,
+    contact: Contact,
+    fit: Fit,
+    mass,
+    gravity,
+    accelerometer,
+    resamples: int,
+    seed: int | None = None,
+    bulk=None,
 ) -> Bootstrap:
     """Refit ``resamples`` records made of the fitted model plus residuals drawn with replacement (seeded).
 
@@ -324,7 +349,9 @@ def residual_bootstrap(
     rng = np.random.default_rng(seed)
     window = penetration_window(record, contact)
     model = np.zeros_like(record.values)
-    model[window] = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, record.time[window])
+    model[window] = model_quantity(
+        record, contact, mass, gravity, accelerometer, fit.d1, fit.k, record.time[window], bulk
+    )
     residual = record.values[window] - model[window]
     fitter = FITTERS[fit.method]
     draws = []
@@ -332,7 +359,7 @@ def residual_bootstrap(
         values = record.values.copy()
         values[window] = model[window] + rng.choice(residual, residual.size, replace=True)
         try:
-            refit = fitter(replace(record, values=values), contact, mass, gravity, accelerometer)
+            refit = fitter(replace(record, values=values), contact, mass, gravity, accelerometer, bulk)
         except (InputError, ConvergenceError):
             continue
         draws.append((refit.d1, refit.k))

@@ -54,6 +54,7 @@ class Inversion:
     accelerometer: bool = False
     bootstrap: Bootstrap | None = None
     free_fall: FreeFall | None = None
+    bulk: tuple[float, float] | None = None  # (p_b [Pa], D [m]) of the bulk-strength model, subtracted in the fit
 
     def to_dict(self) -> dict:
         unit = {"depth": "m", "velocity": "m / s", "acceleration": "m / s2"}[self.record.quantity]
@@ -69,6 +70,7 @@ class Inversion:
             "samples": self.fit.samples,
             "contact": self.contact.to_dict(),
             "d1_consistency": self.d1_consistency,
+            "bulk_strength": None if self.bulk is None else {"value": self.bulk[0], "unit": "Pa"},
             "fit": self.fit.to_dict(),
             "dropped_rows": self.record.dropped,
             "free_fall_acceleration": None if self.free_fall is None else self.free_fall.to_dict(),
@@ -161,7 +163,15 @@ def invert(
         method, reason = AUTO[record.quantity]
     else:
         reason = "chosen (method)"
-    fit = FITTERS[method](record, contact, scene.mass, scene.gravity, accelerometer)
+    bulk = None
+    if model.bulk_resistance:
+        if scene.bulk_strength is None:
+            raise InputError(
+                "the bulk-strength gravity model needs the regolith's `bulk_strength` (p_b): the catalogue has none "
+                "for this regolith; give it"
+            )
+        bulk = (scene.bulk_strength, scene.diameter)
+    fit = FITTERS[method](record, contact, scene.mass, scene.gravity, accelerometer, bulk)
     warnings = []
     fall = free_fall(record, contact.time, accelerometer)
     if fall is not None and abs(fall.acceleration - scene.gravity) > max(
@@ -180,7 +190,9 @@ def invert(
     resampled = None
     k_stderr = fit.k_stderr
     if bootstrap > 0:
-        resampled = residual_bootstrap(record, contact, fit, scene.mass, scene.gravity, accelerometer, bootstrap, seed)
+        resampled = residual_bootstrap(
+            record, contact, fit, scene.mass, scene.gravity, accelerometer, bootstrap, seed, bulk
+        )
         k_stderr = max(k_stderr, resampled.k_stderr)
     strength = invert_strength(scene, model, fit.k, k_stderr, samples=samples, seed=seed)
     consistency = None
@@ -198,5 +210,5 @@ def invert(
     if not np.isfinite(fit.k) or fit.k <= 0:
         warnings.append("the fitted k is not positive: the depth drag is not resolved")
     return Inversion(
-        fit, reason, contact, strength, consistency, record, tuple(warnings), scene, accelerometer, resampled, fall
+        fit, reason, contact, strength, consistency, record, tuple(warnings), scene, accelerometer, resampled, fall, bulk
     )

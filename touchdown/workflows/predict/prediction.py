@@ -59,12 +59,18 @@ class Prediction:
     seed: int | None = None
     model_cases: dict[str, dict[str, u.Quantity]] | None = None  # by gravity scaling: z_max, t_stop, peak
     model_robustness: str | None = None  # robust, sensitive or limited: how much the cases differ
+    bulk_resistance: bool = False  # the model's bulk resistance acts on the scene (bulk-strength gravity model)
 
     @property
     def kernel_inputs(self) -> tuple[float, float, float, float, float]:
         """(m, d1, k, g, v0) in SI, as :func:`touchdown.kernels.penetration` takes them."""
         s = self.scene
         return s.mass, self.d1.to_value(u.m), self.k.to_value(u.kg / u.s**2), s.gravity, s.contact_speed
+
+    @property
+    def bulk(self) -> tuple:
+        """(p_b [Pa], D [m]) when the model's bulk resistance acts, else (): the kernels' trailing arguments."""
+        return (self.scene.bulk_strength, self.scene.diameter) if self.bulk_resistance else ()
 
     @property
     def regime(self) -> str:
@@ -75,7 +81,7 @@ class Prediction:
         """z(t), v(t), a(t) from contact to the stop, as Quantities (empty when the probe never stops)."""
         if not np.isfinite(self.z_max.value):
             return {}
-        path: Trajectory = trajectory(*self.kernel_inputs, samples=samples)
+        path: Trajectory = trajectory(*self.kernel_inputs, samples, *self.bulk)
         return {
             "time": path.time * u.s,
             "depth": path.depth * u.m,
@@ -133,7 +139,8 @@ class Prediction:
             ),
             f"  contact speed      {self.scene.contact_speed:.4g} m/s   gravity {self.scene.gravity:.4g} m/s2",
             f"  probe              m = {self.scene.mass:.4g} kg, D_p = {self.scene.diameter:.4g} m",
-            f"  model              {self.model}",
+            f"  model              {self.model}"
+            + (f" (p_b = {self.scene.bulk_strength:.4g} Pa)" if self.bulk_resistance else ""),
             f"  regime             {self.regime} (Froude {self.froude.value:.3g}"
             + (f", Pi' {_number(self.pi_prime.value, 'no dynamic pressure')}" if self.pi_prime is not None else "")
             + ")",
@@ -346,6 +353,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
         seed=seed,
         model_cases=model_cases,
         model_robustness=robustness,
+        bulk_resistance=model.bulk_resistance,
     )
 
 
