@@ -14,6 +14,7 @@ import astropy.units as u
 
 from .catalogue import load_catalog
 from .physics import load_model
+from .physics.constants import choose_gravity_model
 from .physics.quantities import as_quantity
 from .workflows.common.scene import SceneRequest, build_scene
 from .workflows.invert import Inversion, Record, Telemetry, read_telemetry
@@ -38,18 +39,22 @@ def predict(
     friction=None,
     bulk_density=None,
     grain_strength=None,
+    bulk_strength=None,
     d1=None,
     k=None,
     samples: int = 0,
     seed: int | None = None,
     model: str | Path | None = None,
+    gravity_model: str | None = None,
+    gravity_exponent: float | None = None,
     catalogs=(),
 ) -> Prediction:
     """Predict how a probe penetrates a body's surface: ``touchdown predict`` as a function.
 
     Every option of the command is a keyword (``speed`` is the contact speed); unset ones take the same defaults
     (MASCOT, its home body, the body's regolith analogue, the probe's nominal speed). ``catalogs`` are extra ECSV
-    catalogues, ``model`` a model-constants TOML file. Domain and assumed-value warnings are issued as
+    catalogues, ``model`` a model-constants TOML file, ``gravity_model`` and ``gravity_exponent`` its gravity scaling
+    (``bulk_strength`` alone implies the bulk-strength model). Domain and assumed-value warnings are issued as
     :class:`~touchdown.exceptions.DomainWarning` and :class:`~touchdown.exceptions.AssumedValueWarning` and kept in
     the result's ``warnings``.
 
@@ -64,7 +69,8 @@ def predict(
     's'
     """
     scene = build_scene(load_catalog(list(catalogs)), _request(locals(), contact_speed=speed))
-    return _predict(scene, load_model(model), samples=samples, seed=seed)
+    constants = _model(model, gravity_model, gravity_exponent, bulk_strength)
+    return _predict(scene, constants, samples=samples, seed=seed)
 
 
 def invert(
@@ -78,6 +84,7 @@ def invert(
     regolith: str | None = None,
     friction=None,
     bulk_density=None,
+    bulk_strength=None,
     impact_speed=None,
     impact_time=None,
     accelerometer: bool = False,
@@ -86,6 +93,8 @@ def invert(
     seed: int | None = None,
     bootstrap: int = 0,
     model: str | Path | None = None,
+    gravity_model: str | None = None,
+    gravity_exponent: float | None = None,
     catalogs=(),
 ) -> Inversion:
     """Fit a recorded touchdown for d1 and k and infer the grain strength: ``touchdown invert`` as a function.
@@ -111,7 +120,7 @@ def invert(
     return _invert(
         record,
         scene,
-        load_model(model),
+        _model(model, gravity_model, gravity_exponent, bulk_strength),
         method=method,
         accelerometer=accelerometer,
         impact_time=None if time is None else float(time.to_value(u.s)),
@@ -172,20 +181,23 @@ def trade(
     seed: int = 0,
     max_depth=None,
     max_deceleration=None,
-    percentile: float = 95.0,
-    envelope_resolution: float = 0.01,
+    percentile: float | None = None,
+    envelope_resolution: float | None = None,
     file: str | Path | None = None,
     out: str | Path | None = None,
     fmt: str | None = None,
     force: bool = False,
     workers: int = 1,
     model: str | Path | None = None,
+    gravity_model: str | None = None,
+    gravity_exponent: float | None = None,
     catalogs=(),
 ) -> TradeResult:
     """A mission trade table over bodies, probes, regoliths, gravity cases and speeds (or drop heights), with its
     design envelope when limits are given: ``touchdown trade`` as a function. Names are comma lists or sequences,
     'all', or 'home'; speeds a list ("0.05, 0.1 m/s"), a range ("log:1 cm/s:1 m/s:9") or a sequence of values.
-    ``out`` streams the rows to a file (CSV and Parquet with flat memory).
+    ``out`` streams the rows to a file (CSV and Parquet with flat memory). ``percentile`` (95 unless given) and
+    ``envelope_resolution`` (0.01) apply to the envelope, so only with ``max_depth`` or ``max_deceleration``.
 
     >>> import touchdown
     >>> result = touchdown.trade("mascot", "ryugu", "ryugu", speed="0.05, 0.1, 0.2 m/s", max_depth="15 cm")
@@ -211,7 +223,13 @@ def trade(
     study = load_study(catalog, file, **options)
     meta = {"touchdown": "trade", "samples": study.samples, "seed": study.seed}
     grid = build_grid(catalog, study)
-    return run_trade(grid, load_model(model), workers=workers, out=out, fmt=fmt, force=force, meta=meta)
+    constants = _model(model, gravity_model, gravity_exponent, None)
+    return run_trade(grid, constants, workers=workers, out=out, fmt=fmt, force=force, meta=meta)
+
+
+def _model(path, gravity_model, gravity_exponent, bulk_strength):
+    """The model file's constants with the gravity scaling chosen (:func:`~touchdown.physics.choose_gravity_model`)."""
+    return choose_gravity_model(load_model(path), gravity_model, gravity_exponent, bulk_strength is not None)
 
 
 def _request(arguments: dict, **renamed) -> SceneRequest:

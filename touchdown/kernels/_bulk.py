@@ -45,39 +45,49 @@ CALLS = {
 }
 
 _TINY = np.finfo(float).tiny
-#: Below this |y|, G_m(y) comes from its Taylor series (20 terms: the first left out is below 1/21! = 2e-20).
-G_SERIES = 1.0
-_G_TERMS = 20
+#: Below this |y|, G_m(y) comes from its Taylor series (15 terms: the first left out is below 6 (1/2)^15/18! = 3e-20);
+#: above it the closed forms lose at most 27 ulps (G_3 at |y| = 1/2, where e^y - 1 - y - y^2/2 cancels from 0.5 to 0.018).
+G_SERIES = 0.5
+_G_TERMS = 15
 #: Most steps of the bracketed Newton iteration for a zero of W (bisection guarantees progress; Newton is quadratic).
 ROOT_STEPS = 200
 MAX_EDGES = 5 + len(TRANSIENT_OFFSETS) + 2 * len(EXPONENTIAL_OFFSETS)
 
 
+def _series_coefficients():
+    """m!/(n + m)! for m = 1, 2, 3 (rows) and n = 0 .. _G_TERMS - 1 (columns)."""
+    table = np.empty((3, _G_TERMS))
+    for m in range(1, 4):
+        for n in range(_G_TERMS):
+            table[m - 1, n] = math.factorial(m) / math.factorial(n + m)
+    return table
+
+
+_G_COEFFS = _series_coefficients()
+
+
 @jit
-def g_function(m, y):
-    r""":math:`G_m(y) = m!\,y^{-m}(e^y - \sum_{j<m} y^j/j!) = \sum_{n\ge0} m!\,y^n/(n+m)!` for m = 1, 2, 3."""
+def g_functions(y):
+    r""":math:`(G_1, G_2, G_3)(y)`, :math:`G_m(y) = m!\,y^{-m}(e^y - \sum_{j<m} y^j/j!) = \sum_{n\ge0} m!\,y^n/(n+m)!`,
+    and :math:`e^y`, in one pass: the three series together by Horner's scheme below |y| = 1/2, else the closed forms
+    from one expm1 (and e^y from exp)."""
     if abs(y) < G_SERIES:
-        coefficient = 1.0  # m!/(n + m)! at n = _G_TERMS - 1, then down to n = 0 by Horner's scheme
-        for n in range(1, _G_TERMS):
-            coefficient /= n + m
-        total = coefficient
-        for n in range(_G_TERMS - 1, 0, -1):
-            coefficient *= n + m
-            total = total * y + coefficient
-        return total
-    e = math.expm1(y)
-    if m == 1:
-        return e / y
-    if m == 2:
-        return 2.0 * (e - y) / (y * y)
-    return 6.0 * (e - y - 0.5 * y * y) / (y * y * y)
+        c = _G_COEFFS
+        g1, g2, g3 = c[0, _G_TERMS - 1], c[1, _G_TERMS - 1], c[2, _G_TERMS - 1]
+        for n in range(_G_TERMS - 2, -1, -1):
+            g1 = g1 * y + c[0, n]
+            g2 = g2 * y + c[1, n]
+            g3 = g3 * y + c[2, n]
+        return g1, g2, g3, math.exp(y)
+    e = math.expm1(y)  # e^y itself from exp: 1 + expm1(y) would keep no relative precision far below y = 0
+    return e / y, 2.0 * (e - y) / (y * y), 6.0 * (e - y - 0.5 * y * y) / (y * y * y), math.exp(y)
 
 
 @jit
 def w_start(s, w0, ge, ke, a3, lam):
     """W = v^2 at depth s from the phase's start (any s, also continued before it), in the form about the start."""
-    y = -lam * s
-    return w0 * math.exp(y) + s * (2.0 * ge * g_function(1, y) - s * (ke * g_function(2, y) - (2.0 / 3.0) * a3 * s * g_function(3, y)))
+    g1, g2, g3, ey = g_functions(-lam * s)
+    return w0 * ey + s * (2.0 * ge * g1 - s * (ke * g2 - (2.0 / 3.0) * a3 * s * g3))
 
 
 @jit
@@ -90,7 +100,8 @@ def w_stop(r, s_zero, w0, ge, ke, a3, lam):
     y = lam * r
     if y <= 1.0:
         f_zero = 2.0 * (ge - s_zero * (ke - a3 * s_zero))
-        return r * (-f_zero * g_function(1, y) - r * ((ke - 2.0 * a3 * s_zero) * g_function(2, y) + (2.0 / 3.0) * a3 * r * g_function(3, y)))
+        g1, g2, g3, _ = g_functions(y)
+        return r * (-f_zero * g1 - r * ((ke - 2.0 * a3 * s_zero) * g2 + (2.0 / 3.0) * a3 * r * g3))
     length = 1.0 / lam
     steady = 2.0 * length * (ke - 2.0 * a3 * s_zero + a3 * r) + 4.0 * a3 * length * length
     amplitude = w0 - 2.0 * length * (ge + length * (ke + 2.0 * a3 * length))
@@ -183,15 +194,15 @@ def _add_edge(edges, count, depth, shift, span, u_lo, u_hi):
 
 @jit
 def phase_edges(phase, end, s_zero, shift, span, has_zero, edges):
-    """Panel edges in u of one phase's time integral, sorted: its ends, u = 1/2 (where W switches to its form about
-    the zero), and, where the phase spans several decay lengths 1/lambda, the exponential features of the seed's
-    kernel (see stopping.py): the crossover of W_0 e^{-lambda s} with the steady part of W, and e-folds either side
-    of it and before the zero. Returns how many."""
+    """Panel edges in u of one phase's time integral, sorted: its ends, u = 1/2 and, where the phase spans several
+    decay lengths 1/lambda, the exponential features of the seed's kernel (see stopping.py): the crossover of
+    W_0 e^{-lambda s} with the steady part of W, and e-folds either side of it and before the zero. Returns how
+    many."""
     w0, ge, ke, a3, lam = phase
     u_lo = smoothstep_inverse(shift / span)
     u_hi = 1.0 if has_zero and end == s_zero else smoothstep_inverse((end + shift) / span)
     edges[0], count = u_lo, 1
-    if u_lo < 0.5 < u_hi:
+    if u_lo < 0.5 < u_hi:  # where W switches to its form about the zero: two panels converge sooner than one
         edges[count] = 0.5
         count += 1
     if lam * end > 2.0:

@@ -171,6 +171,13 @@ def run_trade(
     """
     study = grid.study
     rows = len(grid)
+    if model.bulk_resistance:
+        unknown = sorted({g.regolith for g in grid.groups if np.isnan(g.bulk_strength)})
+        if unknown:
+            raise InputError(
+                f"the bulk-strength gravity model needs each regolith's bulk_strength (p_b) and {', '.join(unknown)} "
+                "lack one: choose other regoliths, or give them one in a --catalog file"
+            )
     if chunk_size is not None and chunk_size < 1:
         raise InputError(f"chunk size must be >= 1, got {chunk_size}")
     if workers < 1:
