@@ -158,3 +158,55 @@ def test_the_inverted_strength_carries_the_gravity_exponent_and_its_spread(catal
     spread = invert_strength(scene, model.with_gravity_exponent(1.0, 0.1), k, 0.01 * k, seed=1)
     assert seed.regime == spread.regime == "fracture"
     assert spread.high95 / spread.low95 > 1.5 * seed.high95 / seed.low95
+
+
+@pytest.fixture(scope="module")
+def low_gravity():
+    from touchdown.catalogue import load_catalog
+    from touchdown.physics import load_model
+    from touchdown.workflows.calibrate.low_gravity import low_gravity_validation
+
+    return low_gravity_validation(load_catalog(), load_model())
+
+
+def _trend(validation, study, trend, option):
+    table = validation.trends
+    return table[(table.study == study) & (table.trend == trend) & (table.option == option)].iloc[0]
+
+
+def test_froude_collapse_studies_hold_exactly_under_the_lithostatic_law(low_gravity):
+    """Sunday et al. 2022 (collapse on Fr) and Altshuler et al. 2014 (sink from rest independent of g): the lithostatic
+    law gives their exponents to rounding; k independent of g does not."""
+    assert _trend(low_gravity, "sunday2022", "z_max vs g", "lithostatic")["model"] == pytest.approx(0.0, abs=1e-9)
+    assert _trend(low_gravity, "sunday2022", "t_stop vs g", "lithostatic")["model"] == pytest.approx(-0.5, abs=1e-9)
+    assert _trend(low_gravity, "altshuler2014", "z_max vs g", "lithostatic")["model"] == pytest.approx(0.0, abs=1e-9)
+    assert _trend(low_gravity, "altshuler2014", "z_max vs g", "n0")["model"] > 0.5
+    assert _trend(low_gravity, "sunday2022", "z_max vs g", "n0")["verdict"].startswith("fails")
+
+
+def test_murdoch_trends_under_each_option(low_gravity):
+    """At Murdoch et al.'s setup, n = 0 meets their two duration trends and the lithostatic law neither; neither
+    option makes the depth proportional to the speed (the sink under gravity and the inertial drag bend it)."""
+    durations = [("t_stop vs v0", "n0"), ("t_stop vs g", "n0")]
+    assert all(_trend(low_gravity, "murdoch2017", t, o)["verdict"] == "agrees" for t, o in durations)
+    assert all(_trend(low_gravity, "murdoch2017", t, "lithostatic")["verdict"] != "agrees" for t, _ in durations)
+    for option in ("lithostatic", "n0"):
+        assert _trend(low_gravity, "murdoch2017", "z_max vs v0", option)["model"] < 1 - 0.15
+
+
+def test_only_the_bulk_option_feels_cohesion(low_gravity):
+    """Ballouz et al. 2021: 50 Pa of cohesion resists TAGSAM. Only the bulk-strength option has a term for it."""
+    for option in ("lithostatic", "n0"):
+        assert _trend(low_gravity, "ballouz2021", "z_max with 50 Pa cohesion / without", option)["model"] == 1.0
+    assert _trend(low_gravity, "ballouz2021", "z_max with 50 Pa cohesion / without", "bulk_strength")["model"] < 0.5
+
+
+def test_osiris_rex_depth_lies_within_the_bulk_strength_bounds(low_gravity):
+    """TAG at Bennu went 0.24-0.5 m deep (0.48 m catalogued): the lithostatic law goes more than ten times deeper,
+    k independent of g more than ten times shallower, and the catalogue's p_b range of 0-300 Pa brackets it."""
+    table = low_gravity.touchdowns
+    rows = {row.option: row for row in table[table.event == "osiris_rex_tag_bennu"].itertuples()}
+    observed = rows["lithostatic"].observed_penetration
+    assert rows["lithostatic"].z_max > 10 * observed and rows["n0"].z_max < observed / 10
+    shallow, deep = rows["bulk_strength"].z_max_at_p_b_range
+    assert shallow < observed < deep

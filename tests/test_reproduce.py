@@ -8,8 +8,14 @@ from touchdown.cli import main
 def test_reproduce_writes_figures_and_table(tmp_path, capsys):
     assert main(["reproduce", "--out", str(tmp_path), "--bootstrap", "30"]) == 0
     report = json.loads(capsys.readouterr().out)
-    for name in ("fig5_zmax.png", "fig7_d1_k.png", "fig8_scaling.png", "table.md", "table.csv"):
+    names = ("fig5_zmax.png", "fig7_d1_k.png", "fig8_scaling.png", "table.md", "table.csv", "lowg_trends.png")
+    names += ("lowg_touchdowns.png", "lowg_trends.md", "lowg_trends.csv", "lowg_touchdowns.md", "lowg_touchdowns.csv")
+    for name in names:
         assert (tmp_path / name).stat().st_size > 500
+    assert set(report["files"]) == {str(tmp_path / name) for name in names}
+    trends = (tmp_path / "lowg_trends.md").read_text()
+    assert "| murdoch2017 | z_max vs v0 |" in trends and "not run: the finding is about rebound" in trends
+    assert "osiris_rex_tag_bennu" in (tmp_path / "lowg_touchdowns.md").read_text()
     assert len((tmp_path / "table.md").read_text().splitlines()) == 2 + 42
     summary = report["summary"]
     assert abs(summary["printed_median_ratio"] - 1) < 0.05

@@ -10,7 +10,9 @@ import typer
 
 from ..catalogue import load_catalog
 from ..physics import load_model
+from ..plots.low_gravity import LOW_GRAVITY_FIGURES, plot_low_gravity
 from ..plots.reproduce import FIGURES, plot_reproduction
+from ..workflows.calibrate.low_gravity import low_gravity_validation
 from ..workflows.calibrate.reproduce import reproduce
 from ..workflows.common.files import check_folder_target, write_figure, write_text_atomically
 from .app import app
@@ -24,13 +26,23 @@ def reproduce_command(
     model: Annotated[Path | None, typer.Option(help="Model-constants file (default: the shipped one).")] = None,
     force: Annotated[bool, typer.Option(help="Overwrite the files of an earlier run in --out.")] = False,
 ):
-    """Regenerate the seed's Figures 5, 7 and 8 and the z_max comparison of every Table 2 row."""
-    check_folder_target(out, (*FIGURES, "table.md", "table.csv"), force)
-    result = reproduce(load_catalog(), load_model(model), bootstrap=bootstrap, seed=seed)
+    """Regenerate the seed's Figures 5, 7 and 8 and the z_max comparison of every Table 2 row, and the low-gravity
+    validation: each study's trends and each real touchdown under each gravity option (lowg_*)."""
+    tables = ("table.md", "table.csv", "lowg_trends.md", "lowg_trends.csv", "lowg_touchdowns.md", "lowg_touchdowns.csv")
+    check_folder_target(out, (*FIGURES, *LOW_GRAVITY_FIGURES, *tables), force)
+    catalog, constants = load_catalog(), load_model(model)
+    result = reproduce(catalog, constants, bootstrap=bootstrap, seed=seed)
+    low_gravity = low_gravity_validation(catalog, constants)
     out.mkdir(exist_ok=True)
-    paths = [write_figure(figure, out / name, force) for name, figure in plot_reproduction(result).items()]
+    figures = plot_reproduction(result) | plot_low_gravity(low_gravity)
+    paths = [write_figure(figure, out / name, force) for name, figure in figures.items()]
     write_text_atomically(out / "table.md", result.markdown() + "\n", force)
     write_text_atomically(out / "table.csv", result.table.to_csv(index=False), force)
+    write_text_atomically(out / "lowg_trends.md", low_gravity.trends_markdown() + "\n", force)
+    write_text_atomically(out / "lowg_trends.csv", low_gravity.trends.to_csv(index=False), force)
+    write_text_atomically(out / "lowg_touchdowns.md", low_gravity.touchdowns_markdown() + "\n", force)
+    write_text_atomically(out / "lowg_touchdowns.csv", low_gravity.touchdowns.to_csv(index=False), force)
+    paths += [out / name for name in tables[2:]]
     typer.echo(
         json.dumps(
             {
