@@ -30,3 +30,31 @@ def test_forward_scores_each_quantity_against_mpmath():
     assert {"naive lambertw", "naive brentq", "solve_ivp RK45 rtol 1e-06", "solve_ivp Radau rtol 1e-09"} <= set(scores)
     table = BenchResult(list(scores.values()), "solve_ivp DOP853 rtol 1e-09").markdown()
     assert "max error t_stop" in table and table.count("| solve_ivp") == 8
+
+
+def test_low_gravity_records_give_estimates():
+    """Issue 13, item 5: the bench once reported 0 of 12 low-gravity records with an estimate ("nan"). The scenes
+    kept the laboratory's gravity range (9.78-9.83 m/s2) while their gravity was 1e-3 of it, so the Monte Carlo drew
+    k_s 1000 times too large and every draw read as rigid. Built with the gravity given, the trajectory fit estimates
+    every record and its 95 % intervals cover the truth, though the depth drag takes under 1 % of the energy."""
+    from touchdown.workflows.bench.suite import inverse
+
+    rows = {(r["condition"], r["method"]): r for r in inverse(records=3, seed=0)}
+    low = rows[("low gravity (1e-3 g)", "trajectory")]
+    assert low["unidentifiable"] == 0 and low["coverage"] == 1.0 and low["log_error"] < 0.1
+    assert low["depth_drag_share"] < 0.01 < rows[("1 g", "trajectory")]["depth_drag_share"]
+
+
+def test_a_range_that_excludes_its_value_is_refused():
+    """The mechanism of that bug, closed: a value replaced while its range was kept is an error, not a silent draw."""
+    import numpy as np
+    import pytest
+
+    from touchdown.exceptions import InputError
+    from touchdown.workflows.common.montecarlo import draw
+    from touchdown.workflows.common.scene import Spread
+
+    rng = np.random.default_rng(0)
+    assert np.all((draw(rng, 9.8, Spread(low=9.78, high=9.83), 100) >= 9.78))
+    with pytest.raises(InputError, match="outside the range"):
+        draw(rng, 9.8e-3, Spread(low=9.78, high=9.83), 100)

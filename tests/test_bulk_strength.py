@@ -39,6 +39,10 @@ SPECIAL = {
     "no depth drag, stopped by p_b": (10.0, 0.1, 0.0, 1e-4, 0.1, 1.0, 0.3),
     "d1 << D (creeping to the stop)": (1.4e-4, 9.3e-7, 7.6e-6, 254.6, 163.3, 0.50, 210.1),
     "stop just past D/2": (10.0, 0.1, 1e-3, 1e-4, 0.1, 0.01, 0.3),
+    # found by the audit: d1 = inf beyond D/2 under a negative shifted gravity, where the seed's harmonic closed form
+    # (g + sqrt(g^2 + kappa v^2))/kappa cancels (2.5e-9 when it was used)
+    "d1 = inf, supported beyond D/2": (3.323, math.inf, 5.656e-05, 0.05801, 0.1367, 3.539e8, 3.262e-4),
+    "d1 = inf, supported, fast": (6.627e-3, math.inf, 9.259e-07, 7.213e-05, 96.38, 0.02425, 7.067),
 }
 
 

@@ -54,7 +54,7 @@ COMMANDS = {
     "catalog": "List, show and validate the regolith, body and probe catalogues.",
     "calibrate": "Refit C, alpha, the rigid plateau R and the d1 factor; bootstrap intervals; leave-one-material-out "
     "score.",
-    "reproduce": "Regenerate the seed's Figures 5, 7 and 8 and the z_max comparison of every Table 2 row.",
+    "reproduce": "Regenerate the seed's Figures 5, 7, 8, its Table 2 comparison, and the low-gravity validation.",
     "bench": "Benchmark the forward methods (kernel, naive closed form, brentq, solve_ivp) and the inverse fits.",
 }
 #: The commands that run the compiled kernels (a first run compiles them).

@@ -26,8 +26,9 @@ def reproduce_command(
     model: Annotated[Path | None, typer.Option(help="Model-constants file (default: the shipped one).")] = None,
     force: Annotated[bool, typer.Option(help="Overwrite the files of an earlier run in --out.")] = False,
 ):
-    """Regenerate the seed's Figures 5, 7 and 8 and the z_max comparison of every Table 2 row, and the low-gravity
-    validation: each study's trends and each real touchdown under each gravity option (lowg_*)."""
+    """Regenerate the seed's Figures 5, 7, 8, its Table 2 comparison, and the low-gravity validation.
+
+    The low-gravity validation (lowg_*) is each study's trends and each real touchdown under each gravity option."""
     tables = ("table.md", "table.csv", "lowg_trends.md", "lowg_trends.csv", "lowg_touchdowns.md", "lowg_touchdowns.csv")
     check_folder_target(out, (*FIGURES, *LOW_GRAVITY_FIGURES, *tables), force)
     catalog, constants = load_catalog(), load_model(model)

@@ -346,13 +346,11 @@ def bulk_scene(m, d1, k, g, v0, pressure, diameter, rtol, with_time, work):
             depth_ok = ok_shift and ok_zero
         # phase 2: the full section, the seed's law from D/2 under the shifted gravity g - kappa D/2 - a D^2/4
         shifted = g - kappa * half - a * half * half
-        if kappa > 0.0 and not math.isinf(d1) and shifted >= 0.0:
-            z2, t2, _, _, stops, ok2, time_ok2 = scene(m, d1, k, shifted, math.sqrt(w_half), rtol, with_time, work)
-        elif kappa > 0.0 and math.isinf(d1):
+        if kappa > 0.0 and shifted >= 0.0:  # the seed's kernel (its harmonic closed form at d1 = inf)
             z2, t2, _, _, stops, ok2, time_ok2 = scene(m, d1, k, shifted, math.sqrt(w_half), rtol, with_time, work)
         elif kappa == 0.0 and shifted >= 0.0:
             z2, t2, stops, ok2, time_ok2 = math.inf, math.inf, False, True, True
-        else:
+        else:  # a negative shifted gravity: the seed's forms assume g >= 0 (its harmonic z_max would cancel)
             second = (w_half, shifted, kappa, 0.0, lam)
             z2, ok2 = falling_zero(second)
             t2, time_ok2, stops = 0.0, True, True

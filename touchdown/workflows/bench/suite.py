@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ...kernels import stop_depth_dimensionless, stop_time_dimensionless
+from ...physics.drag import LAB_GRAVITY
 from . import methods
 
 #: A result counts as failed beyond this relative error (or NaN, or no stop).
@@ -58,13 +59,16 @@ class BenchResult:
         rows += [
             "",
             "| inverse method | condition | noise [um] | rate [kHz] | records | time per record [s] | "
-            "median abs log10 error of Y_g | 95 % coverage | no estimate (rigid, unidentifiable, failed) |",
-            "|---|---|---|---|---|---|---|---|---|",
+            "median abs log10 error of Y_g | 95 % coverage | no estimate (rigid, unidentifiable, failed) | "
+            "depth drag's share of the energy (median) |",
+            "|---|---|---|---|---|---|---|---|---|---|",
         ]
         for r in self.inverse:
+            error = "no estimate" if np.isnan(r["log_error"]) else f"{r['log_error']:.2f}"
             rows.append(
                 f"| {r['method']} | {r['condition']} | {1e6 * r['noise']:.0f} | {r['rate'] / 1e3:.0f} | {r['records']} | "
-                f"{r['seconds']:.3f} | {r['log_error']:.2f} | {r['coverage']:.0%} | {r['unidentifiable']} |"
+                f"{r['seconds']:.3f} | {error} | {r['coverage']:.0%} | {r['unidentifiable']} | "
+                f"{r['depth_drag_share']:.2%} |"
             )
         return "\n".join(rows)
 
@@ -185,16 +189,16 @@ def inverse(records: int, seed: int) -> list[dict]:
     conditions = [(noise, rate, "1 g") for noise in (1e-5, 3e-5, 1e-4) for rate in (3e3, 12e3)]
     conditions += [(3e-5, 12e3, "low gravity (1e-3 g)"), (3e-5, 12e3, "short record (60 % of t_stop)")]
     for noise, rate, condition in conditions:
-        cases = []
+        cases, shares = [], []
         for i in range(records):
+            low_gravity = condition.startswith("low gravity")  # the gravity given, so no range of the lab's
             scene = build_scene(
                 catalog,
                 probe="okubo2022_sphere",
                 regolith=targets[i % len(targets)],
                 contact_speed=rng.uniform(0.8, 2.5) * u.m / u.s,
+                gravity=LAB_GRAVITY * 1e-3 if low_gravity else None,
             )
-            if condition.startswith("low gravity"):
-                scene = replace(scene, gravity=scene.gravity * 1e-3)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 truth = predict(scene, model)
@@ -202,6 +206,7 @@ def inverse(records: int, seed: int) -> list[dict]:
             if condition.startswith("short"):
                 table = table[table.iloc[:, 0] <= 0.6 * truth.t_stop.value]
             cases.append((scene, Record("bench", "depth", table.iloc[:, 0].to_numpy(), table.iloc[:, 1].to_numpy(), 0)))
+            shares.append(truth.energy_shares["depth_drag"])
         for method in METHODS:
             errors, covered, unidentifiable, start = [], 0, 0, time.perf_counter()
             for i, (scene, record) in enumerate(cases):
@@ -230,6 +235,7 @@ def inverse(records: int, seed: int) -> list[dict]:
                     "log_error": float(np.median(errors)) if errors else float("nan"),
                     "coverage": covered / max(len(errors), 1),
                     "unidentifiable": unidentifiable,
+                    "depth_drag_share": float(np.median(shares)),
                 }
             )
     return rows

@@ -22,11 +22,15 @@ def check_draws(samples: int) -> None:
         )
 
 
+#: A range must contain its nominal value to this relative tolerance (the rounding of a catalogue's printed values).
+RANGE_RTOL = 1e-9
+
+
 def draw(rng: np.random.Generator, value: float, spread: Spread | None, size: int, positive: bool = True) -> np.ndarray:
     """``size`` draws of one input: normal with its sigma, uniform (or log-uniform) over its range, else constant.
 
     Normal draws are truncated to positive values by redrawing, so a wide error bar (such as the glass beads' Y_g)
-    stays physical.
+    stays physical. A range that does not contain ``value`` is an :class:`InputError`.
     """
     if spread is None or (spread.sigma is None and spread.low is None and spread.high is None):
         return np.full(size, value)
@@ -40,6 +44,9 @@ def draw(rng: np.random.Generator, value: float, spread: Spread | None, size: in
         return np.where(out > 0, out, value) if positive else out
     low = value if spread.low is None else spread.low
     high = value if spread.high is None else spread.high
+    if not low * (1 - RANGE_RTOL) <= value <= high * (1 + RANGE_RTOL):
+        # a scene whose value was replaced but whose range was kept would draw around the old value, silently
+        raise InputError(f"the value {value:.6g} lies outside the range {low:.6g} to {high:.6g} it is drawn from")
     if low > 0 and high / low > LOG_UNIFORM_RATIO:
         return np.exp(rng.uniform(np.log(low), np.log(high), size))
     return rng.uniform(low, high, size)
