@@ -55,6 +55,6 @@ def test_a_range_that_excludes_its_value_is_refused():
     from touchdown.workflows.common.scene import Spread
 
     rng = np.random.default_rng(0)
-    assert np.all((draw(rng, 9.8, Spread(low=9.78, high=9.83), 100) >= 9.78))
+    assert np.all(draw(rng, 9.8, Spread(low=9.78, high=9.83), 100) >= 9.78)
     with pytest.raises(InputError, match="outside the range"):
         draw(rng, 9.8e-3, Spread(low=9.78, high=9.83), 100)
