@@ -59,9 +59,10 @@ class ForwardSpeed:
         )
 
 
-def mission_like_scenes(n: int, seed: int = 0):
+def mission_like_scenes(n: int, seed: int = 0, with_diameter: bool = False):
     """Random scenes drawn like catalogue ones (default model constants): probes 1 g-1 t, 1 cm-1 m; regolith mu
-    0.4-0.9, rho_g 500-1700 kg/m3, Y_g 10 Pa-100 MPa; gravity 1e-5-10 m/s2; contact speed 1 cm/s-3 m/s (seeded)."""
+    0.4-0.9, rho_g 500-1700 kg/m3, Y_g 10 Pa-100 MPa; gravity 1e-5-10 m/s2; contact speed 1 cm/s-3 m/s (seeded).
+    Returns (m, d1, k, g, v0), and D_p after them ``with_diameter``."""
     rng = np.random.default_rng(seed)
     mass = 10 ** rng.uniform(-3, 3, n)
     diameter = 10 ** rng.uniform(-2, 0, n)
@@ -74,7 +75,39 @@ def mission_like_scenes(n: int, seed: int = 0):
     )
     drag = drag_parameters(load_model(), mass, diameter, gravity, speed, friction, bulk_density, grain_strength)
     d1, k = drag.d1, drag.k
-    return mass, d1, k, gravity, speed
+    return (mass, d1, k, gravity, speed, diameter) if with_diameter else (mass, d1, k, gravity, speed)
+
+
+def bulk_strength_speed(scenes: int = 10**6, seed: int = 0, repeats: int = 3) -> str:
+    """The bulk-strength kernel on the mission-like scenes with p_b log-uniform over 0.01 Pa-100 kPa, timed (best of
+    ``repeats``) with and without the stopping time beside the seed's kernel in the same run, as Markdown."""
+    *args, diameter = mission_like_scenes(scenes, seed, with_diameter=True)
+    pressure = 10 ** np.random.default_rng(seed + 1).uniform(-2, 5, scenes)
+
+    def best(function) -> float:
+        function()  # compile outside the timing (numba)
+        runs = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            function()
+            runs.append(time.perf_counter() - start)
+        return min(runs)
+
+    seed_law = best(lambda: penetration(*args))
+    bulk = best(lambda: penetration(*args, True, pressure, diameter))
+    depth_only = best(lambda: penetration(*args, False, pressure, diameter))
+    before = float(np.mean(penetration(*args, False, pressure, diameter).z_max < diameter / 2))
+    return "\n".join(
+        [
+            f"| kernel ({scenes} mission-like scenes, p_b 0.01 Pa-100 kPa; best of {repeats}) | time [s] | ratio to the seed's law |",
+            "|---|---|---|",
+            f"| seed's law | {seed_law:.3f} | 1 |",
+            f"| bulk strength | {bulk:.3f} | {bulk / seed_law:.2f} |",
+            f"| bulk strength, depth and deceleration only (stopping_time=False) | {depth_only:.3f} | {depth_only / seed_law:.2f} |",
+            "",
+            f"{before:.0%} of these probes stop before D_p/2.",
+        ]
+    )
 
 
 def _ivp_depth(m, d1, k, g, v0):
@@ -258,7 +291,7 @@ def throughput(trade: bool = False, scenes: int = 10**6, ivp_scenes: int = 200) 
     import warnings
 
     speed = forward_speed(scenes, ivp_scenes)
-    parts = [speed.markdown(), startup()]
+    parts = [speed.markdown(), bulk_strength_speed(scenes), startup()]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         samples, seconds = inversion_speed()

@@ -55,6 +55,7 @@ class Inversion:
     bootstrap: Bootstrap | None = None
     free_fall: FreeFall | None = None
     bulk: tuple[float, float] | None = None  # (p_b [Pa], D [m]) of the bulk-strength model, subtracted in the fit
+    model: str = ""  # the model's label, with its gravity option: what the strength means depends on it
 
     def to_dict(self) -> dict:
         unit = {"depth": "m", "velocity": "m / s", "acceleration": "m / s2"}[self.record.quantity]
@@ -70,6 +71,7 @@ class Inversion:
             "samples": self.fit.samples,
             "contact": self.contact.to_dict(),
             "d1_consistency": self.d1_consistency,
+            "model": self.model,
             "bulk_strength": None if self.bulk is None else {"value": self.bulk[0], "unit": "Pa"},
             "fit": self.fit.to_dict(),
             "dropped_rows": self.record.dropped,
@@ -94,6 +96,8 @@ class Inversion:
             f"  contact            t = {self.contact.time:.6g} s, v0 = {self.contact.speed:.4g} m/s ({self.contact.how})",
             f"  stop               t = {self.contact.stop_time:.6g} s ({self.contact.stop_how})",
             f"  method             {f.method}: {self.method_reason}",
+            f"  model              {self.model}"
+            + (f" (p_b = {self.bulk[0]:.4g} Pa subtracted before the fit)" if self.bulk is not None else ""),
             f"  d1                 {f.d1:.4g} +- {f.d1_stderr:.2g} m",
             f"  k                  {f.k:.4g} +- {f.k_stderr:.2g} kg/s2 (correlation {f.correlation:+.2f})",
             f"  fit rms            {f.rms:.3g} (record units, SI) over {f.samples} samples",
@@ -210,5 +214,17 @@ def invert(
     if not np.isfinite(fit.k) or fit.k <= 0:
         warnings.append("the fitted k is not positive: the depth drag is not resolved")
     return Inversion(
-        fit, reason, contact, strength, consistency, record, tuple(warnings), scene, accelerometer, resampled, fall, bulk
+        fit,
+        reason,
+        contact,
+        strength,
+        consistency,
+        record,
+        tuple(warnings),
+        scene,
+        accelerometer,
+        resampled,
+        fall,
+        bulk,
+        model.label,
     )
