@@ -116,3 +116,35 @@ def test_batch_flags_and_regimes_agree_with_predict(catalog, model):
     assert [(p.row, p.column) for p in result.problems] == [(2, "mass [kg]")] and "1e-06 to 1e+07 kg" in str(
         result.problems[0]
     )
+
+
+def test_bulk_strength_column_matches_single_predictions(catalog, model):
+    """A bulk_strength column under the bulk-strength model gives each row what predict gives that scene; under
+    another model the column is refused (it would be silently ignored), and the bulk model without it is an error."""
+    bulk_model = model.with_bulk_resistance()
+    text = CSV.replace("grain_strength [kPa]\n", "grain_strength [kPa],bulk_strength [Pa]\n", 1)
+    text = text.replace("1.5e5\n", "1.5e5,0\n").replace(",240\n", ",240,100\n").replace(",abc\n", ",abc,1\n")
+    result = predict_scenarios(_frame(text), bulk_model)
+    scene = build_scene(catalog, probe="mascot", regolith="ryugu", bulk_strength="100 Pa")
+    single = predict(scene, bulk_model)
+    assert result.table.iloc[1]["z_max [m]"] == pytest.approx(single.z_max.value, rel=1e-12)
+    lab = predict_scenarios(_frame(CSV), model).table.iloc[0]
+    assert result.table.iloc[0]["z_max [m]"] == lab["z_max [m]"]  # p_b = 0 is the seed's law
+    with pytest.raises(InputError, match="applies to the bulk-strength gravity model only"):
+        predict_scenarios(_frame(text), model)
+    with pytest.raises(InputError, match="needs the columns 'bulk_strength"):
+        predict_scenarios(_frame(CSV), bulk_model)
+
+
+def test_a_model_file_may_choose_the_bulk_strength_model(tmp_path):
+    from touchdown._resources import catalog_dir
+    from touchdown.physics import load_model
+    from touchdown.physics.constants import DEFAULT_MODEL
+
+    text = (catalog_dir() / "models" / DEFAULT_MODEL).read_text()
+    path = tmp_path / "bulk.toml"
+    path.write_text(text.replace('[model]\n', '[model]\ngravity_model = "bulk-strength"\n', 1))
+    assert load_model(path).gravity_model == "bulk-strength"
+    path.write_text(text.replace('[model]\n', '[model]\ngravity_model = "cohesive"\n', 1))
+    with pytest.raises(InputError, match="must be lithostatic, exponent or bulk-strength"):
+        load_model(path)

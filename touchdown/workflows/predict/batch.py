@@ -27,6 +27,7 @@ COLUMNS = {
     "grain_strength": (u.Pa, False),
     "d1": (u.m, False),
     "k": (u.kg / u.s**2, True),
+    "bulk_strength": (u.Pa, True),  # p_b, the bulk-strength gravity model's (and only its)
 }
 REGOLITH_SET = ("diameter", "friction", "bulk_density", "grain_strength")
 #: Input columns by their name in the representable ranges (physics.validation.REPRESENTABLE).
@@ -108,6 +109,17 @@ def predict_scenarios(frame: pd.DataFrame, model: ModelConstants, source: str = 
     columns = _parse_headers(frame, source)
     given_drag = "d1" in columns and "k" in columns
     used = ("mass", "gravity", "speed") + (("d1", "k") if given_drag else REGOLITH_SET)
+    if model.bulk_resistance:
+        if "bulk_strength" not in columns or "diameter" not in columns:
+            raise InputError(
+                f"{source}: the bulk-strength gravity model needs the columns 'bulk_strength [Pa]' and 'diameter [m]'"
+            )
+        used += ("bulk_strength", "diameter")
+    elif "bulk_strength" in columns:
+        raise InputError(
+            f"{source}: the bulk_strength column applies to the bulk-strength gravity model only "
+            "(give --gravity-model bulk-strength, or drop the column)"
+        )
     n = len(frame)
     values: dict[str, np.ndarray] = {}
     problems: list[RowProblem] = []
@@ -151,6 +163,7 @@ def predict_scenarios(frame: pd.DataFrame, model: ModelConstants, source: str = 
             contact_speed=v["speed"],
             d1=v.get("d1") if given_drag else None,
             k=v.get("k") if given_drag else None,
+            bulk_strength=v.get("bulk_strength"),
             energy=False,
             **regolith,
         )
