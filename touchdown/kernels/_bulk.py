@@ -18,7 +18,9 @@ phase 2, s = z - D/2: :math:`g_e = g - \kappa D/2 - aD^2/4`, :math:`\kappa_e = \
 
 .. math:: W = -f(s_z)\,r\,G_1(\lambda r) - (\kappa_e - 2a_3 s_z)\,r^2 G_2(\lambda r) - \tfrac23 a_3 r^3 G_3(\lambda r),
 
-each without cancellation where it is used. See docs/model.md, "Bulk strength", for the derivation and sources.
+within a decay length of it (:math:`\lambda r \le 1`; beyond, the particular solution's difference minus the
+transient, :func:`w_stop`), each without cancellation where it is used. See docs/model.md, "Bulk strength", for the
+derivation and sources.
 Phase 2 is the seed's law from z = D/2 with the gravity :math:`g - \kappa D/2 - aD^2/4`, which may be negative (the
 resistance at D/2 exceeds the weight: a probe at rest there is supported); where it is not negative, phase 2 is solved
 by the seed's kernel itself.
@@ -51,7 +53,6 @@ G_SERIES = 0.5
 _G_TERMS = 15
 #: Most steps of the bracketed Newton iteration for a zero of W (bisection guarantees progress; Newton is quadratic).
 ROOT_STEPS = 200
-MAX_EDGES = 5 + len(TRANSIENT_OFFSETS) + 2 * len(EXPONENTIAL_OFFSETS)
 
 
 def _series_coefficients():
