@@ -106,8 +106,8 @@ def test_bad_records(truth):
     t = np.linspace(0, 1e-3, 20)
     with pytest.raises(InputError, match="never shows contact"):
         detect_contact(Record("r", "depth", t, -1 - t, 0), g)
-    with pytest.raises(InputError, match="never shows the stop"):
-        detect_contact(Record("r", "velocity", t, 1 + 0 * t, 0), g, impact_time=0.0)
+    cut = detect_contact(Record("r", "velocity", t, 1 + 0 * t, 0), g, impact_time=0.0)  # issue 14: a cut record
+    assert not cut.stopped and cut.stop_time == t[-1] and "ends before the stop" in cut.stop_how
     with pytest.raises(InputError, match="needs `impact_speed`"):
         detect_contact(Record("r", "acceleration", t, 0 * t, 0), g)
     short = _record(truth, "depth", rate=600, pre=0.01)

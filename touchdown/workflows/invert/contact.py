@@ -31,6 +31,7 @@ class Contact:
     how: str
     stop_time: float
     stop_how: str
+    stopped: bool = True  # False: the record ends before the stop, and stop_time is its last sample
 
     def to_dict(self) -> dict:
         return {
@@ -39,6 +40,7 @@ class Contact:
             "how": self.how,
             "stop_time": {"value": self.stop_time, "unit": "s"},
             "stop_how": self.stop_how,
+            "stopped": self.stopped,
         }
 
 
@@ -155,6 +157,10 @@ def detect_contact(
                 f"{record.source}: no samples before contact to measure the contact speed: give `impact_speed`"
             )
         i_max = int(np.argmax(y))
+        if i_max >= y.size - DEPARTURE_SAMPLES and y.size > DEPARTURE_SAMPLES and _still_rising(y):
+            return Contact(
+                float(tc), float(speed), how, float(t[-1]), "the record ends before the stop (depth still rising)", False
+            )
         return Contact(float(tc), float(speed), how, float(t[i_max]), "maximum depth")
 
     if record.quantity == "velocity":
@@ -167,36 +173,81 @@ def detect_contact(
             speed = float(y[max(j - 1, 0)]) if impact_speed is None else impact_speed
         after = np.flatnonzero((t > tc) & (y <= 0))
         if after.size == 0:
-            raise InputError(f"{record.source}: the record never shows the stop (velocity stays > 0)")
+            left = f"the record ends before the stop (velocity still {y[-1]:.3g} m/s)"
+            return Contact(float(tc), float(speed), how, float(t[-1]), left, False)
         i = int(after[0])
         return Contact(float(tc), float(speed), how, _crossing(t, y, i), "velocity crosses 0")
 
-    # acceleration
     if impact_speed is None:
         raise InputError(f"{record.source}: an acceleration record needs `impact_speed` (the speed at contact)")
-    free = 0.0 if accelerometer else g
+    return _acceleration_contact(record, g, accelerometer, impact_time, impact_speed)
+
+
+def _still_rising(y) -> bool:
+    """True when the last DEPARTURE_SAMPLES depths rise by more than their noise."""
+    tail = y[-(DEPARTURE_SAMPLES + 1) :]
+    return bool(tail[-1] - tail[0] > DEPARTURE_SIGMAS * max(_noise(y[-_head(y.size) :]), 1e-300))
+
+
+def speed_tolerance(first: float, last: float, step: float, sigma: float, samples: int) -> float:
+    """The error [m/s] of a speed integrated by the trapezoid rule over an acceleration record: the contact and the
+    stop fall anywhere inside their sampling intervals (up to one step of the deceleration at each jump, ``first``
+    and ``last`` [m/s2]), and the noise ``sigma`` [m/s2] walks as its square root over ``samples`` steps (3 sigma)."""
+    return (abs(first) + abs(last)) * step + 3.0 * sigma * step * math.sqrt(max(samples, 1))
+
+
+def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_speed) -> Contact:
+    """Contact and stop of an acceleration record at sample resolution: the kinematic acceleration jumps off free
+    fall (g) at contact and onto rest (0) at the stop, each between two samples; the speed integrated from the
+    contact speed must vanish at the stop within :func:`speed_tolerance`."""
+    t = record.time
+    kinematic = record.values + (g if accelerometer else 0.0)
+    head = _head(t.size)
+    sigma = _noise(kinematic[:head])
     if impact_time is not None:
         tc, how = impact_time, "given (impact time)"
     else:
-        head = _head(t.size)
-        j = _first_departure(y - free, _noise(y[:head]))
+        j = _first_departure(kinematic - g, sigma)
         if j is None:
             raise InputError(f"{record.source}: the record never shows contact (acceleration stays at free fall)")
-        tc = float(t[j])  # the first sample off free fall: the acceleration jumps at contact
-        how = (
-            "no free-fall segment: the first sample is taken as contact"
-            if j == 0
-            else f"first sample off free-fall acceleration (> {DEPARTURE_SIGMAS:g} noise sigmas)"
-        )
-    kinematic = y + (g if accelerometer else 0.0)
+        if j == 0:
+            tc, how = float(t[0]), "no free-fall segment: the first sample is taken as contact"
+        else:
+            tc = 0.5 * float(t[j - 1] + t[j])
+            how = (
+                f"the acceleration leaves free fall (> {DEPARTURE_SIGMAS:g} noise sigmas) between two samples: "
+                "contact at their midpoint"
+            )
     inside = t >= tc
-    v = impact_speed + cumulative_trapezoid(kinematic[inside], t[inside], initial=0.0)
-    stopped = np.flatnonzero(v <= 0)
-    if stopped.size == 0:
-        raise InputError(f"{record.source}: the record never shows the stop (integrated velocity stays > 0)")
-    i = int(stopped[0])
-    ts = t[inside]
-    stop = _crossing(ts, v, i) if i > 0 else float(ts[0])
-    return Contact(
-        float(tc), float(impact_speed), how + "; speed given (impact speed)", stop, "integrated velocity crosses 0"
-    )
+    ts, a = t[inside], kinematic[inside]
+    if ts.size < 2:
+        raise InputError(f"{record.source}: no samples after contact")
+    # the first sample is already (ts[0] - tc) into the penetration, at about its own deceleration
+    v = impact_speed + a[0] * (ts[0] - tc) + cumulative_trapezoid(a, ts, initial=0.0)
+    rest_sigma = _noise(a[-head:])
+    off_rest = np.flatnonzero(np.abs(a) > DEPARTURE_SIGMAS * max(rest_sigma, sigma, 1e-300))
+    rests = off_rest.size > 0 and off_rest[-1] < a.size - DEPARTURE_SAMPLES  # a resting tail after the last jump
+    how += "; speed given (impact speed)"
+    crossing = np.flatnonzero(v <= 0)
+    if rests:  # the stop from the signal itself; the integrated speed must agree with it
+        last = int(off_rest[-1])
+        step = float(ts[last + 1] - ts[last])
+        tolerance = speed_tolerance(a[0], a[last], step, max(rest_sigma, sigma), last + 1)
+        left = float(v[last]) if v[last] > 0 or not crossing.size else float(np.min(v[: last + 1]))
+        if abs(left) > tolerance:
+            raise InputError(
+                f"{record.source}: the acceleration returns to rest at t = {ts[last]:.6g} s, but the speed integrated "
+                f"from the contact speed is still {left:.3g} m/s there, beyond the {tolerance:.2g} m/s that sampling and "
+                "noise allow: check `impact_speed`, `accelerometer` and the record's units"
+            )
+        stop_how = (
+            f"the acceleration returns to rest between two samples (the integrated speed there, {left:.2g} m/s, is "
+            f"within the {tolerance:.2g} m/s that sampling and noise allow)"
+        )
+        return Contact(float(tc), float(impact_speed), how, 0.5 * float(ts[last] + ts[last + 1]), stop_how)
+    if crossing.size:
+        i = int(crossing[0])
+        stop = _crossing(ts, v, i) if i > 0 else float(ts[0])
+        return Contact(float(tc), float(impact_speed), how, stop, "integrated velocity crosses 0")
+    left = f"the record ends before the stop (integrated speed still {float(v[-1]):.3g} m/s)"
+    return Contact(float(tc), float(impact_speed), how, float(ts[-1]), left, False)

@@ -160,8 +160,9 @@ def kinematics(record: Record, contact: Contact, gravity: float, accelerometer: 
         z = cumulative_trapezoid(v, t, initial=0.0) + 0.5 * (v[0] + contact.speed) * (t[0] - contact.time)
         return t, z, v, spline(t, 1)
     a = record.values[window] + (gravity if accelerometer else 0.0)
-    v = contact.speed + cumulative_trapezoid(a, t, initial=0.0)
-    z = cumulative_trapezoid(v, t, initial=0.0)
+    lead = t[0] - contact.time  # contact falls between samples: the first is this far into the penetration
+    v = contact.speed + a[0] * lead + cumulative_trapezoid(a, t, initial=0.0)
+    z = cumulative_trapezoid(v, t, initial=0.0) + 0.5 * (contact.speed + v[0]) * lead
     return t, z, v, a
 
 

@@ -186,6 +186,11 @@ def invert(
             f"given is {scene.gravity:.4g} m/s2: check the body or gravity (and whether the record is an accelerometer's); the strength "
             "scales with the gravity assumed"
         )
+    if not contact.stopped:
+        warnings.append(
+            f"{contact.stop_how}, {contact.stop_time - contact.time:.3g} s after contact: the fit uses the penetration "
+            "the record shows, so d1 and k are less certain than from a whole record (their errors say by how much)"
+        )
     if record.dropped:
         warnings.append(f"{record.dropped} row(s) with NaN or infinite values were dropped")
     if not record.regular:
