@@ -81,3 +81,86 @@ def test_a_record_cut_before_the_stop_is_fitted_and_says_so(drop, quantity):
     assert any("before the stop" in w for w in part.warnings)
     assert part.fit.k_stderr > whole.fit.k_stderr
     assert abs(part.fit.k - k) < 4 * part.fit.k_stderr + 0.05 * k
+
+
+def _rest_record(drop, phase=0.5, after=400, seed=3):
+    """The issue's drop with free fall before contact and 15 ms of rest after the stop."""
+    return _acceleration_record(drop, phase, seed=seed, after=after)
+
+
+def test_a_constant_bias_is_found_from_the_rest_after_the_stop(drop):
+    """A sensor zero of 2 m/s2: found from the rest (to its standard error, 0.5/sqrt(22) m/s2), subtracted, said."""
+    t, a = _rest_record(drop)
+    result = _invert(Record("biased", "acceleration", t, a + 2.0, 0))
+    assert result.contact.bias == pytest.approx(2.0, abs=5 * NOISE / np.sqrt(22))
+    assert "sensor zero from the rest" in result.contact.stop_how
+    assert result.fit.k == pytest.approx(drop.k.value, rel=SAMPLING_RTOL)
+
+
+def test_a_drift_is_found_when_the_rest_is_long_enough_to_show_it(drop):
+    """100 m/s3 of drift over a 200 ms record: the last 10 ms of rest fix the slope to about 12 m/s3 (a 1 ms tail
+    could not: 340 m/s3), and carried back to the penetration it leaves k within the sampling error."""
+    t, a = _rest_record(drop, after=4000)
+    zero = 2.0 + 100.0 * (t - t[0])
+    result = _invert(Record("drifting", "acceleration", t, a + zero, 0))
+    assert result.contact.drift == pytest.approx(100.0, abs=40.0)
+    assert result.contact.bias == pytest.approx(2.0 + 100.0 * (result.contact.stop_time - t[0]), abs=3.0)
+    assert result.fit.k == pytest.approx(drop.k.value, rel=SAMPLING_RTOL)
+
+
+def test_clipped_samples_are_masked_and_counted(drop):
+    """A sensor whose range ends at 60 % of the peak deceleration: the clipped samples are masked and said."""
+    t, a = _rest_record(drop)
+    floor = 0.6 * float(a.min())
+    clipped = np.maximum(a, floor)
+    count = int(np.count_nonzero(clipped == floor))
+    result = _invert(Record("clipped", "acceleration", t, clipped, 0), method="trajectory")
+    assert any(f"{count} sample(s) clipped" in w for w in result.warnings)
+    assert result.fit.k == pytest.approx(drop.k.value, rel=0.1)
+
+
+def test_dropouts_are_counted_and_the_fit_uses_the_times_given(drop):
+    t, a = _rest_record(drop)
+    keep = np.ones(t.size, bool)
+    keep[[60, 61, 62, 90, 120, 121]] = False  # three gaps in the penetration
+    result = _invert(Record("gaps", "acceleration", t[keep], a[keep], 0))
+    assert any("3 dropout(s)" in w for w in result.warnings)
+    assert result.fit.k == pytest.approx(drop.k.value, rel=0.05)
+
+
+def test_a_three_axis_record_is_projected_on_the_motion(drop, tmp_path):
+    """ax, ay, az of a sensor tilted 22 deg from the vertical, 0.5 m/s2 of noise on each axis."""
+    from touchdown.workflows.invert.telemetry import read_telemetry
+
+    t, a = _rest_record(drop)
+    down = np.array([0.3, -0.2, 0.0])
+    down[2] = np.sqrt(1 - down @ down)
+    rng = np.random.default_rng(4)
+    axes = a[:, None] * down[None, :] + rng.normal(0.0, NOISE, (t.size, 3))
+    path = tmp_path / "three_axes.csv"
+    rows = "\n".join(f"{ti},{x},{y},{z}" for ti, (x, y, z) in zip(t * 1e3, axes, strict=True))
+    path.write_text("time [ms],ax [m/s2],ay [m/s2],az [m/s2]\n" + rows + "\n")
+    record = read_telemetry(path)
+    angle = float(record.notes[0].split("(")[1].split(" deg")[0])
+    assert angle == pytest.approx(np.degrees(np.arccos(down[2])), abs=2.5)  # from 22 noisy free-fall samples
+    result = _invert(record)
+    assert result.fit.k == pytest.approx(drop.k.value, rel=SAMPLING_RTOL)
+    assert record.notes[0] in result.warnings
+
+
+def test_specific_force_is_told_from_free_fall_and_rest(drop):
+    """At 1 g the levels tell accelerometer readings (0 in free fall, -g at rest) from kinematic acceleration; the
+    inversion says which it took. At small-body gravity they cannot, and the option is required."""
+    t, a = _rest_record(drop)
+    g = drop.scene.gravity
+    reading = _invert(Record("accelerometer", "acceleration", t, a - g, 0))
+    kinematic = _invert(Record("kinematic", "acceleration", t, a, 0))
+    assert any("accelerometer readings (a - g), told from" in w for w in reading.warnings)
+    assert any("kinematic acceleration, told from" in w for w in kinematic.warnings)
+    assert reading.fit.k == pytest.approx(kinematic.fit.k, rel=1e-6)
+    from touchdown.workflows.invert.instrument import specific_force
+
+    low = Record("low gravity", "acceleration", t, a * 0 + np.random.default_rng(5).normal(0, NOISE, t.size), 0)
+    with pytest.raises(touchdown.exceptions.InputError, match="cannot tell accelerometer readings"):
+        specific_force(low, 1e-4, None)
+    assert specific_force(low, 1e-4, True) == (True, "")

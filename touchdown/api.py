@@ -87,7 +87,7 @@ def invert(
     bulk_strength=None,
     impact_speed=None,
     impact_time=None,
-    accelerometer: bool = False,
+    accelerometer: bool | None = None,
     method: str = "auto",
     samples: int = 4000,
     seed: int | None = None,

@@ -45,8 +45,13 @@ def invert_command(
         str | None, typer.Option(help="Time of contact in the record's clock (else detected).")
     ] = None,
     accelerometer: Annotated[
-        bool, typer.Option(help="Acceleration values are accelerometer readings (a - g).")
-    ] = False,
+        bool | None,
+        typer.Option(
+            "--accelerometer/--kinematic",
+            help="Acceleration values are accelerometer readings (a - g), or kinematic acceleration (default: told "
+            "from the record's free fall and rest, an error when they cannot tell).",
+        ),
+    ] = None,
     method: Annotated[str, typer.Option(help="auto, linear, vz or trajectory.")] = "auto",
     samples: Annotated[int, typer.Option(min=100, help="Monte Carlo draws for the strength.")] = 4000,
     bootstrap: Annotated[

@@ -32,6 +32,12 @@ class Contact:
     stop_time: float
     stop_how: str
     stopped: bool = True  # False: the record ends before the stop, and stop_time is its last sample
+    bias: float = 0.0  # an acceleration record's zero at stop_time, from its rest after the stop [m/s2]
+    drift: float = 0.0  # and its slope over the record [m/s3]
+
+    def zero(self, times) -> np.ndarray:
+        """The sensor's zero (bias and drift) at ``times``, to subtract from an acceleration record."""
+        return self.bias + self.drift * (np.asarray(times, float) - self.stop_time)
 
     def to_dict(self) -> dict:
         return {
@@ -41,6 +47,8 @@ class Contact:
             "stop_time": {"value": self.stop_time, "unit": "s"},
             "stop_how": self.stop_how,
             "stopped": self.stopped,
+            "bias": {"value": self.bias, "unit": "m / s2"},
+            "drift": {"value": self.drift, "unit": "m / s3"},
         }
 
 
@@ -128,8 +136,10 @@ def detect_contact(
     accelerometer: bool = False,
     impact_time: float | None = None,
     impact_speed: float | None = None,
+    checked: bool = True,
 ) -> Contact:
-    """Find contact and stop in ``record`` (SI); ``impact_time`` / ``impact_speed`` override what is detected."""
+    """Find contact and stop in ``record`` (SI); ``impact_time`` / ``impact_speed`` override what is detected.
+    ``checked=False`` (an acceleration record with clipped samples) takes the stop from the signal unchecked."""
     t, y = record.time, record.values
     g = gravity
     if record.quantity == "depth":
@@ -180,7 +190,7 @@ def detect_contact(
 
     if impact_speed is None:
         raise InputError(f"{record.source}: an acceleration record needs `impact_speed` (the speed at contact)")
-    return _acceleration_contact(record, g, accelerometer, impact_time, impact_speed)
+    return _acceleration_contact(record, g, accelerometer, impact_time, impact_speed, checked)
 
 
 def _still_rising(y) -> bool:
@@ -196,10 +206,37 @@ def speed_tolerance(first: float, last: float, step: float, sigma: float, sample
     return (abs(first) + abs(last)) * step + 3.0 * sigma * step * math.sqrt(max(samples, 1))
 
 
-def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_speed) -> Contact:
+def _rest_zero(ts, a, sigma) -> tuple[float, float] | None:
+    """(bias, drift about the last sample) of a flat trailing segment of ``a``: a line through the last 5 % of the
+    samples (at least 8) whose residuals are noise, its slope kept where it stands out of its error; None when the
+    tail is not flat (the record may end in motion) or shows no offset beyond its standard error."""
+    n = max(8, ts.size // 20)
+    if ts.size < 2 * n:
+        return None
+    for _ in range(3):  # grow the segment back over the whole rest, as far as the samples stay on its line
+        tail_t, tail = ts[-n:] - ts[-1], a[-n:]
+        slope, intercept = np.polyfit(tail_t, tail, 1)
+        residual = tail - (intercept + slope * tail_t)
+        if np.std(residual) > 1.5 * max(sigma, _noise(tail), 1e-300):
+            return None
+        off = np.abs(a - (intercept + slope * (ts - ts[-1]))) > DEPARTURE_SIGMAS * max(float(np.std(residual)), 1e-300)
+        outside = np.flatnonzero(off)
+        n = max(n, ts.size - (int(outside[-1]) + 1 if outside.size else 0))
+    spread = float(np.std(residual, ddof=2)) if n > 2 else 0.0
+    slope_error = spread / math.sqrt(float(np.sum((tail_t - tail_t.mean()) ** 2)) or 1e-300)
+    drift = float(slope) if abs(slope) > DEPARTURE_SIGMAS * slope_error else 0.0
+    bias = float(intercept) if drift else float(np.mean(tail))
+    if abs(bias) <= DEPARTURE_SIGMAS * spread / math.sqrt(n) and not drift:
+        return None  # no zero offset the tail can show
+    return bias, drift
+
+
+def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_speed, checked=True) -> Contact:
     """Contact and stop of an acceleration record at sample resolution: the kinematic acceleration jumps off free
-    fall (g) at contact and onto rest (0) at the stop, each between two samples; the speed integrated from the
-    contact speed must vanish at the stop within :func:`speed_tolerance`."""
+    fall (g) at contact and onto rest at the stop, each between two samples; the speed integrated from the contact
+    speed must vanish at the stop within :func:`speed_tolerance`. The rest is tried at 0 first, then at the level of
+    the record's flat tail (the sensor's bias, and its drift): the first that the integrated speed agrees with is the
+    sensor's zero. Without ``checked`` (clipped samples masked) the stop is the signal's and the speed is not checked."""
     t = record.time
     kinematic = record.values + (g if accelerometer else 0.0)
     head = _head(t.size)
@@ -218,33 +255,53 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
                 f"the acceleration leaves free fall (> {DEPARTURE_SIGMAS:g} noise sigmas) between two samples: "
                 "contact at their midpoint"
             )
+    how += "; speed given (impact speed)"
     inside = t >= tc
-    ts, a = t[inside], kinematic[inside]
+    ts, raw = t[inside], kinematic[inside]
     if ts.size < 2:
         raise InputError(f"{record.source}: no samples after contact")
-    # the first sample is already (ts[0] - tc) into the penetration, at about its own deceleration
-    v = impact_speed + a[0] * (ts[0] - tc) + cumulative_trapezoid(a, ts, initial=0.0)
-    rest_sigma = _noise(a[-head:])
-    off_rest = np.flatnonzero(np.abs(a) > DEPARTURE_SIGMAS * max(rest_sigma, sigma, 1e-300))
-    rests = off_rest.size > 0 and off_rest[-1] < a.size - DEPARTURE_SAMPLES  # a resting tail after the last jump
-    how += "; speed given (impact speed)"
-    crossing = np.flatnonzero(v <= 0)
-    if rests:  # the stop from the signal itself; the integrated speed must agree with it
+    found = _rest_zero(ts, raw, sigma)  # a significant zero offset of a flat tail is tried first
+    zeros = [(0.0, 0.0)] if found is None else [found, (0.0, 0.0)]
+    refused = None
+    for bias, drift in zeros:
+        a = raw - (bias + drift * (ts - ts[-1]))
+        # the first sample is already (ts[0] - tc) into the penetration, at about its own deceleration
+        v = impact_speed + a[0] * (ts[0] - tc) + cumulative_trapezoid(a, ts, initial=0.0)
+        rest_sigma = _noise(a[-head:])
+        off_rest = np.flatnonzero(np.abs(a) > DEPARTURE_SIGMAS * max(rest_sigma, sigma, 1e-300))
+        if not (off_rest.size > 0 and off_rest[-1] < a.size - DEPARTURE_SAMPLES):  # no resting tail at this zero
+            continue
         last = int(off_rest[-1])
+        stop = 0.5 * float(ts[last] + ts[last + 1])
         step = float(ts[last + 1] - ts[last])
         tolerance = speed_tolerance(a[0], a[last], step, max(rest_sigma, sigma), last + 1)
-        left = float(v[last]) if v[last] > 0 or not crossing.size else float(np.min(v[: last + 1]))
-        if abs(left) > tolerance:
-            raise InputError(
-                f"{record.source}: the acceleration returns to rest at t = {ts[last]:.6g} s, but the speed integrated "
-                f"from the contact speed is still {left:.3g} m/s there, beyond the {tolerance:.2g} m/s that sampling and "
-                "noise allow: check `impact_speed`, `accelerometer` and the record's units"
-            )
-        stop_how = (
-            f"the acceleration returns to rest between two samples (the integrated speed there, {left:.2g} m/s, is "
-            f"within the {tolerance:.2g} m/s that sampling and noise allow)"
+        crossing = np.flatnonzero(v[: last + 1] <= 0)
+        left = float(v[last]) if not crossing.size else float(np.min(v[: last + 1]))
+        zero_text = "" if bias == drift == 0.0 else f"; sensor zero from the rest: bias {bias:.3g} m/s2" + (
+            f", drift {drift:.3g} m/s3" if drift else ""
         )
-        return Contact(float(tc), float(impact_speed), how, 0.5 * float(ts[last] + ts[last + 1]), stop_how)
+        if not checked:
+            stop_how = "the acceleration returns to rest (the speed is not checked: clipped samples)" + zero_text
+            return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias, drift)
+        if abs(left) <= tolerance:
+            stop_how = (
+                f"the acceleration returns to rest between two samples (the integrated speed there, {left:.2g} m/s, "
+                f"is within the {tolerance:.2g} m/s that sampling and noise allow){zero_text}"
+            )
+            # the zero at stop_time, as Contact.zero expects
+            return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias + drift * (stop - ts[-1]), drift)
+        if bias == drift == 0.0:  # a rest at the true zero that the speed disagrees with: a wrong input
+            refused = (ts[last], left, tolerance)
+        # a flat tail that is not a rest at its own level either: the record may end in motion
+    if refused is not None:
+        at, left, tolerance = refused
+        raise InputError(
+            f"{record.source}: the acceleration returns to rest at t = {at:.6g} s, but the speed integrated "
+            f"from the contact speed is still {left:.3g} m/s there, beyond the {tolerance:.2g} m/s that sampling and "
+            "noise allow: check `impact_speed`, `accelerometer` and the record's units"
+        )
+    v = impact_speed + raw[0] * (ts[0] - tc) + cumulative_trapezoid(raw, ts, initial=0.0)
+    crossing = np.flatnonzero(v <= 0)
     if crossing.size:
         i = int(crossing[0])
         stop = _crossing(ts, v, i) if i > 0 else float(ts[0])

@@ -15,6 +15,7 @@ from ..common.montecarlo import check_draws
 from ..common.scene import Scene
 from .contact import Contact, FreeFall, detect_contact, free_fall
 from .fitting import FITTERS, METHODS, Bootstrap, Fit, residual_bootstrap
+from .instrument import correct, specific_force
 from .strength import StrengthEstimate, invert_strength
 from .telemetry import Record
 
@@ -132,7 +133,7 @@ def invert(
     scene: Scene,
     model: ModelConstants,
     method: str = "auto",
-    accelerometer: bool = False,
+    accelerometer: bool | None = None,
     impact_time: float | None = None,
     impact_speed: float | None = None,
     samples: int = 4000,
@@ -155,6 +156,21 @@ def invert(
         )
     if accelerometer and record.quantity != "acceleration":
         raise InputError("`accelerometer` applies to acceleration records only")
+    notes = list(record.notes)
+    checked = True
+    if record.quantity == "acceleration":
+        if impact_speed is None:
+            raise InputError(f"{record.source}: an acceleration record needs `impact_speed` (the speed at contact)")
+        accelerometer, note = specific_force(record, scene.gravity, accelerometer)
+        notes += [note] if note else []
+        masked, corrections = correct(record)
+        notes += list(corrections.notes)
+        checked = corrections.clipped == 0
+        if not checked and impact_time is None:  # the contact from the whole record: the first samples may be clipped
+            impact_time = detect_contact(record, scene.gravity, accelerometer, None, impact_speed, False).time
+        record = masked
+    else:
+        accelerometer = False
     if impact_time is not None and not record.time[0] <= impact_time <= record.time[-1]:
         raise InputError(
             f"impact_time = {impact_time:g} s is not within the record ({record.time[0]:g} to {record.time[-1]:g} s)"
@@ -162,7 +178,9 @@ def invert(
     if impact_speed is not None:
         to_si("impact_speed", impact_speed, u.m / u.s)  # > 0: the probe moves at contact
         check_representable("contact_speed", impact_speed)
-    contact = detect_contact(record, scene.gravity, accelerometer, impact_time, impact_speed)
+    contact = detect_contact(record, scene.gravity, accelerometer, impact_time, impact_speed, checked)
+    if contact.bias or contact.drift:  # the sensor's zero, found at the rest after the stop
+        record = replace(record, values=record.values - contact.zero(record.time))
     if method == "auto":
         method, reason = AUTO[record.quantity]
     else:
@@ -176,7 +194,7 @@ def invert(
             )
         bulk = (scene.bulk_strength, scene.diameter)
     fit = FITTERS[method](record, contact, scene.mass, scene.gravity, accelerometer, bulk)
-    warnings = []
+    warnings = notes
     fall = free_fall(record, contact.time, accelerometer)
     if fall is not None and abs(fall.acceleration - scene.gravity) > max(
         FREE_FALL_SIGMAS * fall.stderr, FREE_FALL_RTOL * scene.gravity

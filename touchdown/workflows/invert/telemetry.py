@@ -35,6 +35,7 @@ class Record:
     time: np.ndarray
     values: np.ndarray
     dropped: int  # rows dropped for NaN or infinite values
+    notes: tuple[str, ...] = ()  # how the values were made, e.g. three axes projected on the motion
 
     @property
     def unit(self) -> u.UnitBase:
@@ -51,13 +52,18 @@ class Record:
         return steps.size == 0 or float(np.ptp(steps)) <= 0.01 * float(np.median(steps))
 
 
-def _columns(names, units, source) -> tuple[str, str, dict]:
-    """Find the time column and the one recorded quantity; return (time header, quantity, {header: unit})."""
+#: The columns of a three-axis accelerometer (any orientation; the component along the motion is used).
+AXES = ("ax", "ay", "az")
+
+
+def _columns(names, units, source) -> tuple[tuple, str, list[tuple]]:
+    """Find the time column and the recorded quantity; return (time (header, unit), quantity, [(header, unit)...]):
+    one column, or the three of AXES for a three-axis accelerometer."""
     found = {}
     for header, unit in zip(names, units, strict=True):
         parts = split_header(str(header))
         key = parts[0].lower() if parts else str(header).strip().lower()
-        if key in ("time", *QUANTITY_UNITS):
+        if key in ("time", *QUANTITY_UNITS, *AXES):
             if key in found:
                 raise InputError(f"{source}: columns '{found[key][0]}' and '{header}' both give {key}: keep one")
             if unit is None:
@@ -65,17 +71,24 @@ def _columns(names, units, source) -> tuple[str, str, dict]:
                 if not unit_text:
                     raise InputError(f"{source}: column '{header}' has no unit (write it as '{key} [unit]')")
                 unit = parse_unit(unit_text, f"{source}: column '{header}'")
-            expected = u.s if key == "time" else QUANTITY_UNITS[key]
+            expected = u.s if key == "time" else QUANTITY_UNITS.get(key, QUANTITY_UNITS["acceleration"])
             if not u.Quantity(1, unit).unit.is_equivalent(expected):
                 raise InputError(f"{source}: column '{header}': unit '{unit}' is not convertible to {expected:s}")
             found[key] = (header, unit)
     if "time" not in found:
         raise InputError(f"{source}: missing column 'time [unit]' (columns: {', '.join(map(str, names))})")
-    recorded = [q for q in QUANTITY_UNITS if q in found]
+    axes = [a for a in AXES if a in found]
+    if axes and len(axes) < 3:
+        raise InputError(f"{source}: a three-axis record needs ax, ay and az; found {', '.join(axes)}")
+    recorded = [q for q in QUANTITY_UNITS if q in found] + (["three axes"] if axes else [])
     if len(recorded) != 1:
         what = "none" if not recorded else ", ".join(recorded)
-        raise InputError(f"{source}: needs exactly one of depth, velocity, acceleration columns; found {what}")
-    return found["time"], recorded[0], found[recorded[0]]
+        raise InputError(
+            f"{source}: needs exactly one of depth, velocity, acceleration columns (or ax, ay, az); found {what}"
+        )
+    if axes:
+        return found["time"], "acceleration", [found[a] for a in AXES]
+    return found["time"], recorded[0], [found[recorded[0]]]
 
 
 def read_telemetry(path: str | Path) -> Record:
@@ -101,28 +114,33 @@ def read_telemetry(path: str | Path) -> Record:
         names = list(frame.columns)
         units = [None] * len(names)
         raw = {c: frame[c].to_numpy() for c in names}
-    (time_header, time_unit), quantity, (value_header, value_unit) = _columns(names, units, source)
+    (time_header, time_unit), quantity, value_columns = _columns(names, units, source)
     times = pd.to_numeric(pd.Series(raw[time_header]), errors="coerce").to_numpy(float)
-    values = pd.to_numeric(pd.Series(raw[value_header]), errors="coerce").to_numpy(float)
+    columns = [pd.to_numeric(pd.Series(raw[h]), errors="coerce").to_numpy(float) for h, _ in value_columns]
     if times.size == 0:
         raise InputError(f"{source}: no data rows")
-    good = np.isfinite(times) & np.isfinite(values)
+    good = np.isfinite(times) & np.all([np.isfinite(c) for c in columns], axis=0)
     times = (times[good] * time_unit).to_value(u.s)
-    values = u.Quantity(values[good], value_unit).to_value(QUANTITY_UNITS[quantity])
+    si = [u.Quantity(c[good], unit).to_value(QUANTITY_UNITS[quantity]) for c, (_, unit) in zip(columns, value_columns, strict=True)]
+    value_header = value_columns[0][0]
+    notes: tuple[str, ...] = ()
+    if len(si) == 3:  # a three-axis accelerometer: the component along the motion
+        from .instrument import along_motion
+
+        for header, values in zip((h for h, _ in value_columns), si, strict=True):
+            _check_limits(source, np.flatnonzero(good) + 1, "acceleration", header, values)
+        try:
+            values, note = along_motion(np.column_stack(si))
+        except InputError as error:
+            raise InputError(f"{source}: {error}") from None
+        notes = (note,)
+    else:
+        values = si[0]
     if times.size == 0:
         raise InputError(f"{source}: every row has a NaN, infinite or non-numeric value")
     rows = np.flatnonzero(good) + 1  # 1-based data rows of the kept samples
-    for name, header, array, unit in (
-        ("time", time_header, times, "s"),
-        (quantity, value_header, values, f"{QUANTITY_UNITS[quantity]:s}"),
-    ):
-        beyond = np.flatnonzero(np.abs(array) > RECORD_LIMITS[name])
-        if beyond.size:
-            i = int(beyond[0])
-            raise InputError(
-                f"{source}: row {rows[i]}, column '{header}': {array[i]:g} {unit} is beyond the +-{RECORD_LIMITS[name]:g} "
-                f"{unit} a {name} record may hold (wrong unit in the header?)"
-            )
+    _check_limits(source, rows, "time", time_header, times)
+    _check_limits(source, rows, quantity, value_header, values)
     steps = np.diff(times)
     if np.any(steps == 0):
         i = int(np.flatnonzero(steps == 0)[0])
@@ -133,4 +151,16 @@ def read_telemetry(path: str | Path) -> Record:
             f"{source}: times not sorted: row {rows[i + 1]} ({times[i + 1]:g} s) comes after "
             f"row {rows[i]} ({times[i]:g} s)"
         )
-    return Record(source, quantity, times, values, int((~good).sum()))
+    return Record(source, quantity, times, values, int((~good).sum()), notes)
+
+
+def _check_limits(source, rows, name, header, array) -> None:
+    """:class:`InputError` naming the row and column of the first value beyond RECORD_LIMITS[name]."""
+    unit = "s" if name == "time" else f"{QUANTITY_UNITS[name]:s}"
+    beyond = np.flatnonzero(np.abs(array) > RECORD_LIMITS[name])
+    if beyond.size:
+        i = int(beyond[0])
+        raise InputError(
+            f"{source}: row {rows[i]}, column '{header}': {array[i]:g} {unit} is beyond the +-{RECORD_LIMITS[name]:g} "
+            f"{unit} a {name} record may hold (wrong unit in the header?)"
+        )
