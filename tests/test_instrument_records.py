@@ -164,3 +164,39 @@ def test_specific_force_is_told_from_free_fall_and_rest(drop):
     with pytest.raises(touchdown.exceptions.InputError, match="cannot tell accelerometer readings"):
         specific_force(low, 1e-4, None)
     assert specific_force(low, 1e-4, True) == (True, "")
+
+
+def test_noise_that_hides_the_contact_gives_unidentifiable_with_the_numbers(drop, tmp_path, capsys):
+    """The issue's last bullet: with the contact speed given, a record whose noise hides the deceleration is
+    'unidentifiable' with its signal and noise, not 'the record never shows contact'. The contact finder itself
+    raises HiddenSignal with the numbers; the inversion turns it into the result."""
+    from touchdown.cli import main
+
+    t, a = _acceleration_record(drop, 0.5, noise=5000.0)
+    result = _invert(Record("noisy", "acceleration", t, a, 0), accelerometer=False)
+    assert result.strength.regime == "unidentifiable" and result.fit is None
+    assert "largest departure" in result.strength.reason and "noise" in result.strength.reason
+    with pytest.raises(touchdown.exceptions.HiddenSignal, match="never shows contact") as raised:
+        detect_contact(Record("noisy", "acceleration", t, a, 0), 9.8, impact_speed=SPEED)
+    assert raised.value.noise > 1000 and raised.value.signal < 5 * raised.value.noise
+    path = tmp_path / "noisy.csv"
+    path.write_text("time [s],acceleration [m/s2]\n" + "\n".join(f"{x},{y}" for x, y in zip(t, a, strict=True)))
+    code = main(["invert", str(path), "--probe", "okubo2022_sphere", "--body", "earth_lab", "--regolith", "wet",
+                 "--impact-speed", "2.5 m/s", "--kinematic", "--json"])
+    out = capsys.readouterr().out
+    assert code == 0 and '"regime": "unidentifiable"' in out and '"k": null' in out
+
+
+def test_noise_that_hides_the_depth_drag_says_by_how_much(drop):
+    """A 2 kHz camera with 1 mm of noise sees the contact but not the depth drag: the reason gives the signal of
+    halving k against the noise (SNR about 1, where 5 is needed); a 30 um camera at 12 kHz resolves it."""
+    coarse = touchdown.simulate(drop, rate="2 kHz", noise="1 mm", pre_contact="3 ms", seed=2).record()
+    fine = touchdown.simulate(drop, rate="12 kHz", noise="30 um", pre_contact="3 ms", seed=2).record()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        hidden = touchdown.invert(coarse, probe="okubo2022_sphere", body="earth_lab", regolith="wet", seed=1)
+        seen = touchdown.invert(fine, probe="okubo2022_sphere", body="earth_lab", regolith="wet", seed=1)
+    assert hidden.strength.regime == "unidentifiable" and hidden.depth_drag.snr < 5
+    assert "halving k moves the record by" in hidden.strength.reason and "SNR" in hidden.strength.reason
+    assert seen.strength.regime == "fracture" and seen.depth_drag.snr > 20
+    assert seen.to_dict()["depth_drag_signal"]["snr"] == pytest.approx(seen.depth_drag.snr)

@@ -19,6 +19,15 @@ class QuantityFormatError(InputError):
     """A string that is not a number with a unit of the right dimension (a usage error: exit code 2)."""
 
 
+class HiddenSignal(InputError):
+    """A readable record whose signal (the contact, or the depth drag) does not stand out of its noise; ``signal``
+    and ``noise`` are in the record's SI unit."""
+
+    def __init__(self, message: str, signal: float, noise: float):
+        super().__init__(message)
+        self.signal, self.noise = signal, noise
+
+
 class CatalogError(TouchdownError):
     """A catalogue that cannot be read, or is malformed; the message names file, row and column."""
 

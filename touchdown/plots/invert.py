@@ -4,14 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..exceptions import InputError
 from ..kernels.trajectory import sample_motion
 from ..workflows.invert.fitting import kinematics, model_quantity
 from ._figure import subplots
 
 
 def plot_inversion(inversion):
-    """A three-panel matplotlib Figure of ``inversion`` (a :class:`~touchdown.workflows.invert.inversion.Inversion`)."""
+    """A three-panel matplotlib Figure of ``inversion`` (a :class:`~touchdown.workflows.invert.inversion.Inversion`);
+    :class:`InputError` when it has no fit (a record whose noise hides the contact)."""
     record, contact, fit, scene = inversion.record, inversion.contact, inversion.fit, inversion.scene
+    if fit is None:
+        raise InputError(f"nothing to plot: no fit ({inversion.strength.reason})")
     mass, gravity, accelerometer = scene.mass, scene.gravity, inversion.accelerometer
     window = (record.time >= contact.time) & (record.time <= contact.stop_time)
     dense = np.linspace(contact.time, contact.stop_time, 400)

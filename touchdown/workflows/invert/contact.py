@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import cumulative_trapezoid
 
-from ...exceptions import InputError
+from ...exceptions import HiddenSignal, InputError
 from .telemetry import Record
 
 #: A departure from free fall must exceed this many noise sigmas, on this many consecutive samples.
@@ -246,7 +246,16 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
     else:
         j = _first_departure(kinematic - g, sigma)
         if j is None:
-            raise InputError(f"{record.source}: the record never shows contact (acceleration stays at free fall)")
+            away = np.abs(kinematic - g)  # the departure held over DEPARTURE_SAMPLES samples, as detection needs
+            held = np.min(np.lib.stride_tricks.sliding_window_view(away, DEPARTURE_SAMPLES), axis=1)
+            largest = float(np.max(held)) if held.size else 0.0
+            raise HiddenSignal(
+                f"{record.source}: the record never shows contact: its acceleration never leaves free fall by more "
+                f"than {DEPARTURE_SIGMAS:g} noise sigmas on {DEPARTURE_SAMPLES} samples (largest departure held "
+                f"over {DEPARTURE_SAMPLES} samples {largest:.3g} m/s2, noise {sigma:.3g} m/s2)",
+                largest,
+                sigma,
+            )
         if j == 0:
             tc, how = float(t[0]), "no free-fall segment: the first sample is taken as contact"
         else:
@@ -267,11 +276,13 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
         a = raw - (bias + drift * (ts - ts[-1]))
         # the first sample is already (ts[0] - tc) into the penetration, at about its own deceleration
         v = impact_speed + a[0] * (ts[0] - tc) + cumulative_trapezoid(a, ts, initial=0.0)
-        rest_sigma = _noise(a[-head:])
-        off_rest = np.flatnonzero(np.abs(a) > DEPARTURE_SIGMAS * max(rest_sigma, sigma, 1e-300))
-        if not (off_rest.size > 0 and off_rest[-1] < a.size - DEPARTURE_SAMPLES):  # no resting tail at this zero
+        rest_sigma = _noise(a[-max(head, a.size // 5) :])  # over the last fifth: a few samples' estimate scatters
+        off = np.abs(a) > DEPARTURE_SIGMAS * max(rest_sigma, sigma, 1e-300)
+        # the last run of DEPARTURE_SAMPLES samples off rest ends at the stop (a lone noise sample is no motion)
+        runs = np.flatnonzero(np.convolve(off, np.ones(DEPARTURE_SAMPLES, int), "valid") == DEPARTURE_SAMPLES)
+        if not (runs.size > 0 and runs[-1] + DEPARTURE_SAMPLES - 1 < a.size - DEPARTURE_SAMPLES):  # no resting tail
             continue
-        last = int(off_rest[-1])
+        last = int(runs[-1]) + DEPARTURE_SAMPLES - 1
         stop = 0.5 * float(ts[last] + ts[last + 1])
         step = float(ts[last + 1] - ts[last])
         tolerance = speed_tolerance(a[0], a[last], step, max(rest_sigma, sigma), last + 1)

@@ -7,14 +7,14 @@ from dataclasses import dataclass, replace
 import astropy.units as u
 import numpy as np
 
-from ...exceptions import InputError
+from ...exceptions import HiddenSignal, InputError
 from ...kernels import scaling
 from ...physics.constants import ModelConstants
 from ...physics.validation import check_representable, to_si
 from ..common.montecarlo import check_draws
 from ..common.scene import Scene
 from .contact import Contact, FreeFall, detect_contact, free_fall
-from .fitting import FITTERS, METHODS, Bootstrap, Fit, residual_bootstrap
+from .fitting import FITTERS, METHODS, Bootstrap, Fit, model_quantity, penetration_window, residual_bootstrap
 from .instrument import correct, specific_force
 from .strength import StrengthEstimate, invert_strength
 from .telemetry import Record
@@ -40,13 +40,60 @@ AUTO = {
 }
 
 
+#: A depth drag whose halving moves the record by less than this many noise sigmas (over the penetration, in
+#: quadrature: sqrt(N) rms / sigma) cannot give k to a factor 2, let alone the grain strength.
+DEPTH_DRAG_SNR = 5.0
+
+
+@dataclass(frozen=True)
+class DepthDragSignal:
+    """How far the depth drag stands out of a record's noise: the rms change of the recorded quantity over the
+    penetration when k is halved (``signal``, SI unit of the record), the rms of the record about the fitted model
+    (``noise``, same unit), and the signal-to-noise ratio of that change over the N samples, sqrt(N) signal / noise."""
+
+    signal: float
+    noise: float
+    snr: float
+
+    def describe(self) -> str:
+        verdict = "resolves" if self.snr >= DEPTH_DRAG_SNR else "does not resolve"
+        return (
+            f"halving k moves the record by {self.signal:.3g} rms against {self.noise:.3g} of noise: SNR "
+            f"{self.snr:.3g} (the record {verdict} k to a factor 2; needs {DEPTH_DRAG_SNR:g})"
+        )
+
+    def to_dict(self, unit: str) -> dict:
+        return {
+            "signal": {"value": self.signal, "unit": unit},
+            "noise": {"value": self.noise, "unit": unit},
+            "snr": self.snr,
+            "needed": DEPTH_DRAG_SNR,
+        }
+
+
+def depth_drag_signal(record, contact, mass, gravity, accelerometer, fit, bulk=None) -> DepthDragSignal | None:
+    """The :class:`DepthDragSignal` of a fit (None when k is not positive and finite)."""
+    if not (np.isfinite(fit.k) and fit.k > 0 and np.isfinite(fit.d1) and fit.d1 > 0):
+        return None
+    window = penetration_window(record, contact)
+    times = record.time[window]
+    full = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times, bulk)
+    half = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, 0.5 * fit.k, times, bulk)
+    signal = float(np.sqrt(np.mean((full - half) ** 2)))
+    noise = float(np.sqrt(np.mean((record.values[window] - full) ** 2)))  # in the record's unit, whatever the method
+    snr = float(np.sqrt(times.size) * signal / noise) if noise > 0 else float("inf")
+    return DepthDragSignal(signal, noise, snr)
+
+
 @dataclass(frozen=True)
 class Inversion:
-    """Fitted d1 and k, the grain strength they imply, the contact found, and warnings."""
+    """Fitted d1 and k, the grain strength they imply, the contact found, and warnings. ``fit`` and ``contact`` are
+    None when the record's noise hides the contact (regime unidentifiable, with the signal and noise in the
+    reason)."""
 
-    fit: Fit
+    fit: Fit | None
     method_reason: str
-    contact: Contact
+    contact: Contact | None
     strength: StrengthEstimate
     d1_consistency: float | None  # (mu rho_g) implied by d1 over the regolith's, with the model's d1 factor
     record: Record
@@ -57,9 +104,19 @@ class Inversion:
     free_fall: FreeFall | None = None
     bulk: tuple[float, float] | None = None  # (p_b [Pa], D [m]) of the bulk-strength model, subtracted in the fit
     model: str = ""  # the model's label, with its gravity option: what the strength means depends on it
+    depth_drag: DepthDragSignal | None = None  # how far the depth drag stands out of the record's noise
 
     def to_dict(self) -> dict:
         unit = {"depth": "m", "velocity": "m / s", "acceleration": "m / s2"}[self.record.quantity]
+        if self.fit is None:
+            return {
+                "regime": self.strength.regime,
+                "grain_strength": {"reason": self.strength.reason},
+                "d1": None,
+                "k": None,
+                "model": self.model,
+                "warnings": list(self.warnings),
+            }
         out = {
             "d1": {"value": self.fit.d1, "unit": "m", "stderr": self.fit.d1_stderr},
             "k": {"value": self.fit.k, "unit": "kg / s2", "stderr": self.fit.k_stderr},
@@ -75,6 +132,7 @@ class Inversion:
             "model": self.model,
             "bulk_strength": None if self.bulk is None else {"value": self.bulk[0], "unit": "Pa"},
             "fit": self.fit.to_dict(),
+            "depth_drag_signal": None if self.depth_drag is None else self.depth_drag.to_dict(unit),
             "dropped_rows": self.record.dropped,
             "free_fall_acceleration": None if self.free_fall is None else self.free_fall.to_dict(),
             "warnings": list(self.warnings),
@@ -92,6 +150,15 @@ class Inversion:
 
     def report(self) -> str:
         f, s = self.fit, self.strength
+        if f is None:
+            return "\n".join(
+                [
+                    f"touchdown inversion of {self.record.source} ({self.record.quantity}, {self.record.time.size} samples)",
+                    f"  model              {self.model}",
+                    f"  grain strength     unidentifiable: {s.reason}",
+                    *(f"  warning: {w}" for w in self.warnings),
+                ]
+            )
         lines = [
             f"touchdown inversion of {self.record.source} ({self.record.quantity}, {self.record.time.size} samples)",
             f"  contact            t = {self.contact.time:.6g} s, v0 = {self.contact.speed:.4g} m/s ({self.contact.how})",
@@ -103,6 +170,8 @@ class Inversion:
             f"  k                  {f.k:.4g} +- {f.k_stderr:.2g} kg/s2 (correlation {f.correlation:+.2f})",
             f"  fit rms            {f.rms:.3g} (record units, SI) over {f.samples} samples",
         ]
+        if self.depth_drag is not None:
+            lines.append(f"  depth drag         {self.depth_drag.describe()}")
         if self.bootstrap is not None:
             b = self.bootstrap
             lines.append(
@@ -178,7 +247,15 @@ def invert(
     if impact_speed is not None:
         to_si("impact_speed", impact_speed, u.m / u.s)  # > 0: the probe moves at contact
         check_representable("contact_speed", impact_speed)
-    contact = detect_contact(record, scene.gravity, accelerometer, impact_time, impact_speed, checked)
+    try:
+        contact = detect_contact(record, scene.gravity, accelerometer, impact_time, impact_speed, checked)
+    except HiddenSignal as hidden:
+        if impact_speed is None and impact_time is None:
+            raise
+        # a readable record, the contact given in part: what it shows is that the noise hides the motion
+        reason = f"{hidden} (the contact speed or time was given)"
+        return Inversion(None, "", None, StrengthEstimate("unidentifiable", reason=reason), None, record,
+                         tuple(notes), scene, bool(accelerometer), model=model.label)
     if contact.bias or contact.drift:  # the sensor's zero, found at the rest after the stop
         record = replace(record, values=record.values - contact.zero(record.time))
     if method == "auto":
@@ -222,6 +299,9 @@ def invert(
         )
         k_stderr = max(k_stderr, resampled.k_stderr)
     strength = invert_strength(scene, model, fit.k, k_stderr, samples=samples, seed=seed)
+    signal = depth_drag_signal(record, contact, scene.mass, scene.gravity, accelerometer, fit, bulk)
+    if strength.regime == "unidentifiable" and signal is not None:
+        strength = replace(strength, reason=f"{strength.reason}; {signal.describe()}")
     consistency = None
     if fit.d1 > 0 and scene.friction is not None:
         # d1 = f d1s with d1s proportional to 1/(mu rho_g): d1s at mu = rho_g = 1 over d1 is the implied product
@@ -250,4 +330,5 @@ def invert(
         fall,
         bulk,
         model.label,
+        signal,
     )
