@@ -98,7 +98,8 @@ def test_free_fall_is_measured_and_checked_against_the_given_gravity(catalog, mo
     assert fall.samples == 240 and fall.acceleration == pytest.approx(9.80665, abs=4 * fall.stderr)
     inversion = invert(record, scene, model, seed=1)
     assert not [w for w in inversion.warnings if "falls at" in w]
-    assert inversion.to_dict()["free_fall_acceleration"]["samples"] == 240
+    # the contact time refined by the free-fall fit lands a hair after the sample at t = 0 (z = 0): it counts too
+    assert inversion.to_dict()["free_fall_acceleration"]["samples"] == 241
     at_ryugu = build_scene(
         catalog, probe="okubo2022_sphere", regolith="wet", body="ryugu", contact_speed=1.77 * u.m / u.s
     )

@@ -200,3 +200,15 @@ def test_noise_that_hides_the_depth_drag_says_by_how_much(drop):
     assert "halving k moves the record by" in hidden.strength.reason and "SNR" in hidden.strength.reason
     assert seen.strength.regime == "fracture" and seen.depth_drag.snr > 20
     assert seen.to_dict()["depth_drag_signal"]["snr"] == pytest.approx(seen.depth_drag.snr)
+
+
+def test_the_contact_is_not_found_in_the_free_fall_of_noisy_records(drop):
+    """Regression: the contact's noise estimate came from 8 samples, scattered by a factor 2, and a low estimate put
+    'contact' inside the free fall (4 of 60 seeded records, then refused by the stop check). Over 200 seeds none."""
+    m, d1, k, g, v0 = drop.kernel_inputs
+    times = (np.arange(-60, int(drop.t_stop.value * RATE * 1.3)) + 0.5) / RATE
+    clean = sample_motion(m, d1, k, g, v0, times)[2]
+    for seed in range(200):
+        a = clean + np.random.default_rng(seed).normal(0.0, NOISE, times.size)
+        contact = detect_contact(Record("seeded", "acceleration", times, a, 0), g, False, None, v0)
+        assert abs(contact.time) <= 0.5 / RATE and contact.stopped

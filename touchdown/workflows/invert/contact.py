@@ -32,6 +32,7 @@ class Contact:
     stop_time: float
     stop_how: str
     stopped: bool = True  # False: the record ends before the stop, and stop_time is its last sample
+    depth_offset: float = 0.0  # a depth record's value at contact: 0 when the record crosses the surface z = 0
     bias: float = 0.0  # an acceleration record's zero at stop_time, from its rest after the stop [m/s2]
     drift: float = 0.0  # and its slope over the record [m/s3]
 
@@ -161,17 +162,26 @@ def detect_contact(
             dt = t[before] - tc
             design = np.column_stack([np.ones_like(dt), dt])
             (z_c, speed), *_ = np.linalg.lstsq(design, y[before] - 0.5 * g * dt**2, rcond=None)
+            if impact_time is None and speed > 0:
+                # the fitted fall crosses z = 0 at tc - z_c/v_c (to first order): a contact time from every free-fall
+                # sample, not from the two around the crossing (their noise moved it by sigma_z/v0)
+                shift = -z_c / speed
+                if abs(shift) < float(np.median(np.diff(t))):
+                    tc += shift
+                    speed += g * shift
+                    how += "; contact time refined by the free-fall fit"
             how += f"; speed from a free-fall fit of {int(before.sum())} samples before contact"
         else:
             raise InputError(
                 f"{record.source}: no samples before contact to measure the contact speed: give `impact_speed`"
             )
+        # a record that crosses z = 0 is referenced to the surface; else its depth at contact is the reference
+        offset = 0.0 if np.any(y < 0) and np.any(y >= 0) else float(np.interp(tc, t, y))
         i_max = int(np.argmax(y))
         if i_max >= y.size - DEPARTURE_SAMPLES and y.size > DEPARTURE_SAMPLES and _still_rising(y):
-            return Contact(
-                float(tc), float(speed), how, float(t[-1]), "the record ends before the stop (depth still rising)", False
-            )
-        return Contact(float(tc), float(speed), how, float(t[i_max]), "maximum depth")
+            cut = "the record ends before the stop (depth still rising)"
+            return Contact(float(tc), float(speed), how, float(t[-1]), cut, False, offset)
+        return Contact(float(tc), float(speed), how, float(t[i_max]), "maximum depth", True, offset)
 
     if record.quantity == "velocity":
         if impact_time is not None:
@@ -240,7 +250,9 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
     t = record.time
     kinematic = record.values + (g if accelerometer else 0.0)
     head = _head(t.size)
-    sigma = _noise(kinematic[:head])
+    # the noise over the first fifth: from 8 samples it scatters by a factor 2, and a 5-sigma threshold set by a low
+    # estimate finds 'contact' in the free fall (the median of second differences ignores the jumps in the fifth)
+    sigma = _noise(kinematic[: max(head, t.size // 5)])
     if impact_time is not None:
         tc, how = impact_time, "given (impact time)"
     else:
@@ -293,14 +305,15 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
         )
         if not checked:
             stop_how = "the acceleration returns to rest (the speed is not checked: clipped samples)" + zero_text
-            return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias, drift)
+            return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias=bias, drift=drift)
         if abs(left) <= tolerance:
             stop_how = (
                 f"the acceleration returns to rest between two samples (the integrated speed there, {left:.2g} m/s, "
                 f"is within the {tolerance:.2g} m/s that sampling and noise allow){zero_text}"
             )
             # the zero at stop_time, as Contact.zero expects
-            return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias + drift * (stop - ts[-1]), drift)
+            zero_at_stop = bias + drift * (stop - ts[-1])
+            return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias=zero_at_stop, drift=drift)
         if bias == drift == 0.0:  # a rest at the true zero that the speed disagrees with: a wrong input
             refused = (ts[last], left, tolerance)
         # a flat tail that is not a rest at its own level either: the record may end in motion
