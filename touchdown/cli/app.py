@@ -50,6 +50,7 @@ COMMANDS = {
     "predict": "Predict how a probe penetrates a body's surface (with no options: MASCOT on Ryugu).",
     "simulate": "Write synthetic probe telemetry (time and one recorded quantity) from the forward model.",
     "invert": "Fit a recorded touchdown for d1 and k and read off the strength of the regolith grains.",
+    "requirement": "Can this sensor tell the regolith's grain strength? Expected intervals and the sensor a target needs.",
     "trade": "Trade table of predicted penetration over bodies x probes x regolith x speeds, with optional envelope.",
     "catalog": "List, show and validate the regolith, body and probe catalogues.",
     "calibrate": "Refit C, alpha, the rigid plateau R and the d1 factor; bootstrap intervals; leave-one-material-out "
@@ -58,7 +59,7 @@ COMMANDS = {
     "bench": "Benchmark the forward methods (kernel, naive closed form, brentq, solve_ivp) and the inverse fits.",
 }
 #: The commands that run the compiled kernels (a first run compiles them).
-KERNEL_COMMANDS = ("predict", "simulate", "invert", "trade", "calibrate", "reproduce", "bench")
+KERNEL_COMMANDS = ("predict", "simulate", "invert", "requirement", "trade", "calibrate", "reproduce", "bench")
 
 
 def _listed(*args, **kwargs):  # a command as the top-level help lists it; never run (a named command is imported)

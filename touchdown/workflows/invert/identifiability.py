@@ -1,14 +1,14 @@
 """How well a sensor can resolve a scene's drag parameters: the Fisher information of (ln d1, ln k) and the
-Cramer-Rao bound, from the exact kernel's trajectory (issue 14, section 2).
+precision the inversion reaches with it (issue 14, section 2).
 
 A sensor samples one quantity (a camera the depth, an accelerometer the acceleration) at ``rate`` with white noise
-``noise`` from contact to the stop, or for ``duration``. The Fisher information of the parameters p = (ln d1, ln k)
-is F = J^T J / sigma^2, with J the derivatives of the sampled quantity: central differences of the exact trajectory
+``noise``. With the contact held, the Fisher information of p = (ln d1, ln k) is F = J^T J / sigma^2, J the
+derivatives of the sampled quantity: central differences of the exact trajectory
 (:func:`touchdown.kernels.trajectory.sample_motion`, exact to rounding) with a relative step of DERIVATIVE_STEP, not
-differences of an ODE solve. A sensor bias is an unknown constant (a nuisance parameter with its own column of J).
-The Cramer-Rao bound cov = F^-1 is the smallest covariance an unbiased estimator reaches; the trajectory fit, a least
-squares on white noise, reaches it for large records (tests/test_identifiability.py checks it against seeded
-inversions).
+differences of an ODE solve; F^-1 is the Cramer-Rao bound of that fit. The inversion first finds the contact from
+the same record (:func:`expected_precision`), and the contact's own error, carried through the fit, is added: the
+result is the precision of the inversion as it runs, checked against seeded inversions in
+tests/test_identifiability.py (within 30 %, at 1 g and at low gravity).
 """
 
 from __future__ import annotations
@@ -25,6 +25,8 @@ from ...kernels.trajectory import sample_motion
 #: derivative's error is about 1e-15/h + h^2 (the third derivative is of order 1): 1e-5 leaves about 1e-10.
 DERIVATIVE_STEP = 1e-5
 SENSORS = {"camera": "depth", "accelerometer": "acceleration"}
+#: Frames of free fall a record holds before contact unless told (a camera's contact speed is fitted on them).
+PRE_CONTACT_FRAMES = 10
 #: Most samples a design may ask for (as simulate's MAX_SAMPLES).
 MAX_SAMPLES = 10_000_000
 
@@ -40,7 +42,8 @@ class Sensor:
     noise: float
     bias: bool = False
     duration: float | None = None
-    pre_contact: float = 0.003  # free fall recorded before contact [s], from which a camera's contact is measured
+    pre_contact: float | None = None  # free fall recorded before contact [s] (a camera's contact comes from it);
+    # None: PRE_CONTACT_FRAMES frames
 
     def __post_init__(self):
         if self.kind not in SENSORS:
@@ -51,6 +54,13 @@ class Sensor:
                 raise InputError(f"`{name}` must be positive and finite, got {value}")
         if self.duration is not None and not (math.isfinite(self.duration) and self.duration > 0):
             raise InputError(f"`duration` must be positive and finite, got {self.duration}")
+        if self.pre_contact is not None and not (math.isfinite(self.pre_contact) and self.pre_contact >= 0):
+            raise InputError(f"`pre_contact` must be >= 0 and finite, got {self.pre_contact}")
+
+    @property
+    def free_fall(self) -> float:
+        """The free fall recorded before contact [s]."""
+        return PRE_CONTACT_FRAMES / self.rate if self.pre_contact is None else self.pre_contact
 
     @property
     def quantity(self) -> str:
@@ -58,9 +68,11 @@ class Sensor:
 
 
 @dataclass(frozen=True)
-class Bound:
-    """The Cramer-Rao bound of (ln d1, ln k): standard deviations, correlation, the samples it rests on, and how
-    much of the recorded signal each drag term makes (rms change of the record when d1 or k is halved)."""
+class Precision:
+    """The expected precision of an inversion: standard deviations of ln d1 and ln k, their correlation, the samples
+    of the penetration, how much of the record each drag term makes (rms change when d1 or k is halved, in the
+    record's SI unit), and the variance of ln k split into the part that scales as noise^2/rate (``noise_part``)
+    and the part set by the sampling interval alone (``timing_part``, as 1/rate^2: an accelerometer's contact)."""
 
     sigma_ln_d1: float
     sigma_ln_k: float
@@ -68,6 +80,12 @@ class Bound:
     samples: int
     d1_signal: float
     k_signal: float
+    noise_part: float
+    timing_part: float
+
+    def sigma_ln_k_at(self, rate_factor: float, noise_factor: float) -> float:
+        """sigma of ln k with the rate and the noise scaled by these factors (white noise, even sampling)."""
+        return math.sqrt(self.noise_part * noise_factor**2 / rate_factor + self.timing_part / rate_factor**2)
 
     def to_dict(self) -> dict:
         return {
@@ -80,25 +98,47 @@ class Bound:
         }
 
 
-def sample_times(t_stop: float, sensor: Sensor, before: bool = False) -> np.ndarray:
-    """The sensor's sample times from contact [s], half a step off it (an unaligned clock), to the stop or for the
-    sensor's duration; ``before`` adds the free fall of ``pre_contact``."""
-    end = t_stop if sensor.duration is None else min(sensor.duration, t_stop)
-    count = math.floor(end * sensor.rate - 0.5) + 1
-    first = -math.floor(sensor.pre_contact * sensor.rate) if before else 0
-    if count - first > MAX_SAMPLES:
-        raise InputError(f"rate x duration gives {count - first:.3g} samples; at most {MAX_SAMPLES:.0e}")
-    return (np.arange(first, max(count, 0)) + 0.5) / sensor.rate
+#: A camera's record runs this share of the stopping time past the stop unless a duration is given (as simulate's
+#: records do): the trajectory fit of a depth record reads the rest after the stop too.
+CAMERA_REST_SHARE = 0.1
 
 
-def cramer_rao(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sensor, bulk=()) -> Bound:
-    """The :class:`Bound` of a scene (SI, the kernel's inputs and its stopping time) for ``sensor``.
+def _covariance(jacobian: np.ndarray) -> np.ndarray:
+    """(J^T J)^-1 from the singular values of J; a direction below 1e-12 of the largest singular value is
+    unconstrained (infinite variance)."""
+    _, singular, directions = np.linalg.svd(jacobian, full_matrices=False)
+    covariance = np.zeros((jacobian.shape[1],) * 2)
+    for value, direction in zip(singular, directions, strict=True):
+        outer = np.outer(direction, direction)
+        if value > 1e-12 * singular.max():
+            covariance += outer / value**2
+        else:
+            covariance += np.where(outer == 0.0, 0.0, np.inf)
+    return covariance
 
-    Raises :class:`InputError` when the sensor takes fewer than 3 samples of the penetration. Directions the record
-    does not constrain (a singular value of J below 1e-12 of the largest) have an infinite bound."""
+
+def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sensor, bulk=()) -> Precision:
+    """The :class:`Precision` of an inversion of a scene (SI, the kernel's inputs and its stopping time) recorded by
+    ``sensor``, as the inversion estimates it: in two stages.
+
+    1. The contact. An accelerometer's is the middle of the sampling interval of its jump (an error uniform over one
+       step, variance dt^2/12); its speed is given. A camera's time and speed come from the free fall it records
+       before contact (least squares of z = v0 (t - t_c) + g (t - t_c)^2/2 with g known).
+    2. The fit of (ln d1, ln k) with the contact held: sigma^2 (J^T J)^-1 over the penetration (for a camera, to the
+       record's end, CAMERA_REST_SHARE past the stop by default), plus the contact's covariance carried through the
+       fit's sensitivity to it, A Sigma_c A^T with A = (J^T J)^-1 J^T J_c.
+
+    J and J_c are central differences of the exact trajectory. Raises :class:`InputError` when the sensor takes
+    fewer than 3 samples of the penetration. An unknown sensor ``bias`` is one more fitted parameter."""
     camera = sensor.kind == "camera"
-    times = sample_times(t_stop, sensor, before=camera)  # a camera's contact comes from its free fall
-    during = times > 0
+    duration = sensor.duration
+    if camera and duration is None:
+        duration = t_stop * (1 + CAMERA_REST_SHARE)
+    end = min(duration, t_stop) if duration is not None and not camera else (duration if camera else t_stop)
+    times = (np.arange(math.floor(end * sensor.rate - 0.5) + 1) + 0.5) / sensor.rate
+    if times.size > MAX_SAMPLES:
+        raise InputError(f"rate x duration gives {times.size:.3g} samples; at most {MAX_SAMPLES:.0e}")
+    during = times <= t_stop
     if during.sum() < 3:
         raise InputError(
             f"the sensor takes {int(during.sum())} sample(s) of a {t_stop:.3g} s penetration: too few for any fit "
@@ -110,30 +150,35 @@ def cramer_rao(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sensor, bulk
         return sample_motion(mass, d1_value, k_value, gravity, speed, times - shift, *bulk)[column]
 
     h = DERIVATIVE_STEP
-    derivative_d1 = (recorded(d1 * math.exp(h), k) - recorded(d1 * math.exp(-h), k)) / (2 * h)
-    derivative_k = (recorded(d1, k * math.exp(h)) - recorded(d1, k * math.exp(-h))) / (2 * h)
-    columns = [derivative_d1, derivative_k]
-    step = h / sensor.rate
-    by_time = (recorded(d1, k, shift=step) - recorded(d1, k, shift=-step)) / (2 * step)
-    if camera:  # the contact time and speed are measured from the same record (its free fall): nuisance parameters
-        dv = h * max(contact_speed, 1e-12)
-        by_speed = (recorded(d1, k, contact_speed + dv) - recorded(d1, k, contact_speed - dv)) / (2 * dv)
-        columns += [by_time, by_speed]
-    if sensor.bias:  # an unknown zero of the sensor (a camera's surface level, an accelerometer's offset)
+    columns = [
+        (recorded(d1 * math.exp(h), k) - recorded(d1 * math.exp(-h), k)) / (2 * h),
+        (recorded(d1, k * math.exp(h)) - recorded(d1, k * math.exp(-h))) / (2 * h),
+    ]
+    if sensor.bias:
         columns.append(np.ones(times.size))
     jacobian = np.column_stack(columns)
-    _, singular, directions = np.linalg.svd(jacobian, full_matrices=False)
-    covariance = np.zeros((jacobian.shape[1],) * 2)
-    for value, direction in zip(singular, directions, strict=True):
-        outer = np.outer(direction, direction)
-        if value > 1e-12 * singular.max():
-            covariance += outer / value**2
-        else:
-            covariance += np.where(outer == 0.0, 0.0, np.inf)
-    covariance *= sensor.noise**2
-    if not camera:  # an accelerometer's contact: the middle of the interval of the jump, off by up to half a step
-        fit_only = np.linalg.pinv(jacobian)[:2]  # (J^T J)^-1 J^T: how the fit moves with the record
-        shift = fit_only @ by_time  # d(ln d1, ln k)/d(contact time)
+    covariance = sensor.noise**2 * _covariance(jacobian)
+    step = h / sensor.rate
+    by_time = (recorded(d1, k, shift=step) - recorded(d1, k, shift=-step)) / (2 * step)
+    sensitivity = np.linalg.pinv(jacobian)[:2]  # (J^T J)^-1 J^T: how the fit moves with the record
+    timing = 0.0
+    if camera:
+        dv = h * max(contact_speed, 1e-12)
+        by_speed = (recorded(d1, k, contact_speed + dv) - recorded(d1, k, contact_speed - dv)) / (2 * dv)
+        fall = -(np.arange(1, math.floor(sensor.free_fall * sensor.rate + 1e-9) + 1) - 0.5) / sensor.rate
+        if fall.size < 2:
+            raise InputError(
+                f"a camera's contact speed comes from its free fall: `pre_contact` = {sensor.free_fall:.3g} s holds "
+                f"{fall.size} frame(s) at {sensor.rate:.3g} Hz; give at least 2"
+            )
+        # z = v0 (t - t_c) + g (t - t_c)^2 / 2 before contact: derivatives in (t_c, v0)
+        contact_jacobian = np.column_stack([-(contact_speed + gravity * fall), fall])
+        contact_covariance = sensor.noise**2 * _covariance(contact_jacobian)
+        shift = sensitivity @ np.column_stack([by_time, by_speed])
+        covariance[:2, :2] += shift @ contact_covariance @ shift.T
+    else:  # an accelerometer's contact: the middle of the interval of the jump, off by up to half a step
+        shift = sensitivity @ by_time
+        timing = float(shift[1] ** 2 / (12.0 * sensor.rate**2))
         covariance[:2, :2] += np.outer(shift, shift) / (12.0 * sensor.rate**2)
     sigma = np.sqrt(np.diag(covariance))
     finite = np.all(np.isfinite(covariance[:2, :2]))
@@ -141,4 +186,7 @@ def cramer_rao(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sensor, bulk
     base = recorded(d1, k)[during]
     d1_signal = float(np.sqrt(np.mean((base - recorded(0.5 * d1, k)[during]) ** 2)))
     k_signal = float(np.sqrt(np.mean((base - recorded(d1, 0.5 * k)[during]) ** 2)))
-    return Bound(float(sigma[0]), float(sigma[1]), correlation, int(during.sum()), d1_signal, k_signal)
+    noise_part = float(sigma[1] ** 2 - timing)
+    return Precision(
+        float(sigma[0]), float(sigma[1]), correlation, int(during.sum()), d1_signal, k_signal, noise_part, timing
+    )
