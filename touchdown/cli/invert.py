@@ -14,7 +14,7 @@ from ..catalogue import load_catalog
 from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_target, write_figure
 from ..workflows.common.scene import SceneRequest, build_scene
-from ..workflows.invert.inversion import invert
+from ..workflows.invert.inversion import invert, invert_joint
 from ..workflows.invert.telemetry import read_telemetry
 from . import scene_options as so
 from .app import app
@@ -34,13 +34,22 @@ from .app import app
     help={"probe": "Probe name (required, or --mass and --diameter).", "body": "Body name (required, or --gravity)."},
 )
 def invert_command(
-    file: Annotated[
-        Path, typer.Argument(help="Telemetry CSV ('time [unit]' and one of depth/velocity/acceleration) or ECSV.")
+    files: Annotated[
+        list[Path],
+        typer.Argument(
+            help="Telemetry CSV ('time [unit]' and one of depth/velocity/acceleration, or ax/ay/az) or ECSV; several "
+            "with --joint."
+        ),
     ],
     scene: SceneRequest,
     impact_speed: Annotated[
-        str | None, typer.Option(help="Speed at contact (required for acceleration records).")
+        str | None,
+        typer.Option(help="Speed at contact (required for acceleration records); with --joint, one per record, comma "
+                     "separated, or one for all."),
     ] = None,
+    joint: Annotated[
+        bool, typer.Option(help="The records share one regolith: one grain strength from all of them.")
+    ] = False,
     impact_time: Annotated[
         str | None, typer.Option(help="Time of contact in the record's clock (else detected).")
     ] = None,
@@ -67,24 +76,37 @@ def invert_command(
     catalog: so.Catalogs = None,
 ):
     """Fit a recorded touchdown for d1 and k and read off the strength of the regolith grains."""
+    if len(files) > 1 and not joint:
+        raise typer.BadParameter(f"{len(files)} records given: add --joint to combine them", param_hint="--joint")
+    if joint and len(files) < 2:
+        raise typer.BadParameter("--joint combines two records or more", param_hint="--joint")
+    if joint and (impact_time is not None or plot is not None):
+        flag = "--impact-time" if impact_time is not None else "--plot"
+        raise typer.BadParameter("applies to one record, not with --joint", param_hint=flag)
     if plot is not None:
         check_target(plot, force)
-    record = read_telemetry(file)
-    speed = parse_quantity(impact_speed, u.m / u.s, "--impact-speed")
-    request = replace(scene, contact_speed=speed if speed is not None else 0.0)  # replaced by the record's
+    records = [read_telemetry(file) for file in files]
+    texts = [] if impact_speed is None else [text.strip() for text in impact_speed.split(",")]
+    if joint and len(texts) not in (0, 1, len(files)):
+        raise typer.BadParameter(f"give one speed per record ({len(files)}) or one for all", param_hint="--impact-speed")
+    speeds = [parse_quantity(text, u.m / u.s, "--impact-speed").value for text in texts]
+    request = replace(scene, contact_speed=speeds[0] if speeds else 0.0)  # replaced by each record's
     scene = build_scene(load_catalog(catalog or []), request, strength_known=False, defaults=False)
+    constants = so.load_model_with(model, gravity_model, gravity_exponent, request.bulk_strength)
+    options = dict(method=method, accelerometer=accelerometer, samples=samples, seed=seed, bootstrap=bootstrap)
+    if joint:
+        per_record = None if not speeds else (speeds * len(files) if len(speeds) == 1 else speeds)
+        result = invert_joint(records, scene, constants, per_record, **options)
+        typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())
+        return
     time = parse_quantity(impact_time, u.s, "--impact-time")
     result = invert(
-        record,
+        records[0],
         scene,
-        so.load_model_with(model, gravity_model, gravity_exponent, request.bulk_strength),
-        method=method,
-        accelerometer=accelerometer,
+        constants,
         impact_time=None if time is None else time.value,
-        impact_speed=None if speed is None else speed.value,
-        samples=samples,
-        seed=seed,
-        bootstrap=bootstrap,
+        impact_speed=speeds[0] if speeds else None,
+        **options,
     )
     if plot is not None:
         from ..plots.invert import plot_inversion

@@ -1,0 +1,212 @@
+"""One grain strength from several records of one regolith (issue 14, section 4): the contacts of a bouncing
+lander, or repeated laboratory drops at different speeds.
+
+Each record is fitted alone for its d1 and k. In the fracture regime each k gives a grain strength,
+
+    ln Y_g,i = ln(p_ref rho_p v_i^2) - ln(k_i / (C k_s,i)) / alpha,
+
+where C, alpha (the model) and k_s,i (through mu, rho_g and g: the regolith and the body) are shared by every
+record. Their uncertainties are therefore drawn once per Monte Carlo draw for all records, and only each record's
+measurement error of ln k_i, sigma_i / alpha in ln Y_g, is independent. Per draw the records are combined by inverse
+variance, and the posterior of ln Y_g is the mixture over draws. The records' agreement depends on alpha alone (C,
+mu, rho_g and g shift every record's ln Y_g alike), so alpha is drawn from its posterior, its prior times the
+likelihood of the agreement exp(-chi^2/2) on a grid: records at several speeds constrain alpha, as k grows as
+v^(2 alpha).
+
+A record whose ln Y_g is more than INCONSISTENT_SIGMAS from the others' combination is inconsistent with one
+regolith: it is reported and left out, not averaged in. Its distance counts its own error and theirs in quadrature,
+under the shared constants with which the records agree best, so that a trend with speed that a shared alpha
+absorbs is no inconsistency. A record in the rigid regime, which bounds the strength only from below, is left out
+too.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...exceptions import InputError
+from ...kernels import scaling
+from ...physics.constants import ModelConstants
+from ...physics.drag import rigid_depth_drag
+from ..common.montecarlo import check_draws, draw
+from ..common.scene import Scene, Spread
+from .strength import UNRESOLVED_SHARE
+
+#: A record this many combined sigmas from the others is inconsistent with one regolith.
+INCONSISTENT_SIGMAS = 3.0
+#: The grid of alpha's posterior: this many points over this many prior sigmas either side.
+ALPHA_GRID = 4001
+ALPHA_SIGMAS = 8.0
+
+
+@dataclass(frozen=True)
+class RecordShare:
+    """One record's part in a joint estimate: its contact speed [m/s], k [kg/s2] and standard error, its own Y_g
+    [Pa] at the nominal constants, how far it lies from the others (z, in combined sigmas), and whether it was used
+    (else why not)."""
+
+    contact_speed: float
+    k: float
+    k_stderr: float
+    grain_strength: float | None
+    z: float | None
+    used: bool
+    reason: str = ""
+
+    def to_dict(self) -> dict:
+        return {
+            "contact_speed": {"value": self.contact_speed, "unit": "m / s"},
+            "k": {"value": self.k, "unit": "kg / s2", "stderr": self.k_stderr},
+            "grain_strength": None if self.grain_strength is None else {"value": self.grain_strength, "unit": "Pa"},
+            "z": self.z,
+            "used": self.used,
+            "reason": self.reason,
+        }
+
+
+@dataclass(frozen=True)
+class JointStrength:
+    """The grain strength of the records together: median and 68/95 % intervals [Pa] (regime fracture), or the
+    reason there is none; each record's share."""
+
+    regime: str
+    median: float | None
+    low68: float | None
+    high68: float | None
+    low95: float | None
+    high95: float | None
+    records: tuple[RecordShare, ...]
+    reason: str = ""
+
+    def to_dict(self) -> dict:
+        return {
+            "regime": self.regime,
+            "median": self.median,
+            "low68": self.low68,
+            "high68": self.high68,
+            "low95": self.low95,
+            "high95": self.high95,
+            "unit": "Pa",
+            "reason": self.reason,
+            "records": [r.to_dict() for r in self.records],
+        }
+
+
+def joint_strength(
+    scene: Scene,
+    model: ModelConstants,
+    contact_speeds,
+    ks,
+    k_stderrs,
+    samples: int = 4000,
+    seed: int | None = None,
+) -> JointStrength:
+    """The grain strength shared by records of ``scene``'s probe, body and regolith with these contact speeds [m/s]
+    and fitted k +- k_stderr [kg/s2] (see the module docstring)."""
+    check_draws(samples)
+    speeds, ks, errors = (np.asarray(a, float) for a in (contact_speeds, ks, k_stderrs))
+    if not (speeds.size == ks.size == errors.size) or speeds.size < 2:
+        raise InputError("a joint strength needs at least two records, each with a contact speed, k and its error")
+    if scene.friction is None or scene.bulk_density is None:
+        raise InputError("a joint strength needs the regolith's friction and bulk density")
+    rng = np.random.default_rng(seed)
+    friction = draw(rng, scene.friction, scene.spreads.get("friction"), samples)
+    bulk_density = draw(rng, scene.bulk_density, scene.spreads.get("bulk_density"), samples)
+    gravity = draw(rng, scene.gravity, scene.spreads.get("gravity"), samples)
+    coefficient, exponent, plateau = (
+        draw(rng, getattr(model, n).value, Spread(sigma=getattr(model, n).sigma), samples)
+        for n in ("strength_coefficient", "strength_exponent", "rigid_ratio")
+    )
+    rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
+    n_exp = model.gravity_exponent.value
+    ks_draws = rigid_depth_drag(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter, n_exp)
+    nominal_ks = float(
+        rigid_depth_drag(scene.friction, scene.bulk_density, rho_p, scene.mass, scene.gravity, scene.diameter, n_exp)
+    )
+    pressure = model.reference_pressure.value * rho_p * speeds**2
+    r0 = model.rigid_ratio.value
+    resolved = (ks > 0) & np.isfinite(ks) & (errors <= UNRESOLVED_SHARE * ks)
+    fractured = resolved & (ks / nominal_ks > r0)
+    safe_k = np.where(resolved, ks, 1.0)
+    # each record's ln Y_g in each draw of the shared constants, and its measurement variance there
+    ratio = safe_k[None, :] / ks_draws[:, None]
+    ln_y = np.log(pressure)[None, :] - np.log(ratio / coefficient[:, None]) / exponent[:, None]
+    var = (errors / safe_k)[None, :] ** 2 / exponent[:, None] ** 2
+    c0, a0 = model.strength_coefficient.value, model.strength_exponent.value
+    nominal_ln_y = np.log(pressure) - np.log(safe_k / (c0 * nominal_ks)) / a0
+    used = fractured.copy()
+    z = np.full(speeds.size, np.nan)
+    for _ in range(speeds.size):  # leave out the worst inconsistent record, then look again
+        if used.sum() < 2:
+            break
+        # judge at the shared constants under which the records in use agree best (a trend with speed that a
+        # shared alpha absorbs is no inconsistency)
+        w = 1 / var[:, used]
+        mean = np.sum(w * ln_y[:, used], axis=1) / w.sum(axis=1)
+        best = int(np.argmin(np.sum(w * (ln_y[:, used] - mean[:, None]) ** 2, axis=1)))
+        for i in np.flatnonzero(fractured):
+            others = used & (np.arange(speeds.size) != i)
+            if not others.any():
+                continue
+            wo = 1 / var[best, others]
+            centre, spread = np.sum(wo * ln_y[best, others]) / wo.sum(), 1 / wo.sum()
+            z[i] = (ln_y[best, i] - centre) / math.sqrt(var[best, i] + spread)
+        candidates = np.flatnonzero(used & (np.abs(np.nan_to_num(z)) > INCONSISTENT_SIGMAS))
+        if candidates.size == 0:
+            break
+        used[candidates[np.argmax(np.abs(z[candidates]))]] = False
+
+    def share(i):
+        if not resolved[i]:
+            reason = f"k = {ks[i]:.3g} +- {errors[i]:.2g} kg/s2 is not resolved"
+        elif not fractured[i]:
+            reason = f"rigid regime (k/k_s = {ks[i] / nominal_ks:.3g}): a lower bound only"
+        elif not used[i]:
+            reason = f"inconsistent with the others: {z[i]:+.2g} sigma from their combination"
+        else:
+            reason = ""
+        strength = float(math.exp(nominal_ln_y[i])) if fractured[i] else None
+        return RecordShare(float(speeds[i]), float(ks[i]), float(errors[i]), strength,
+                           None if not np.isfinite(z[i]) else float(z[i]), bool(used[i]), reason)
+
+    records = tuple(share(i) for i in range(speeds.size))
+    if used.sum() == 0:
+        return JointStrength("unidentifiable", None, None, None, None, None, records,
+                             "no record gives a grain strength (none is resolved in the fracture regime)")
+    # per draw: each used record's ln Y_g with the shared constants, combined by inverse variance
+    chosen = np.flatnonzero(used)
+    ratio, ln_y, var = ratio[:, chosen], ln_y[:, chosen], var[:, chosen]
+    # The records' agreement depends on alpha alone: C, mu, rho_g and g shift every record's ln Y_g alike. So alpha
+    # is drawn from its posterior (prior x likelihood of the agreement, exp(-chi^2/2), on a grid), the others from
+    # their priors: records at several speeds constrain alpha (k grows as v^(2 alpha))
+    a0, a_sigma = model.strength_exponent.value, model.strength_exponent.sigma
+    # ln Y_g,i(alpha) = ln p_i - ln(k_i / (C k_s)) / alpha: the common ln(C k_s) / alpha leaves chi^2 unchanged
+    ln_p, ln_ratio = np.log(pressure[chosen]), np.log(ks[chosen] / nominal_ks)
+    measured = errors[chosen] / ks[chosen]
+    if a_sigma > 0 and chosen.size > 1:
+        grid = a0 + a_sigma * np.linspace(-ALPHA_SIGMAS, ALPHA_SIGMAS, ALPHA_GRID)
+        grid = grid[grid > 0]
+        y = ln_p[None, :] - ln_ratio[None, :] / grid[:, None]
+        w = grid[:, None] ** 2 / measured[None, :] ** 2
+        centre = np.sum(w * y, axis=1) / w.sum(axis=1)
+        chi2 = np.sum(w * (y - centre[:, None]) ** 2, axis=1)
+        log_density = -0.5 * ((grid - a0) / a_sigma) ** 2 - 0.5 * (chi2 - chi2.min())
+        density = np.exp(log_density - log_density.max())
+        cumulative = np.cumsum(density)
+        exponent = np.interp(rng.uniform(0, cumulative[-1], samples), cumulative, grid)
+    ln_y = np.log(pressure[chosen])[None, :] - np.log(ratio / coefficient[:, None]) / exponent[:, None]
+    weights = exponent[:, None] ** 2 / measured[None, :] ** 2
+    mean = np.sum(weights * ln_y, axis=1) / weights.sum(axis=1)
+    spread = np.sqrt(1 / weights.sum(axis=1))
+    posterior = mean + spread * rng.standard_normal(samples)
+    rigid = np.mean(ratio <= plateau[:, None], axis=1) >= 0.5  # draws where most records read rigid
+    if rigid.mean() >= 0.5:
+        return JointStrength("rigid", None, None, None, None, None, records,
+                             "in most draws of the model the records read as rigid grains: a lower bound only")
+    posterior = posterior[~rigid]  # those give no fracture strength
+    levels = np.exp(np.percentile(posterior, [2.5, 16, 50, 84, 97.5]))
+    return JointStrength("fracture", float(levels[2]), float(levels[1]), float(levels[3]), float(levels[0]),
+                         float(levels[4]), records)
