@@ -247,6 +247,8 @@ def phase_time(phase, end, s_zero, shift, has_zero, rtol, work):
     converged); ``work`` is a (6, MAX_PANELS) scratch array."""
     if end <= 0.0:
         return 0.0, True
+    # the same QAG loop as _stop_time.stop_time_scalar, over this module's integrand: a cached numba function cannot
+    # take the integrand as an argument, so the loop is written for each (the rule, kronrod_rule, is shared)
     span = (s_zero if has_zero else end) + shift
     lo, hi, val, err, edges, scratch = work[0], work[1], work[2], work[3], work[4], work[5]
     n = phase_edges(phase, end, s_zero, shift, span, has_zero, edges) - 1

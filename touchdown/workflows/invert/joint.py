@@ -31,9 +31,9 @@ from ...exceptions import InputError
 from ...kernels import scaling
 from ...physics.constants import ModelConstants
 from ...physics.drag import rigid_depth_drag
-from ..common.montecarlo import check_draws, draw
-from ..common.scene import Scene, Spread
-from .strength import UNRESOLVED_SHARE
+from ..common.montecarlo import check_draws
+from ..common.scene import Scene
+from .strength import UNRESOLVED_SHARE, shared_draws
 
 #: A record this many combined sigmas from the others is inconsistent with one regolith.
 INCONSISTENT_SIGMAS = 3.0
@@ -113,16 +113,9 @@ def joint_strength(
     if scene.friction is None or scene.bulk_density is None:
         raise InputError("a joint strength needs the regolith's friction and bulk density")
     rng = np.random.default_rng(seed)
-    friction = draw(rng, scene.friction, scene.spreads.get("friction"), samples)
-    bulk_density = draw(rng, scene.bulk_density, scene.spreads.get("bulk_density"), samples)
-    gravity = draw(rng, scene.gravity, scene.spreads.get("gravity"), samples)
-    coefficient, exponent, plateau = (
-        draw(rng, getattr(model, n).value, Spread(sigma=getattr(model, n).sigma), samples)
-        for n in ("strength_coefficient", "strength_exponent", "rigid_ratio")
-    )
+    ks_draws, coefficient, exponent, plateau = shared_draws(rng, scene, model, samples)
     rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
     n_exp = model.gravity_exponent.value
-    ks_draws = rigid_depth_drag(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter, n_exp)
     nominal_ks = float(
         rigid_depth_drag(scene.friction, scene.bulk_density, rho_p, scene.mass, scene.gravity, scene.diameter, n_exp)
     )

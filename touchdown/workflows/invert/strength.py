@@ -61,6 +61,26 @@ class StrengthEstimate:
         }
 
 
+def shared_draws(rng: np.random.Generator, scene: Scene, model: ModelConstants, samples: int):
+    """Draws of what every record of ``scene`` shares: k_s [kg/s2] (from the regolith's friction and bulk density
+    and the body's gravity, each within its spread, with the model's gravity scaling) and the model's C, alpha and
+    R (within their sigmas). The gravity exponent is drawn last when it has a spread. Returns (k_s, C, alpha, R)."""
+    friction = draw(rng, scene.friction, scene.spreads.get("friction"), samples)
+    bulk_density = draw(rng, scene.bulk_density, scene.spreads.get("bulk_density"), samples)
+    gravity = draw(rng, scene.gravity, scene.spreads.get("gravity"), samples)
+    coefficient, exponent, plateau = (
+        draw(rng, getattr(model, n).value, Spread(sigma=getattr(model, n).sigma), samples)
+        for n in ("strength_coefficient", "strength_exponent", "rigid_ratio")
+    )
+    rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
+    gravity_exponent = model.gravity_exponent.value
+    if model.gravity_exponent.sigma > 0:  # a spread of the gravity scaling widens the strength (drawn last)
+        spread = Spread(sigma=model.gravity_exponent.sigma)
+        gravity_exponent = np.clip(draw(rng, gravity_exponent, spread, samples), 0.0, 1.0)
+    ks = rigid_depth_drag(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter, gravity_exponent)
+    return ks, coefficient, exponent, plateau
+
+
 def invert_strength(
     scene: Scene, model: ModelConstants, k: float, k_stderr: float, samples: int = 4000, seed: int | None = None
 ) -> StrengthEstimate:
@@ -82,19 +102,8 @@ def invert_strength(
         return StrengthEstimate("unidentifiable", reason="no impact pressure at zero contact speed")
     rng = np.random.default_rng(seed)
     k_draws = draw(rng, k, Spread(sigma=k_stderr), samples)
-    friction = draw(rng, scene.friction, scene.spreads.get("friction"), samples)
-    bulk_density = draw(rng, scene.bulk_density, scene.spreads.get("bulk_density"), samples)
-    gravity = draw(rng, scene.gravity, scene.spreads.get("gravity"), samples)
-    coefficient, exponent, plateau = (
-        draw(rng, getattr(model, n).value, Spread(sigma=getattr(model, n).sigma), samples)
-        for n in ("strength_coefficient", "strength_exponent", "rigid_ratio")
-    )
+    ks, coefficient, exponent, plateau = shared_draws(rng, scene, model, samples)
     rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
-    gravity_exponent = model.gravity_exponent.value
-    if model.gravity_exponent.sigma > 0:  # a spread of the gravity scaling widens the strength (drawn last)
-        spread = Spread(sigma=model.gravity_exponent.sigma)
-        gravity_exponent = np.clip(draw(rng, gravity_exponent, spread, samples), 0.0, 1.0)
-    ks = rigid_depth_drag(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter, gravity_exponent)
     ratio = k_draws / ks
     pressure = model.reference_pressure.value * rho_p * scene.contact_speed**2
     crossover = (coefficient / plateau) ** (1 / exponent) * pressure  # Y_g where the law meets the plateau
