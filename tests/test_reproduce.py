@@ -6,7 +6,7 @@ from touchdown.cli import main
 
 
 def test_reproduce_writes_figures_and_table(tmp_path, capsys):
-    assert main(["reproduce", "--out", str(tmp_path), "--bootstrap", "30"]) == 0
+    assert main(["reproduce", "--out", str(tmp_path), "--bootstrap", "30", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     names = ("fig5_zmax.png", "fig7_d1_k.png", "fig8_scaling.png", "table.md", "table.csv", "lowg_trends.png")
     names += ("lowg_touchdowns.png", "lowg_trends.md", "lowg_trends.csv", "lowg_touchdowns.md", "lowg_touchdowns.csv")
@@ -20,3 +20,11 @@ def test_reproduce_writes_figures_and_table(tmp_path, capsys):
     summary = report["summary"]
     assert abs(summary["printed_median_ratio"] - 1) < 0.05
     assert summary["catalogue_rms_log10_fitted_rows"] <= 0.11
+
+
+def test_reproduce_prints_a_short_summary(tmp_path, capsys):
+    """Its normal output is a summary a reader takes in at a glance (JSON only under --json)."""
+    assert main(["reproduce", "--out", str(tmp_path), "--bootstrap", "20"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("touchdown reproduce: 11 files") and "trends met: lithostatic" in out
+    assert "{" not in out and len(out.splitlines()) <= 6

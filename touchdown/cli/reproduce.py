@@ -25,6 +25,7 @@ def reproduce_command(
     seed: Annotated[int, typer.Option(min=0, help="Seed of the bootstrap.")] = 0,
     model: Annotated[Path | None, typer.Option(help="Model-constants file (default: the shipped one).")] = None,
     force: Annotated[bool, typer.Option(help="Overwrite the files of an earlier run in --out.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary, the refit and the files as JSON.")] = False,
 ):
     """Regenerate the seed's Figures 5, 7, 8, its Table 2 comparison, and the low-gravity validation.
 
@@ -44,13 +45,23 @@ def reproduce_command(
     write_text_atomically(out / "lowg_touchdowns.md", low_gravity.touchdowns_markdown() + "\n", force)
     write_text_atomically(out / "lowg_touchdowns.csv", low_gravity.touchdowns.to_csv(index=False), force)
     paths += [out / name for name in tables[2:]]
-    typer.echo(
-        json.dumps(
-            {
-                "summary": result.summary(),
-                "calibration": result.calibration.to_dict(),
-                "files": [str(p) for p in paths] + [str(out / "table.md"), str(out / "table.csv")],
-            },
-            indent=2,
-        )
-    )
+    summary = result.summary()
+    files = [str(p) for p in paths] + [str(out / name) for name in tables[:2]]
+    if as_json:
+        report = {"summary": summary, "calibration": result.calibration.to_dict(), "files": files}
+        typer.echo(json.dumps(report, indent=2))
+        return
+    verdicts = low_gravity.trends[low_gravity.trends["option"] != ""].groupby("option")["verdict"]
+    agrees = {option: int((v == "agrees").sum()) for option, v in verdicts}
+    total = {option: int(v.size) for option, v in verdicts}
+    lines = [
+        f"touchdown reproduce: {len(files)} files in {out}",
+        f"  Table 2            z_max from the printed d1, k: median ratio {summary['printed_median_ratio']:.3f} "
+        f"({summary['printed_min_ratio']:.2f}-{summary['printed_max_ratio']:.2f}); from the grain table: rms "
+        f"{summary['catalogue_rms_log10_all_rows']:.2f} in log10 (fitted rows {summary['catalogue_rms_log10_fitted_rows']:.2f})",
+        f"  refit              cross-validated rms {summary['cross_validated_rms_log10']:.2f} in log10 (calibrate)",
+        "  low gravity        trends met: "
+        + ", ".join(f"{option} {agrees[option]} of {total[option]}" for option in ("lithostatic", "n0", "bulk_strength")),
+        "  (details: table.md, lowg_trends.md, lowg_touchdowns.md; --json for the numbers)",
+    ]
+    typer.echo("\n".join(lines))

@@ -9,6 +9,9 @@ from ..kernels.trajectory import sample_motion
 from ..workflows.invert.fitting import kinematics, model_quantity
 from ._figure import subplots
 
+#: How each recorded quantity is shown: the factor from SI and the unit of the axis.
+_DISPLAY = {"depth": (1e3, "mm"), "velocity": (1.0, "m/s"), "acceleration": (1.0, "m/s$^2$")}
+
 
 def plot_inversion(inversion):
     """A three-panel matplotlib Figure of ``inversion`` (a :class:`~touchdown.workflows.invert.inversion.Inversion`);
@@ -34,14 +37,19 @@ def plot_inversion(inversion):
     def fitted(times):
         return model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times, inversion.bulk)
 
-    axes[1].plot(record.time, record.values, ".", ms=3, label="record")
-    axes[1].plot(dense, fitted(dense), "-", label=f"fit ({fit.method})")
-    axes[1].axvline(contact.time, color="grey", ls="--", lw=1)
-    axes[1].set(xlabel="time [s]", ylabel=f"{record.quantity} [SI]", title="recorded quantity")
+    scale, unit = _DISPLAY[record.quantity]
+    axes[1].plot(record.time, scale * record.values, ".", ms=3, label="record")
+    axes[1].plot(dense, scale * fitted(dense), "-", label=f"fit ({fit.method})")
+    axes[1].axvline(contact.time, color="grey", ls="--", lw=1, label="contact")
+    axes[1].set(xlabel="time [s]", ylabel=f"{record.quantity} [{unit}]", title="recorded quantity")
     axes[1].legend(fontsize=8)
-    axes[2].plot(record.time[window], record.values[window] - fitted(record.time[window]), ".", ms=3)
+    residual = record.values[window] - fitted(record.time[window])
+    axes[2].plot(record.time[window], scale * residual, ".", ms=3, label="record - fit")
     axes[2].axhline(0, color="k", lw=1)
-    axes[2].set(xlabel="time [s]", ylabel="residual [SI]", title=f"residuals (rms {fit.rms:.2g})")
+    axes[2].set(
+        xlabel="time [s]", ylabel=f"residual [{unit}]", title=f"residuals (rms {scale * fit.rms:.2g} {unit})"
+    )
+    axes[2].legend(fontsize=8)
     s = inversion.strength
     label = {
         "fracture": f"Y_g ~ {s.median:.3g} Pa" if s.median else "",

@@ -17,7 +17,8 @@ def _targets(table):
 def plot_reproduction(reproduction) -> dict:
     """The seed's Figures 5, 7 and 8 as matplotlib Figures, by the file names of :data:`FIGURES`."""
     table = reproduction.table
-    colours = dict(zip(_targets(table), colormap("viridis")(np.linspace(0, 0.9, len(_targets(table)))), strict=True))
+    # tab10: the seven targets in colours apart (on viridis neighbouring materials could not be told apart)
+    colours = {name: colormap("tab10")(i % 10) for i, name in enumerate(_targets(table))}
     figures = {}
 
     fig, ax = subplots(figsize=(6, 4.5))
@@ -61,8 +62,8 @@ def plot_reproduction(reproduction) -> dict:
     axes[0].axhline(model.d1_factor.value, color="k", ls="--", label=f"d1 factor {model.d1_factor.value:g}")
     axes[0].set(
         xscale="log",
-        xlabel=r"$\Pi' = (Y_g/1\,\mathrm{kPa})/(\rho_p v_0^2/1\,\mathrm{Pa})$",
-        ylabel="$d_1/d_{1s}$",
+        xlabel=r"$\Pi' = (Y_g/1\,\mathrm{kPa})/(\rho_p v_0^2/1\,\mathrm{Pa})$ [dimensionless]",
+        ylabel="$d_1/d_{1s}$ [dimensionless]",
         title="Fig. 8a",
     )
     law = cal["strength_coefficient"] * pi ** (-cal["strength_exponent"])
@@ -74,7 +75,7 @@ def plot_reproduction(reproduction) -> dict:
             pi, law, "k:", label=f"refit C = {cal['strength_coefficient']:.2f}, alpha = {cal['strength_exponent']:.3f}"
         )
         ax.plot(pi, default, "r-", lw=1, label="default model max(R, C Pi'^-alpha)")
-        ax.set(xscale="log", yscale=scale, xlabel=r"$\Pi'$", ylabel="$k/k_s$")
+        ax.set(xscale="log", yscale=scale, xlabel=r"$\Pi'$ [dimensionless]", ylabel="$k/k_s$ [dimensionless]")
     axes[1].set(title="Fig. 8b (linear)", ylim=(0, 25))
     axes[2].set(title="Fig. 8b (log-log)")
     axes[2].legend(fontsize=7)

@@ -34,7 +34,8 @@ def _lines(result, swept, max_depth, max_deceleration):
     shown = pairs[:MAX_PANELS]
     fig, axes = subplots(2, len(shown), figsize=(4.2 * len(shown), 7), squeeze=False)
     regoliths = list(dict.fromkeys(table["regolith"]))
-    colors = {name: colormap("tab20")(i % 20) for i, name in enumerate(regoliths)}
+    # tab10: ten colours apart from each other (tab20 pairs near-identical shades, whose bands cannot be told apart)
+    colors = {name: colormap("tab10")(i % 10) for i, name in enumerate(regoliths)}
     g0 = STANDARD_GRAVITY
     for column, (body, probe) in enumerate(shown):
         part = table[(table["body"] == body) & (table["probe"] == probe)]
@@ -52,15 +53,20 @@ def _lines(result, swept, max_depth, max_deceleration):
         axes[0, column].set(title=f"{probe} on {body}", ylabel="z_max [m]")
         axes[1, column].set(xlabel=swept, ylabel="peak deceleration [g0]")
         if max_depth is not None:
-            axes[0, column].axhline(max_depth, color="k", linestyle="--", linewidth=0.8)
+            label = f"depth limit {max_depth:g} m"
+            axes[0, column].axhline(max_depth, color="k", linestyle="--", linewidth=0.8, label=label)
         if max_deceleration is not None:
-            axes[1, column].axhline(max_deceleration / g0, color="k", linestyle="--", linewidth=0.8)
+            label = f"deceleration limit {max_deceleration / g0:.3g} g0"
+            axes[1, column].axhline(max_deceleration / g0, color="k", linestyle="--", linewidth=0.8, label=label)
         for ax in axes[:, column]:
             positive = part[swept].to_numpy() > 0
             ax.set_xscale("log" if positive.all() else "linear")
             ax.set_yscale("log")
+            _major_labels_only(ax)
             ax.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(fontsize=8)
+    if max_deceleration is not None:
+        axes[1, 0].legend(fontsize=8)
     title = "touchdown trade" + (
         f": first {MAX_PANELS} of {len(pairs)} body/probe pairs" if len(pairs) > len(shown) else ""
     )
@@ -68,6 +74,15 @@ def _lines(result, swept, max_depth, max_deceleration):
         title += f"; bands: 5-95 % of {result.samples} Monte Carlo draws"
     fig.suptitle(title, fontsize=10)
     return fig
+
+
+def _major_labels_only(ax) -> None:
+    """Label a log axis at its decades only: minor labels on a short log axis overlap."""
+    from matplotlib.ticker import NullFormatter
+
+    for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+        if scale == "log":
+            axis.set_minor_formatter(NullFormatter())
 
 
 def _heatmaps(result):
@@ -91,5 +106,7 @@ def _heatmaps(result):
                         ax.text(j, i, f"{value:.3g}", ha="center", va="center", fontsize=7, color="w")
             fig.colorbar(image, ax=ax, label=f"log10 {label}")
             ax.set_title(f"{label} on {body}")
-    fig.suptitle(f"touchdown trade at one {result.variable.replace('_', ' ')}", fontsize=10)
+    swept = next(c for c in table.columns if c.startswith(result.variable + " ["))
+    value = float(table[swept].iloc[0])
+    fig.suptitle(f"touchdown trade at {result.variable.replace('_', ' ')} {value:.4g} {swept.split('[')[1][:-1]}", fontsize=10)
     return fig
