@@ -169,9 +169,8 @@ def joint_strength(
     if used.sum() == 0:
         return JointStrength("unidentifiable", None, None, None, None, None, records,
                              "no record gives a grain strength (none is resolved in the fracture regime)")
-    # per draw: each used record's ln Y_g with the shared constants, combined by inverse variance
     chosen = np.flatnonzero(used)
-    ratio, ln_y, var = ratio[:, chosen], ln_y[:, chosen], var[:, chosen]
+    ratio = ratio[:, chosen]
     # The records' agreement depends on alpha alone: C, mu, rho_g and g shift every record's ln Y_g alike. So alpha
     # is drawn from its posterior (prior x likelihood of the agreement, exp(-chi^2/2), on a grid), the others from
     # their priors: records at several speeds constrain alpha (k grows as v^(2 alpha))
@@ -186,10 +185,13 @@ def joint_strength(
         w = grid[:, None] ** 2 / measured[None, :] ** 2
         centre = np.sum(w * y, axis=1) / w.sum(axis=1)
         chi2 = np.sum(w * (y - centre[:, None]) ** 2, axis=1)
-        log_density = -0.5 * ((grid - a0) / a_sigma) ** 2 - 0.5 * (chi2 - chi2.min())
+        # the records' likelihood of alpha, ln Y_g integrated out under a flat prior: exp(-chi^2/2) / sqrt(sum w)
+        likelihood = -0.5 * (chi2 - chi2.min()) - 0.5 * np.log(w.sum(axis=1))
+        log_density = -0.5 * ((grid - a0) / a_sigma) ** 2 + likelihood
         density = np.exp(log_density - log_density.max())
         cumulative = np.cumsum(density)
         exponent = np.interp(rng.uniform(0, cumulative[-1], samples), cumulative, grid)
+    # per draw: each used record's ln Y_g under the shared constants, combined by inverse variance
     ln_y = np.log(pressure[chosen])[None, :] - np.log(ratio / coefficient[:, None]) / exponent[:, None]
     weights = exponent[:, None] ** 2 / measured[None, :] ** 2
     mean = np.sum(weights * ln_y, axis=1) / weights.sum(axis=1)
