@@ -303,16 +303,15 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
         zero_text = "" if bias == drift == 0.0 else f"; sensor zero from the rest: bias {bias:.3g} m/s2" + (
             f", drift {drift:.3g} m/s3" if drift else ""
         )
+        zero_at_stop = bias + drift * (stop - ts[-1])  # the zero at stop_time, as Contact.zero expects
         if not checked:
             stop_how = "the acceleration returns to rest (the speed is not checked: clipped samples)" + zero_text
-            return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias=bias, drift=drift)
+            return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias=zero_at_stop, drift=drift)
         if abs(left) <= tolerance:
             stop_how = (
                 f"the acceleration returns to rest between two samples (the integrated speed there, {left:.2g} m/s, "
                 f"is within the {tolerance:.2g} m/s that sampling and noise allow){zero_text}"
             )
-            # the zero at stop_time, as Contact.zero expects
-            zero_at_stop = bias + drift * (stop - ts[-1])
             return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias=zero_at_stop, drift=drift)
         if bias == drift == 0.0:  # a rest at the true zero that the speed disagrees with: a wrong input
             refused = (ts[last], left, tolerance)
