@@ -116,10 +116,23 @@ def w_slope(s, w, ge, ke, a3, lam):
 
 
 @jit
-def zero_between(lo, hi, w0, ge, ke, a3, lam):
+def first_guess(w0, ge, ke, a3, lam):
+    """The positive zero of W's quadratic expansion about the phase's start, W0 + W'(0) s + W''(0) s^2 / 2, or 0
+    when it has none: a starting point for Newton steps near the stop of a shallow penetration."""
+    slope = 2.0 * ge - lam * w0
+    curvature = -2.0 * ke - lam * slope
+    if curvature >= 0.0:
+        return 0.0
+    root = slope * slope - 2.0 * curvature * w0
+    return (slope + math.sqrt(max(root, 0.0))) / -curvature
+
+
+@jit
+def zero_between(lo, hi, w0, ge, ke, a3, lam, start=math.nan):
     """The zero of W between lo and hi (either may be the larger) where W(lo) >= 0 > W(hi) and W has one sign change:
-    Newton steps kept inside the bracket (bisection where a step would leave it), to ROOT_RTOL; returns (zero, converged)."""
-    x = hi
+    Newton steps from ``start`` (hi unless it lies inside the bracket) kept inside the bracket (bisection where a step
+    would leave it), to ROOT_RTOL; returns (zero, converged)."""
+    x = start if min(lo, hi) < start < max(lo, hi) else hi
     for _ in range(ROOT_STEPS):
         w = w_start(x, w0, ge, ke, a3, lam)
         if w > 0.0:
@@ -334,7 +347,8 @@ def bulk_scene(m, d1, k, g, v0, pressure, diameter, rtol, with_time, work):
     first = (v0 * v0, g, kappa + a * diameter, a, lam)
     w_half = w_start(half, v0 * v0, g, kappa + a * diameter, a, lam)
     if w_half <= 0.0:
-        z_max, depth_ok = zero_between(0.0, half, v0 * v0, g, kappa + a * diameter, a, lam)
+        guess = first_guess(v0 * v0, g, kappa + a * diameter, a, lam)
+        z_max, depth_ok = zero_between(0.0, half, v0 * v0, g, kappa + a * diameter, a, lam, guess)
         if with_time:
             shift, ok_shift = start_zero(first, z_max)
             t_stop, time_ok = phase_time(first, z_max, z_max, shift, True, rtol, work)
