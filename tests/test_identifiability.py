@@ -146,5 +146,11 @@ def test_the_command(tmp_path, capsys):
     assert main(["requirement", "--probe", "philae"]) == 2  # no noise
     assert main(["requirement", "--probe", "philae", "--noise", "-1 mm"]) == 1
     assert main(["requirement", "--probe", "philae", "--noise", "1 mm", "--target", "1"]) == 1
+    # sample counts beyond what a design may hold are refused before any array is made
+    assert main(["requirement", "--probe", "philae", "--noise", "1 mm", "--rate", "1e12 Hz"]) == 1
+    assert main(["requirement", "--probe", "philae", "--noise", "1 mm", "--pre-contact", "1e300 s"]) == 1
     err = capsys.readouterr().err
-    assert "--noise" in err and "--target" in err
+    assert "--noise" in err and "--target" in err and "at most 1e+07" in err
+    # no impact pressure at rest: the reason is the strength's, not the rigid regime's
+    assert main(["requirement", "--probe", "okubo2022_sphere", "--regolith", "wet", "--speed", "0 m/s", "--noise", "30 um"]) == 0
+    assert "no impact pressure at zero contact speed" in capsys.readouterr().out

@@ -126,4 +126,6 @@ def test_the_command(tmp_path, capsys):
     assert main(["invert", *paths, *common]) == 2  # several records without --joint
     assert main(["invert", paths[0], "--joint", *common]) == 2  # one record with --joint
     assert main(["invert", *paths, "--joint", "--impact-speed", "1 m/s, 2 m/s", *common]) == 2
-    assert "--joint" in capsys.readouterr().err
+    assert main(["invert", paths[0], paths[1], paths[0], "--joint", *common]) == 1  # a record counted twice
+    err = capsys.readouterr().err
+    assert "--joint" in err and "is the same record as" in err

@@ -131,13 +131,18 @@ def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sens
     J and J_c are central differences of the exact trajectory. Raises :class:`InputError` when the sensor takes
     fewer than 3 samples of the penetration. An unknown sensor ``bias`` is one more fitted parameter."""
     camera = sensor.kind == "camera"
-    duration = sensor.duration
-    if camera and duration is None:
-        duration = t_stop * (1 + CAMERA_REST_SHARE)
-    end = min(duration, t_stop) if duration is not None and not camera else (duration if camera else t_stop)
-    times = (np.arange(math.floor(end * sensor.rate - 0.5) + 1) + 0.5) / sensor.rate
-    if times.size > MAX_SAMPLES:
-        raise InputError(f"rate x duration gives {times.size:.3g} samples; at most {MAX_SAMPLES:.0e}")
+    if camera:  # a depth record is fitted to its end (CAMERA_REST_SHARE past the stop unless a duration is given)
+        end = t_stop * (1 + CAMERA_REST_SHARE) if sensor.duration is None else sensor.duration
+    else:  # an acceleration record to the stop
+        end = t_stop if sensor.duration is None else min(sensor.duration, t_stop)
+    before = math.floor(sensor.free_fall * sensor.rate + 1e-9) if camera else 0
+    count = math.floor(end * sensor.rate - 0.5) + 1
+    if count + before > MAX_SAMPLES:  # before any array is made
+        raise InputError(
+            f"`rate` x the record's length gives {count + before:.3g} samples; at most {MAX_SAMPLES:.0e} (lower "
+            "`rate`, `duration` or `pre_contact`)"
+        )
+    times = (np.arange(count) + 0.5) / sensor.rate
     during = times <= t_stop
     if during.sum() < 3:
         raise InputError(
@@ -165,7 +170,7 @@ def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sens
     if camera:
         dv = h * max(contact_speed, 1e-12)
         by_speed = (recorded(d1, k, contact_speed + dv) - recorded(d1, k, contact_speed - dv)) / (2 * dv)
-        fall = -(np.arange(1, math.floor(sensor.free_fall * sensor.rate + 1e-9) + 1) - 0.5) / sensor.rate
+        fall = -(np.arange(1, before + 1) - 0.5) / sensor.rate
         if fall.size < 2:
             raise InputError(
                 f"a camera's contact speed comes from its free fall: `pre_contact` = {sensor.free_fall:.3g} s holds "

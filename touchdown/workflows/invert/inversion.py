@@ -378,6 +378,10 @@ def invert_joint(
     None to detect them) with :func:`invert` and ``options``, and combine them into one grain strength
     (:func:`~touchdown.workflows.invert.joint.joint_strength`)."""
     records = list(records)
+    for i, first in enumerate(records):  # one record counted twice would narrow the interval it does not narrow
+        for second in records[i + 1 :]:
+            if np.array_equal(first.time, second.time) and np.array_equal(first.values, second.values):
+                raise InputError(f"{second.source} is the same record as {first.source}: give each record once")
     speeds = list(impact_speeds) if impact_speeds is not None else [None] * len(records)
     if len(speeds) != len(records):
         raise InputError(f"give one impact speed per record ({len(records)}), or one for all; got {len(speeds)}")

@@ -161,6 +161,8 @@ def requirement(
         verdict = (
             "no sensor can: the grains are in the rigid regime here (k = R k_s), where the strength barely acts on "
             "the motion; only a lower bound follows"
+            if regime == "rigid"
+            else f"no sensor can: {model_only.reason}"
         )
         return Requirement(
             plain,
