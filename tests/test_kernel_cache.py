@@ -16,7 +16,8 @@ DEPENDS = {
     "_depth": ("_jit.py",),
     "_stop_time": ("_jit.py", "_depth.py"),
     "_compiled": ("_jit.py", "_depth.py", "_stop_time.py"),
-    "_bulk": ("_jit.py", "_depth.py", "_stop_time.py", "_compiled.py"),
+    "_phase": ("_jit.py", "_depth.py", "_stop_time.py"),
+    "_bulk": ("_jit.py", "_depth.py", "_stop_time.py", "_compiled.py", "_phase.py"),
 }
 KERNELS = Path(importlib.import_module("touchdown.kernels").__file__).parent
 

@@ -14,7 +14,8 @@ from ..catalogue import load_catalog
 from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_target, write_figure
 from ..workflows.common.scene import SceneRequest, build_scene
-from ..workflows.invert.inversion import invert, invert_joint
+from ..workflows.invert.inversion import invert
+from ..workflows.invert.joint import invert_joint
 from ..workflows.invert.telemetry import read_telemetry
 from . import scene_options as so
 from .app import app

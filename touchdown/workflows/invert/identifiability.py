@@ -20,6 +20,7 @@ import numpy as np
 
 from ...exceptions import InputError
 from ...kernels.trajectory import sample_motion
+from .fitting import model_quantity, penetration_window
 
 #: Relative step of the central differences in ln d1 and ln k: the trajectory is exact to about 1e-15, so the
 #: derivative's error is about 1e-15/h + h^2 (the third derivative is of order 1): 1e-5 leaves about 1e-10.
@@ -195,3 +196,48 @@ def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sens
     return Precision(
         float(sigma[0]), float(sigma[1]), correlation, int(during.sum()), d1_signal, k_signal, noise_part, timing
     )
+
+
+#: A depth drag whose halving moves the record by less than this many noise sigmas (over the penetration, in
+#: quadrature: sqrt(N) rms / sigma) cannot give k to a factor 2, let alone the grain strength.
+DEPTH_DRAG_SNR = 5.0
+
+
+@dataclass(frozen=True)
+class DepthDragSignal:
+    """How far the depth drag stands out of a record's noise: the rms change of the recorded quantity over the
+    penetration when k is halved (``signal``, SI unit of the record), the rms of the record about the fitted model
+    (``noise``, same unit), and the signal-to-noise ratio of that change over the N samples, sqrt(N) signal / noise."""
+
+    signal: float
+    noise: float
+    snr: float
+
+    def describe(self) -> str:
+        verdict = "resolves" if self.snr >= DEPTH_DRAG_SNR else "does not resolve"
+        return (
+            f"halving k moves the record by {self.signal:.3g} rms against {self.noise:.3g} of noise: SNR "
+            f"{self.snr:.3g} (the record {verdict} k to a factor 2; needs {DEPTH_DRAG_SNR:g})"
+        )
+
+    def to_dict(self, unit: str) -> dict:
+        return {
+            "signal": {"value": self.signal, "unit": unit},
+            "noise": {"value": self.noise, "unit": unit},
+            "snr": self.snr,
+            "needed": DEPTH_DRAG_SNR,
+        }
+
+
+def depth_drag_signal(record, contact, mass, gravity, accelerometer, fit, bulk=None) -> DepthDragSignal | None:
+    """The :class:`DepthDragSignal` of a fit (None when k is not positive and finite)."""
+    if not (np.isfinite(fit.k) and fit.k > 0 and np.isfinite(fit.d1) and fit.d1 > 0):
+        return None
+    window = penetration_window(record, contact)
+    times = record.time[window]
+    full = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times, bulk)
+    half = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, 0.5 * fit.k, times, bulk)
+    signal = float(np.sqrt(np.mean((full - half) ** 2)))
+    noise = float(np.sqrt(np.mean((record.values[window] - full) ** 2)))  # in the record's unit, whatever the method
+    snr = float(np.sqrt(times.size) * signal / noise) if noise > 0 else float("inf")
+    return DepthDragSignal(signal, noise, snr)

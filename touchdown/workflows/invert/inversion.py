@@ -14,9 +14,9 @@ from ...physics.validation import check_representable, to_si
 from ..common.montecarlo import check_draws
 from ..common.scene import Scene
 from .contact import Contact, FreeFall, detect_contact, free_fall
-from .fitting import FITTERS, METHODS, Bootstrap, Fit, model_quantity, penetration_window, residual_bootstrap
+from .fitting import FITTERS, METHODS, Bootstrap, Fit, residual_bootstrap
+from .identifiability import DepthDragSignal, depth_drag_signal
 from .instrument import correct, specific_force
-from .joint import JointStrength, joint_strength
 from .strength import StrengthEstimate, invert_strength
 from .telemetry import Record
 
@@ -39,51 +39,6 @@ AUTO = {
         "contact speed, and the equation of motion is linear in 1/d1 and k/m",
     ),
 }
-
-
-#: A depth drag whose halving moves the record by less than this many noise sigmas (over the penetration, in
-#: quadrature: sqrt(N) rms / sigma) cannot give k to a factor 2, let alone the grain strength.
-DEPTH_DRAG_SNR = 5.0
-
-
-@dataclass(frozen=True)
-class DepthDragSignal:
-    """How far the depth drag stands out of a record's noise: the rms change of the recorded quantity over the
-    penetration when k is halved (``signal``, SI unit of the record), the rms of the record about the fitted model
-    (``noise``, same unit), and the signal-to-noise ratio of that change over the N samples, sqrt(N) signal / noise."""
-
-    signal: float
-    noise: float
-    snr: float
-
-    def describe(self) -> str:
-        verdict = "resolves" if self.snr >= DEPTH_DRAG_SNR else "does not resolve"
-        return (
-            f"halving k moves the record by {self.signal:.3g} rms against {self.noise:.3g} of noise: SNR "
-            f"{self.snr:.3g} (the record {verdict} k to a factor 2; needs {DEPTH_DRAG_SNR:g})"
-        )
-
-    def to_dict(self, unit: str) -> dict:
-        return {
-            "signal": {"value": self.signal, "unit": unit},
-            "noise": {"value": self.noise, "unit": unit},
-            "snr": self.snr,
-            "needed": DEPTH_DRAG_SNR,
-        }
-
-
-def depth_drag_signal(record, contact, mass, gravity, accelerometer, fit, bulk=None) -> DepthDragSignal | None:
-    """The :class:`DepthDragSignal` of a fit (None when k is not positive and finite)."""
-    if not (np.isfinite(fit.k) and fit.k > 0 and np.isfinite(fit.d1) and fit.d1 > 0):
-        return None
-    window = penetration_window(record, contact)
-    times = record.time[window]
-    full = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times, bulk)
-    half = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, 0.5 * fit.k, times, bulk)
-    signal = float(np.sqrt(np.mean((full - half) ** 2)))
-    noise = float(np.sqrt(np.mean((record.values[window] - full) ** 2)))  # in the record's unit, whatever the method
-    snr = float(np.sqrt(times.size) * signal / noise) if noise > 0 else float("inf")
-    return DepthDragSignal(signal, noise, snr)
 
 
 @dataclass(frozen=True)
@@ -334,73 +289,3 @@ def invert(
         signal,
     )
 
-
-@dataclass(frozen=True)
-class JointInversion:
-    """Several records of one regolith: each record's own inversion, and the grain strength they give together."""
-
-    inversions: tuple[Inversion, ...]
-    strength: JointStrength
-
-    def to_dict(self) -> dict:
-        return {"joint": self.strength.to_dict(), "records": [inversion.to_dict() for inversion in self.inversions]}
-
-    def report(self) -> str:
-        s = self.strength
-        lines = [f"touchdown joint inversion of {len(self.inversions)} records of one regolith"]
-        for inversion, share in zip(self.inversions, s.records, strict=True):
-            alone = "-" if share.grain_strength is None else f"{share.grain_strength:.3g} Pa"
-            status = "used" if share.used else f"left out: {share.reason}"
-            lines.append(
-                f"  {inversion.record.source}: v0 {share.contact_speed:.4g} m/s, k {share.k:.4g} +- "
-                f"{share.k_stderr:.2g} kg/s2, Y_g alone {alone} ({status})"
-            )
-        if s.regime == "fracture":
-            lines.append(
-                f"  grain strength     {s.median:.3g} Pa (68 %: {s.low68:.3g}-{s.high68:.3g}; 95 %: "
-                f"{s.low95:.3g}-{s.high95:.3g}) [fracture, {sum(r.used for r in s.records)} records]"
-            )
-        else:
-            lines.append(f"  grain strength     {s.regime}: {s.reason}")
-        return "\n".join(lines)
-
-
-def invert_joint(
-    records,
-    scene: Scene,
-    model: ModelConstants,
-    impact_speeds=None,
-    samples: int = 4000,
-    seed: int | None = None,
-    **options,
-) -> JointInversion:
-    """Invert each of ``records`` (sharing ``scene``'s probe, body and regolith; ``impact_speeds`` one per record, or
-    None to detect them) with :func:`invert` and ``options``, and combine them into one grain strength
-    (:func:`~touchdown.workflows.invert.joint.joint_strength`)."""
-    records = list(records)
-    for i, first in enumerate(records):  # one record counted twice would narrow the interval it does not narrow
-        for second in records[i + 1 :]:
-            if np.array_equal(first.time, second.time) and np.array_equal(first.values, second.values):
-                raise InputError(f"{second.source} is the same record as {first.source}: give each record once")
-    speeds = list(impact_speeds) if impact_speeds is not None else [None] * len(records)
-    if len(speeds) != len(records):
-        raise InputError(f"give one impact speed per record ({len(records)}), or one for all; got {len(speeds)}")
-    inversions = tuple(
-        invert(record, scene, model, impact_speed=speed, samples=samples, seed=seed, **options)
-        for record, speed in zip(records, speeds, strict=True)
-    )
-    fitted = [inversion for inversion in inversions if inversion.fit is not None]
-    if len(fitted) < len(inversions):
-        hidden = [inversion.record.source for inversion in inversions if inversion.fit is None]
-        raise InputError(f"no fit of {', '.join(hidden)}: its noise hides the contact; leave it out of the joint fit")
-    k_errors = [max(i.fit.k_stderr, i.bootstrap.k_stderr if i.bootstrap else 0.0) for i in fitted]
-    strength = joint_strength(
-        scene,
-        model,
-        [i.contact.speed for i in fitted],
-        [i.fit.k for i in fitted],
-        k_errors,
-        samples=samples,
-        seed=seed,
-    )
-    return JointInversion(inversions, strength)

@@ -33,6 +33,7 @@ from ...physics.constants import ModelConstants
 from ...physics.drag import rigid_depth_drag
 from ..common.montecarlo import check_draws
 from ..common.scene import Scene
+from .inversion import Inversion, invert
 from .strength import UNRESOLVED_SHARE, shared_draws
 
 #: A record this many combined sigmas from the others is inconsistent with one regolith.
@@ -205,3 +206,74 @@ def joint_strength(
     levels = np.exp(np.percentile(posterior, [2.5, 16, 50, 84, 97.5]))
     return JointStrength("fracture", float(levels[2]), float(levels[1]), float(levels[3]), float(levels[0]),
                          float(levels[4]), records)
+
+
+@dataclass(frozen=True)
+class JointInversion:
+    """Several records of one regolith: each record's own inversion, and the grain strength they give together."""
+
+    inversions: tuple[Inversion, ...]
+    strength: JointStrength
+
+    def to_dict(self) -> dict:
+        return {"joint": self.strength.to_dict(), "records": [inversion.to_dict() for inversion in self.inversions]}
+
+    def report(self) -> str:
+        s = self.strength
+        lines = [f"touchdown joint inversion of {len(self.inversions)} records of one regolith"]
+        for inversion, share in zip(self.inversions, s.records, strict=True):
+            alone = "-" if share.grain_strength is None else f"{share.grain_strength:.3g} Pa"
+            status = "used" if share.used else f"left out: {share.reason}"
+            lines.append(
+                f"  {inversion.record.source}: v0 {share.contact_speed:.4g} m/s, k {share.k:.4g} +- "
+                f"{share.k_stderr:.2g} kg/s2, Y_g alone {alone} ({status})"
+            )
+        if s.regime == "fracture":
+            lines.append(
+                f"  grain strength     {s.median:.3g} Pa (68 %: {s.low68:.3g}-{s.high68:.3g}; 95 %: "
+                f"{s.low95:.3g}-{s.high95:.3g}) [fracture, {sum(r.used for r in s.records)} records]"
+            )
+        else:
+            lines.append(f"  grain strength     {s.regime}: {s.reason}")
+        return "\n".join(lines)
+
+
+def invert_joint(
+    records,
+    scene: Scene,
+    model: ModelConstants,
+    impact_speeds=None,
+    samples: int = 4000,
+    seed: int | None = None,
+    **options,
+) -> JointInversion:
+    """Invert each of ``records`` (sharing ``scene``'s probe, body and regolith; ``impact_speeds`` one per record, or
+    None to detect them) with :func:`invert` and ``options``, and combine them into one grain strength
+    (:func:`~touchdown.workflows.invert.joint.joint_strength`)."""
+    records = list(records)
+    for i, first in enumerate(records):  # one record counted twice would narrow the interval it does not narrow
+        for second in records[i + 1 :]:
+            if np.array_equal(first.time, second.time) and np.array_equal(first.values, second.values):
+                raise InputError(f"{second.source} is the same record as {first.source}: give each record once")
+    speeds = list(impact_speeds) if impact_speeds is not None else [None] * len(records)
+    if len(speeds) != len(records):
+        raise InputError(f"give one impact speed per record ({len(records)}), or one for all; got {len(speeds)}")
+    inversions = tuple(
+        invert(record, scene, model, impact_speed=speed, samples=samples, seed=seed, **options)
+        for record, speed in zip(records, speeds, strict=True)
+    )
+    fitted = [inversion for inversion in inversions if inversion.fit is not None]
+    if len(fitted) < len(inversions):
+        hidden = [inversion.record.source for inversion in inversions if inversion.fit is None]
+        raise InputError(f"no fit of {', '.join(hidden)}: its noise hides the contact; leave it out of the joint fit")
+    k_errors = [max(i.fit.k_stderr, i.bootstrap.k_stderr if i.bootstrap else 0.0) for i in fitted]
+    strength = joint_strength(
+        scene,
+        model,
+        [i.contact.speed for i in fitted],
+        [i.fit.k for i in fitted],
+        k_errors,
+        samples=samples,
+        seed=seed,
+    )
+    return JointInversion(inversions, strength)
