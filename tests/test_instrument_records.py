@@ -212,3 +212,8 @@ def test_the_contact_is_not_found_in_the_free_fall_of_noisy_records(drop):
         a = clean + np.random.default_rng(seed).normal(0.0, NOISE, times.size)
         contact = detect_contact(Record("seeded", "acceleration", times, a, 0), g, False, None, v0)
         assert abs(contact.time) <= 0.5 / RATE and contact.stopped
+    velocity = sample_motion(m, d1, k, g, v0, times)[1]  # the velocity branch shares the noise window
+    for seed in range(200):
+        v = velocity + np.random.default_rng(seed).normal(0.0, 2e-3, times.size)
+        contact = detect_contact(Record("seeded", "velocity", times, v, 0), g)
+        assert abs(contact.time) <= 1.0 / RATE

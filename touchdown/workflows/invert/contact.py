@@ -58,6 +58,13 @@ def _head(n: int) -> int:
     return min(max(8, n // 20), n)
 
 
+def _noise_window(n: int) -> int:
+    """How many samples a noise estimate takes at either end of a record: the first (or last) fifth, at least
+    _head(n). From 8 samples the estimate scatters by a factor 2, and a 5-sigma threshold set by a low one found
+    'contact' in the free fall; the median of second differences ignores the few jumps a fifth may hold."""
+    return max(_head(n), n // 5)
+
+
 def _noise(values) -> float:
     """Robust noise sigma of a sequence from its second differences (MAD)."""
     if values.size < 4:
@@ -124,7 +131,7 @@ def _free_fall_start(t, v, g) -> tuple[int, str]:
     head = _head(t.size)
     offset = np.median(v[:head] - g * t[:head])
     residual = v - (offset + g * t)
-    sigma = _noise(v[:head])
+    sigma = _noise(v[: _noise_window(t.size)])
     j = _first_departure(residual, sigma)
     if j is None or j == 0:
         return 0, "no free-fall segment: the first sample is taken as contact"
@@ -249,10 +256,7 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
     sensor's zero. Without ``checked`` (clipped samples masked) the stop is the signal's and the speed is not checked."""
     t = record.time
     kinematic = record.values + (g if accelerometer else 0.0)
-    head = _head(t.size)
-    # the noise over the first fifth: from 8 samples it scatters by a factor 2, and a 5-sigma threshold set by a low
-    # estimate finds 'contact' in the free fall (the median of second differences ignores the jumps in the fifth)
-    sigma = _noise(kinematic[: max(head, t.size // 5)])
+    sigma = _noise(kinematic[: _noise_window(t.size)])
     if impact_time is not None:
         tc, how = impact_time, "given (impact time)"
     else:
@@ -288,7 +292,7 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
         a = raw - (bias + drift * (ts - ts[-1]))
         # the first sample is already (ts[0] - tc) into the penetration, at about its own deceleration
         v = impact_speed + a[0] * (ts[0] - tc) + cumulative_trapezoid(a, ts, initial=0.0)
-        rest_sigma = _noise(a[-max(head, a.size // 5) :])  # over the last fifth: a few samples' estimate scatters
+        rest_sigma = _noise(a[-_noise_window(a.size) :])
         off = np.abs(a) > DEPARTURE_SIGMAS * max(rest_sigma, sigma, 1e-300)
         # the last run of DEPARTURE_SAMPLES samples off rest ends at the stop (a lone noise sample is no motion)
         runs = np.flatnonzero(np.convolve(off, np.ones(DEPARTURE_SAMPLES, int), "valid") == DEPARTURE_SAMPLES)
