@@ -56,7 +56,7 @@ def test_camera_track_round_trip(tmp_path, capsys):
 def test_accelerometer_round_trip(tmp_path, capsys):
     path = _simulate(tmp_path, capsys, "--quantity", "acceleration", "--accelerometer", "--noise", "2 m/s2")
     code, result = _invert(capsys, path, "--accelerometer", "--impact-speed", "1.77 m/s")
-    assert code == 0 and result["method"] == "linear"
+    assert code == 0 and result["method"] == "trajectory"  # auto: the contact fitted with d1 and k (issue 20)
     assert result["grain_strength"]["low95"] < 5.5e3 < result["grain_strength"]["high95"]
 
 

@@ -1,8 +1,8 @@
 """Honest uncertainty: over 200 seeded synthetic camera tracks, the nominal 95 % interval covers the true Y_g in
 a share of the fracture-regime cases consistent with 95 % (binomial band), rigid cases bound it from below, and no unidentifiable case gives a number.
 
-The synthetic truths draw the model constants and the regolith's friction and bulk density from the spreads the
-inversion assumes (otherwise intervals that carry those uncertainties would over-cover data made without them).
+The synthetic truths draw the model constants, the regolith's friction and bulk density and the law's own scatter
+at a real bed (k off the law by e^delta) from the spreads the inversion assumes (otherwise intervals that carry those uncertainties would over-cover data made without them).
 """
 
 import warnings
@@ -57,6 +57,9 @@ def test_interval_coverage(catalog, model):
                 bulk_density=draw(rng, scene.bulk_density, scene.spreads["bulk_density"], 1)[0],
             )
             truth = predict(truth_scene, truth_model)
+            # a real bed: k off the law by the law's own scatter (the model's depth_drag_scatter)
+            scatter = draw(rng, model.depth_drag_scatter.value, Spread(sigma=model.depth_drag_scatter.sigma), 1)[0]
+            truth = predict(replace(truth_scene, k=truth.k.value * np.exp(scatter * rng.standard_normal())), truth_model)
             table = simulate(truth, "depth", rate=12000, pre_contact=3e-3, noise=NOISE[i % len(NOISE)], seed=i).table
             record = Record("synthetic", "depth", table.iloc[:, 0].to_numpy(), table.iloc[:, 1].to_numpy(), 0)
             result = invert(record, replace(scene, grain_strength=None), model, seed=i, samples=2000).strength

@@ -41,9 +41,13 @@ def _records(catalog, model, rng, name, speeds, noise, seed):
         friction=draw(rng, base.friction, base.spreads["friction"], 1)[0],
         bulk_density=draw(rng, base.bulk_density, base.spreads["bulk_density"], 1)[0],
     )
+    # one bed: its k off the law by one draw of the law's own scatter, shared by the drops into it
+    scatter = draw(rng, model.depth_drag_scatter.value, Spread(sigma=model.depth_drag_scatter.sigma), 1)[0]
+    offset = float(np.exp(scatter * rng.standard_normal()))
     records = []
     for j, speed in enumerate(speeds):
         truth = predict(replace(truth_scene, contact_speed=float(speed)), truth_model)
+        truth = predict(replace(truth_scene, contact_speed=float(speed), k=truth.k.value * offset), truth_model)
         records.append(simulate(truth, "depth", rate=12000, pre_contact=3e-3, noise=noise, seed=seed * 10 + j).record())
     return base, records
 

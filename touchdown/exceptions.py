@@ -28,6 +28,11 @@ class HiddenSignal(InputError):
         self.signal, self.noise = signal, noise
 
 
+class AmbiguousReading(InputError):
+    """An acceleration record whose free fall and rest cannot tell accelerometer readings (a - g) from kinematic
+    acceleration: at small-body gravity the two differ by g, below the noise."""
+
+
 class CatalogError(TouchdownError):
     """A catalogue that cannot be read, or is malformed; the message names file, row and column."""
 

@@ -41,6 +41,9 @@ class ModelConstants:
     path: str = ""
     gravity_exponent: Constant = Constant(1.0, 0.0, "the seed's law: k proportional to g (lithostatic)")
     bulk_resistance: bool = False
+    #: sigma of ln k of one record about the law, beyond its measurement (docs/model.md, The law's scatter); its own
+    #: sigma is the standard error of that estimate. 0: a model file without it (the law taken as exact).
+    depth_drag_scatter: Constant = Constant(0.0, 0.0, "not given: the law taken as exact at a real bed")
 
     @property
     def gravity_model(self) -> str:
@@ -171,6 +174,18 @@ def load_model(path: str | Path | None = None) -> ModelConstants:
             raise InputError(f"model file {source}: constants.gravity_exponent needs a numeric 'value'") from None
         check_gravity_exponent(exponent, sigma, f"model file {source}: constants.gravity_exponent")
         constants["gravity_exponent"] = Constant(exponent, sigma, str(entry.get("source", "")))
+    entry_scatter = table.get("depth_drag_scatter")
+    if entry_scatter is not None:  # optional: without it the law is taken as exact at a real bed
+        try:
+            value, sigma = float(entry_scatter["value"]), float(entry_scatter.get("sigma", 0.0))
+        except (KeyError, TypeError, ValueError):
+            raise InputError(f"model file {source}: constants.depth_drag_scatter needs a numeric 'value'") from None
+        if not (0.0 <= value < 10.0 and 0.0 <= sigma < 10.0):
+            raise InputError(
+                f"model file {source}: constants.depth_drag_scatter (sigma of ln k, dimensionless) must be between 0 "
+                f"and 10 with sigma >= 0, got {value} +- {sigma}"
+            )
+        constants["depth_drag_scatter"] = Constant(value, sigma, str(entry_scatter.get("source", "")))
     gravity_model = data.get("model", {}).get("gravity_model", "lithostatic" if entry is None else "exponent")
     if gravity_model not in ("lithostatic", "exponent", "bulk-strength"):
         raise InputError(

@@ -22,6 +22,7 @@ from ...kernels import penetration
 from ...kernels.scaling import equivalent_density, froude_number
 from ...physics.constants import ModelConstants
 from .experiments import Experiments
+from .scatter import depth_drag_scatter
 
 #: Most iterations of the self-consistent plateau row selection.
 PLATEAU_MAX_ITER = 100
@@ -136,6 +137,7 @@ class Calibration:
     reference_pressure: float
     domain: dict = field(default_factory=dict)
     warnings: tuple[str, ...] = field(default=())
+    scatter: tuple[float, float] = (0.0, 0.0)  # the law's scatter of ln k at the refit constants, and its error
 
     def to_dict(self) -> dict:
         return {
@@ -150,6 +152,7 @@ class Calibration:
             "z_max_rms_log10_leave_one_material_out": self.cross_validated_rms,
             "bootstrap": self.bootstrap,
             "seed": self.seed,
+            "depth_drag_scatter": {"value": self.scatter[0], "sigma": self.scatter[1]},
             "warnings": list(self.warnings),
         }
 
@@ -165,6 +168,10 @@ class Calibration:
                 f"  {name:22s}{self.constants[name]:.4g} +- {self.sigmas[name]:.2g}   "
                 f"(bootstrap 95 %: {lo:.4g} to {hi:.4g})"
             )
+        lines.append(
+            f"  {'depth_drag_scatter':22s}{self.scatter[0]:.3g} +- {self.scatter[1]:.2g}   (sigma of ln k of one "
+            "record about the refit law)"
+        )
         lines.append(
             f"  z_max from the grain table: rms log10 error {self.in_sample_rms:.3f} in sample, "
             f"{self.cross_validated_rms:.3f} leaving each material out"
@@ -185,6 +192,10 @@ class Calibration:
                 f"[constants.{name}]\nvalue = {self.constants[name]!r}\nsigma = {self.sigmas[name]!r}\n"
                 f'source = "{provenance}; bootstrap 95 % interval {lo:.4g}-{hi:.4g} ({self.bootstrap} draws, seed {self.seed})"\n'
             )
+        rows.append(
+            f"[constants.depth_drag_scatter]\nvalue = {self.scatter[0]!r}\nsigma = {self.scatter[1]!r}\n"
+            f'source = "{provenance}; sigma of ln k of one record about the refit law (docs/model.md)"\n'
+        )
         rows.append(
             f'[constants.reference_pressure]\nvalue = {self.reference_pressure!r}\nunit = "Pa"\n'
             "source = \"Pi' = (Y_g / p_ref) / (rho_p v0^2 / 1 Pa), as the seed paper's fit requires\"\n"
@@ -267,4 +278,5 @@ def calibrate(
         reference_pressure=model.reference_pressure.value,
         domain=domain,
         warnings=tuple(warnings),
+        scatter=depth_drag_scatter(data, model.with_values(**{n: float(point[n]) for n in NAMES}))[:2],
     )

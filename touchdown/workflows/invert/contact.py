@@ -35,6 +35,8 @@ class Contact:
     depth_offset: float = 0.0  # a depth record's value at contact: 0 when the record crosses the surface z = 0
     bias: float = 0.0  # an acceleration record's zero at stop_time, from its rest after the stop [m/s2]
     drift: float = 0.0  # and its slope over the record [m/s3]
+    time_stderr: float = 0.0  # of the time and the speed, where they were fitted with d1 and k (0: held)
+    speed_stderr: float = 0.0
 
     def zero(self, times) -> np.ndarray:
         """The sensor's zero (bias and drift) at ``times``, to subtract from an acceleration record."""
@@ -42,8 +44,8 @@ class Contact:
 
     def to_dict(self) -> dict:
         return {
-            "time": {"value": self.time, "unit": "s"},
-            "speed": {"value": self.speed, "unit": "m / s"},
+            "time": {"value": self.time, "unit": "s", "stderr": self.time_stderr},
+            "speed": {"value": self.speed, "unit": "m / s", "stderr": self.speed_stderr},
             "how": self.how,
             "stop_time": {"value": self.stop_time, "unit": "s"},
             "stop_how": self.stop_how,
@@ -126,12 +128,12 @@ def _crossing(t, y, i):
     return float(t[i - 1] + (t[i] - t[i - 1]) * (0 - y[i - 1]) / (y[i] - y[i - 1]))
 
 
-def _free_fall_start(t, v, g) -> tuple[int, str]:
+def _free_fall_start(t, v, g, noise=None) -> tuple[int, str]:
     """Index of the first sample after contact in a velocity-like record, by departure from v = v_c + g t."""
     head = _head(t.size)
     offset = np.median(v[:head] - g * t[:head])
     residual = v - (offset + g * t)
-    sigma = _noise(v[: _noise_window(t.size)])
+    sigma = _noise(v[: _noise_window(t.size)]) if noise is None else noise
     j = _first_departure(residual, sigma)
     if j is None or j == 0:
         return 0, "no free-fall segment: the first sample is taken as contact"
@@ -145,9 +147,12 @@ def detect_contact(
     impact_time: float | None = None,
     impact_speed: float | None = None,
     checked: bool = True,
+    noise: float | None = None,
 ) -> Contact:
     """Find contact and stop in ``record`` (SI); ``impact_time`` / ``impact_speed`` override what is detected.
-    ``checked=False`` (an acceleration record with clipped samples) takes the stop from the signal unchecked."""
+    ``checked=False`` (an acceleration record with clipped samples) takes the stop from the signal unchecked.
+    ``noise`` [record unit], measured on the record's quiet segments (:mod:`.noise`), replaces the first estimate
+    (from second differences at the record's ends) in the thresholds."""
     t, y = record.time, record.values
     g = gravity
     if record.quantity == "depth":
@@ -195,7 +200,7 @@ def detect_contact(
             tc, how = impact_time, "given (impact time)"
             speed = float(np.interp(tc, t, y)) if impact_speed is None else impact_speed
         else:
-            j, how = _free_fall_start(t, y, g)
+            j, how = _free_fall_start(t, y, g, noise)
             tc = float(t[max(j - 1, 0)]) if j else float(t[0])
             speed = float(y[max(j - 1, 0)]) if impact_speed is None else impact_speed
         after = np.flatnonzero((t > tc) & (y <= 0))
@@ -207,7 +212,7 @@ def detect_contact(
 
     if impact_speed is None:
         raise InputError(f"{record.source}: an acceleration record needs `impact_speed` (the speed at contact)")
-    return _acceleration_contact(record, g, accelerometer, impact_time, impact_speed, checked)
+    return _acceleration_contact(record, g, accelerometer, impact_time, impact_speed, checked, noise)
 
 
 def _still_rising(y) -> bool:
@@ -248,7 +253,7 @@ def _rest_zero(ts, a, sigma) -> tuple[float, float] | None:
     return bias, drift
 
 
-def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_speed, checked=True) -> Contact:
+def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_speed, checked=True, noise=None) -> Contact:
     """Contact and stop of an acceleration record at sample resolution: the kinematic acceleration jumps off free
     fall (g) at contact and onto rest at the stop, each between two samples; the speed integrated from the contact
     speed must vanish at the stop within :func:`speed_tolerance`. The rest is tried at 0 first, then at the level of
@@ -256,7 +261,7 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
     sensor's zero. Without ``checked`` (clipped samples masked) the stop is the signal's and the speed is not checked."""
     t = record.time
     kinematic = record.values + (g if accelerometer else 0.0)
-    sigma = _noise(kinematic[: _noise_window(t.size)])
+    sigma = _noise(kinematic[: _noise_window(t.size)]) if noise is None else noise
     if impact_time is not None:
         tc, how = impact_time, "given (impact time)"
     else:
@@ -292,7 +297,7 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
         a = raw - (bias + drift * (ts - ts[-1]))
         # the first sample is already (ts[0] - tc) into the penetration, at about its own deceleration
         v = impact_speed + a[0] * (ts[0] - tc) + cumulative_trapezoid(a, ts, initial=0.0)
-        rest_sigma = _noise(a[-_noise_window(a.size) :])
+        rest_sigma = _noise(a[-_noise_window(a.size) :]) if noise is None else noise
         off = np.abs(a) > DEPARTURE_SIGMAS * max(rest_sigma, sigma, 1e-300)
         # the last run of DEPARTURE_SAMPLES samples off rest ends at the stop (a lone noise sample is no motion)
         runs = np.flatnonzero(np.convolve(off, np.ones(DEPARTURE_SAMPLES, int), "valid") == DEPARTURE_SAMPLES)

@@ -62,11 +62,20 @@ class Fit:
     success: bool = True
     message: str = ""
     evaluations: int = 1
+    noise: float = float("nan")  # the record's noise [record unit] the residuals were weighted by (NaN: unweighted)
+    parameters: int = 2  # d1 and k, and the contact's time and speed where they were fitted with them
+    widened: float = 1.0  # the factor the errors were widened by for a misfit (goodness.py)
 
     @property
     def degrees_of_freedom(self) -> int:
-        """Samples fitted less the two parameters."""
-        return max(self.samples - 2, 0)
+        """Samples fitted less the parameters."""
+        return max(self.samples - self.parameters, 0)
+
+    @property
+    def normalized_chi_square(self) -> float:
+        """chi-square of the residuals in units of the record's noise, per degree of freedom: about 1 for a law that
+        describes the record (NaN for a fit that was not weighted by a noise)."""
+        return self.chi_square / self.noise**2 / max(self.degrees_of_freedom, 1)
 
     @property
     def chi_square(self) -> float:
@@ -99,6 +108,9 @@ class Fit:
             "rms": self.rms,
             "chi_square": self.chi_square,
             "reduced_chi_square": self.reduced_chi_square,
+            "noise": None if not np.isfinite(self.noise) else self.noise,
+            "normalized_chi_square": None if not np.isfinite(self.noise) else self.normalized_chi_square,
+            "parameters": self.parameters,
         }
 
     def report(self) -> str:
@@ -166,16 +178,14 @@ def kinematics(record: Record, contact: Contact, gravity: float, accelerometer: 
     return t, z, v, a
 
 
-def _errors(jacobian, residual, scale, covariance: bool = False):
-    r"""Standard errors and correlation from a least-squares jacobian, scaled by the residual variance (and the
-    covariance of the parameters, times ``scale`` on both sides, with ``covariance``).
+def covariance_of(jacobian, variance, scale):
+    r"""Standard errors, d1-k correlation and covariance of the parameters of a least-squares fit whose jacobian is
+    ``jacobian``, for residuals of ``variance``, each parameter times ``scale`` (the covariance on both sides).
 
     The covariance is :math:`\sigma^2 (J^T J)^{-1}` from the singular values of J: a direction the data do not
     constrain (a singular value below ``RANK_RTOL`` times the largest) has infinite variance, so that a parameter
     along it gets an infinite standard error (a pseudo-inverse would give it none).
     """
-    dof = max(residual.size - 2, 1)
-    variance = float(residual @ residual) / dof
     _, singular, directions = np.linalg.svd(jacobian, full_matrices=False)
     cov = np.zeros((directions.shape[1],) * 2)
     for value, direction in zip(singular, directions, strict=True):
@@ -186,12 +196,17 @@ def _errors(jacobian, residual, scale, covariance: bool = False):
             cov += np.where(outer == 0.0, 0.0, np.inf)
     cov[np.isfinite(cov)] *= variance  # an unconstrained direction stays so, even for a noiseless record
     se = np.sqrt(np.diag(cov)) * scale
-    finite = np.all(np.isfinite(cov)) and cov[0, 0] > 0 and cov[1, 1] > 0
+    finite = np.all(np.isfinite(cov[:2, :2])) and cov[0, 0] > 0 and cov[1, 1] > 0
     corr = float(cov[0, 1] / np.sqrt(cov[0, 0] * cov[1, 1])) if finite else 0.0
-    if covariance:
-        with np.errstate(invalid="ignore"):  # inf * 0 where a direction is unconstrained and a scale vanishes
-            return se, corr, cov * np.outer(scale, scale)
-    return se, corr
+    with np.errstate(invalid="ignore"):  # inf * 0 where a direction is unconstrained and a scale vanishes
+        return se, corr, cov * np.outer(scale, scale)
+
+
+def _errors(jacobian, residual, scale, covariance: bool = False):
+    """:func:`covariance_of` scaled by the residual variance (the noise estimated from the fit itself)."""
+    dof = max(residual.size - 2, 1)
+    se, corr, cov = covariance_of(jacobian, float(residual @ residual) / dof, scale)
+    return (se, corr, cov) if covariance else (se, corr)
 
 
 def _bulk_deceleration(bulk, mass, depth):
@@ -231,7 +246,7 @@ def fit_linear(record, contact, mass, gravity, accelerometer, bulk=None) -> Fit:
     )
 
 
-def _start(record, contact, mass, gravity, accelerometer, bulk=None):
+def start_values(record, contact, mass, gravity, accelerometer, bulk=None):
     """Starting values of (log d1, log k) from the linear fit, with guards for an unphysical start."""
     step = max(1, int(np.ceil(penetration_window(record, contact).sum() / START_SAMPLES)))
     thinned = replace(record, time=record.time[::step], values=record.values[::step])  # the start needs no more
@@ -258,7 +273,7 @@ def fit_vz(record, contact, mass, gravity, accelerometer, bulk=None) -> Fit:
         d1, k = np.exp(p)
         return speed_at_depth(mass, d1, k, gravity, v0, z, *_bulk_arguments(bulk)) - v
 
-    return _nonlinear("vz", residual, _start(record, contact, mass, gravity, accelerometer, bulk), z.size)
+    return _nonlinear("vz", residual, start_values(record, contact, mass, gravity, accelerometer, bulk), z.size)
 
 
 def fit_trajectory(record, contact, mass, gravity, accelerometer, bulk=None) -> Fit:
@@ -275,7 +290,7 @@ def fit_trajectory(record, contact, mass, gravity, accelerometer, bulk=None) -> 
         d1, k = np.exp(p)
         return model_quantity(record, contact, mass, gravity, accelerometer, d1, k, times, bulk) - recorded
 
-    start = _start(record, contact, mass, gravity, accelerometer, bulk)
+    start = start_values(record, contact, mass, gravity, accelerometer, bulk)
     return _nonlinear("trajectory", residual, start, times.size)
 
 

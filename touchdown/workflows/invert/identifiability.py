@@ -229,8 +229,9 @@ class DepthDragSignal:
         }
 
 
-def depth_drag_signal(record, contact, mass, gravity, accelerometer, fit, bulk=None) -> DepthDragSignal | None:
-    """The :class:`DepthDragSignal` of a fit (None when k is not positive and finite)."""
+def depth_drag_signal(record, contact, mass, gravity, accelerometer, fit, bulk=None, noise=None) -> DepthDragSignal | None:
+    """The :class:`DepthDragSignal` of a fit (None when k is not positive and finite), against the record's
+    ``noise`` [record unit] (measured on its quiet segments; else the fit's residual over the penetration)."""
     if not (np.isfinite(fit.k) and fit.k > 0 and np.isfinite(fit.d1) and fit.d1 > 0):
         return None
     window = penetration_window(record, contact)
@@ -238,6 +239,7 @@ def depth_drag_signal(record, contact, mass, gravity, accelerometer, fit, bulk=N
     full = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times, bulk)
     half = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, 0.5 * fit.k, times, bulk)
     signal = float(np.sqrt(np.mean((full - half) ** 2)))
-    noise = float(np.sqrt(np.mean((record.values[window] - full) ** 2)))  # in the record's unit, whatever the method
+    if noise is None:
+        noise = float(np.sqrt(np.mean((record.values[window] - full) ** 2)))  # in the record's unit, whatever the method
     snr = float(np.sqrt(times.size) * signal / noise) if noise > 0 else float("inf")
     return DepthDragSignal(signal, noise, snr)

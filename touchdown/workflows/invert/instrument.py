@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ...exceptions import InputError
+from ...exceptions import AmbiguousReading, InputError
 from .telemetry import Record
 
 #: A level (free fall, rest) needs at least this many samples; a three-axis record's direction comes from its first
@@ -120,7 +120,7 @@ def specific_force(record: Record, gravity: float, given: bool | None) -> tuple[
         return given, ""
     if not distinct:
         seen = ", ".join(shown) if shown else "no flat free fall before contact nor rest after the stop"
-        raise InputError(
+        raise AmbiguousReading(
             f"cannot tell accelerometer readings (a - g) from kinematic acceleration at g = {gravity:.3g} m/s2 "
             f"({seen}): give `accelerometer` (True: readings a - g; False: kinematic)"
         )

@@ -7,16 +7,20 @@ from dataclasses import dataclass, replace
 import astropy.units as u
 import numpy as np
 
-from ...exceptions import HiddenSignal, InputError
+from ...exceptions import AmbiguousReading, HiddenSignal, InputError
 from ...kernels import scaling
 from ...physics.constants import ModelConstants
 from ...physics.validation import check_representable, to_si
 from ..common.montecarlo import check_draws
 from ..common.scene import Scene
 from .contact import Contact, FreeFall, detect_contact, free_fall
+from .contact_fit import ContactConstraint, fit_with_contact
 from .fitting import FITTERS, METHODS, Bootstrap, Fit, residual_bootstrap
+from .goodness import Goodness, judge_fit
 from .identifiability import DepthDragSignal, depth_drag_signal
 from .instrument import correct, specific_force
+from .method import choose_method, refit_at_contact
+from .noise import Noise, quiet_noise, residual_noise
 from .strength import StrengthEstimate, invert_strength
 from .telemetry import Record
 
@@ -25,21 +29,6 @@ FREE_FALL_SIGMAS = 4.0
 #: Fewest residual-bootstrap refits that estimate a standard error.
 MIN_BOOTSTRAP = 20
 FREE_FALL_RTOL = 0.02
-
-#: Why ``--method auto`` picks what it picks.
-AUTO = {
-    "depth": (
-        "trajectory",
-        "a camera track: depth is fitted against time directly, so pixel noise is never differentiated",
-    ),
-    "velocity": ("trajectory", "a velocity record: fitted against time directly, without differentiating it"),
-    "acceleration": (
-        "linear",
-        "an acceleration record: a is measured, v and z follow by integration from the "
-        "contact speed, and the equation of motion is linear in 1/d1 and k/m",
-    ),
-}
-
 
 @dataclass(frozen=True)
 class Inversion:
@@ -61,6 +50,8 @@ class Inversion:
     bulk: tuple[float, float] | None = None  # (p_b [Pa], D [m]) of the bulk-strength model, subtracted in the fit
     model: str = ""  # the model's label, with its gravity option: what the strength means depends on it
     depth_drag: DepthDragSignal | None = None  # how far the depth drag stands out of the record's noise
+    noise: Noise | None = None  # the record's noise, and where it was measured
+    goodness: Goodness | None = None  # whether the law describes the record (its residual against the noise)
 
     def to_dict(self) -> dict:
         unit = {"depth": "m", "velocity": "m / s", "acceleration": "m / s2"}[self.record.quantity]
@@ -91,6 +82,8 @@ class Inversion:
             "depth_drag_signal": None if self.depth_drag is None else self.depth_drag.to_dict(unit),
             "dropped_rows": self.record.dropped,
             "free_fall_acceleration": None if self.free_fall is None else self.free_fall.to_dict(),
+            "noise": None if self.noise is None else self.noise.to_dict(unit),
+            "goodness_of_fit": None if self.goodness is None else self.goodness.to_dict(),
             "warnings": list(self.warnings),
         }
         out["grain_strength"].pop("regime", None)
@@ -124,8 +117,12 @@ class Inversion:
             + (f" (p_b = {self.bulk[0]:.4g} Pa subtracted before the fit)" if self.bulk is not None else ""),
             f"  d1                 {f.d1:.4g} +- {f.d1_stderr:.2g} m",
             f"  k                  {f.k:.4g} +- {f.k_stderr:.2g} kg/s2 (correlation {f.correlation:+.2f})",
-            f"  fit rms            {f.rms:.3g} (record units, SI) over {f.samples} samples",
+            f"  fit rms            {f.rms:.3g} (record units, SI) over {f.samples} samples of the penetration",
         ]
+        if self.noise is not None:
+            lines.append(f"  noise              {self.noise.sigma:.3g} (record units, SI) from {self.noise.source}")
+        if self.goodness is not None:
+            lines.append(f"  goodness of fit    {self.goodness.describe()}")
         if self.depth_drag is not None:
             lines.append(f"  depth drag         {self.depth_drag.describe()}")
         if self.bootstrap is not None:
@@ -164,38 +161,41 @@ def invert(
     samples: int = 4000,
     seed: int | None = None,
     bootstrap: int = 0,
+    impact_time_error: float = 0.0,
+    impact_speed_error: float = 0.0,
 ) -> Inversion:
-    """Fit ``record`` for d1 and k with ``method`` and invert k for the grain strength of the scene's regolith.
+    """Fit ``record`` for d1 and k, with the contact's time and speed, and invert k for the grain strength.
 
     The scene supplies the probe (mass, diameter), gravity and the regolith's friction and bulk density (with their
-    spreads); its contact speed is replaced by the one found in the record (or ``impact_speed``). With
-    ``bootstrap`` > 0 the standard errors are also estimated by a residual bootstrap, and the larger of the two
-    standard errors of k enters the strength.
+    spreads); its contact speed is replaced by the one fitted to the record. ``impact_time`` and ``impact_speed``
+    constrain the contact: held exactly, or within ``impact_time_error`` [s] and ``impact_speed_error`` [m/s] (one
+    sigma) when those are positive. The fit is weighted by the record's noise, measured on its free fall and rest;
+    a misfit beyond what noise explains widens the errors and says so. With ``bootstrap`` > 0 the standard errors are
+    also estimated by a residual bootstrap, and the larger of the two standard errors of k enters the strength.
     """
-    if method != "auto" and method not in METHODS:
-        raise InputError(f"method must be auto or one of {', '.join(METHODS)}, got '{method}'")
-    check_draws(samples)
-    if 0 < bootstrap < MIN_BOOTSTRAP:
-        raise InputError(
-            f"bootstrap = {bootstrap} refits cannot estimate a standard error: give at least {MIN_BOOTSTRAP}, or 0"
-        )
-    if accelerometer and record.quantity != "acceleration":
-        raise InputError("`accelerometer` applies to acceleration records only")
+    _check_options(record, method, samples, bootstrap, accelerometer, impact_time_error, impact_speed_error)
     notes = list(record.notes)
-    checked = True
     if record.quantity == "acceleration":
         if impact_speed is None:
             raise InputError(f"{record.source}: an acceleration record needs `impact_speed` (the speed at contact)")
-        accelerometer, note = specific_force(record, scene.gravity, accelerometer)
+        try:
+            accelerometer, note = specific_force(record, scene.gravity, accelerometer)
+        except AmbiguousReading as ambiguous:  # small-body gravity: try both readings, proceed where they agree
+            options = dict(method=method, impact_time=impact_time, impact_speed=impact_speed, samples=samples,
+                           seed=seed, bootstrap=bootstrap, impact_time_error=impact_time_error,
+                           impact_speed_error=impact_speed_error)
+            return _either_reading(ambiguous, record, scene, model, options)
         notes += [note] if note else []
         masked, corrections = correct(record)
         notes += list(corrections.notes)
         checked = corrections.clipped == 0
         if not checked and impact_time is None:  # the contact from the whole record: the first samples may be clipped
-            impact_time = detect_contact(record, scene.gravity, accelerometer, None, impact_speed, False).time
+            impact_time_found = detect_contact(record, scene.gravity, accelerometer, None, impact_speed, False).time
+        else:
+            impact_time_found = impact_time
         record = masked
     else:
-        accelerometer = False
+        accelerometer, checked, corrections, impact_time_found = False, True, None, impact_time
     if impact_time is not None and not record.time[0] <= impact_time <= record.time[-1]:
         raise InputError(
             f"impact_time = {impact_time:g} s is not within the record ({record.time[0]:g} to {record.time[-1]:g} s)"
@@ -204,7 +204,8 @@ def invert(
         to_si("impact_speed", impact_speed, u.m / u.s)  # > 0: the probe moves at contact
         check_representable("contact_speed", impact_speed)
     try:
-        contact = detect_contact(record, scene.gravity, accelerometer, impact_time, impact_speed, checked)
+        contact, noise = _contact_and_noise(record, scene.gravity, accelerometer, impact_time_found, impact_speed,
+                                            checked)
     except HiddenSignal as hidden:
         if impact_speed is None and impact_time is None:
             raise
@@ -214,20 +215,21 @@ def invert(
                          tuple(notes), scene, bool(accelerometer), model=model.label)
     if contact.bias or contact.drift:  # the sensor's zero, found at the rest after the stop
         record = replace(record, values=record.values - contact.zero(record.time))
-    if method == "auto":
-        method, reason = AUTO[record.quantity]
-    else:
-        reason = "chosen (method)"
-    bulk = None
-    if model.bulk_resistance:
-        if scene.bulk_strength is None:
-            raise InputError(
-                "the bulk-strength gravity model needs the regolith's `bulk_strength` (p_b): the catalogue has none "
-                "for this regolith; give it"
-            )
-        bulk = (scene.bulk_strength, scene.diameter)
-    fit = FITTERS[method](record, contact, scene.mass, scene.gravity, accelerometer, bulk)
+    method, reason = choose_method(method, record, contact, corrections)
+    bulk = _bulk(model, scene)
+    constraint = ContactConstraint(impact_time, impact_time_error, impact_speed, impact_speed_error)
+    weight = noise.sigma if noise is not None else _first_noise(record)
+    fit, contact = fit_with_contact(record, contact, scene.mass, scene.gravity, accelerometer, weight, constraint, bulk)
+    if noise is None:  # no quiet segment: the noise is the fit's residual, and the fit cannot be judged against it
+        noise = residual_noise(fit.residuals, fit.parameters)
+        fit = _rescaled(fit, noise.sigma / weight, noise.sigma)
+    goodness = judge_fit(fit, noise)  # of the whole fit, whichever method then gives d1 and k
+    if method != "trajectory":
+        fit = refit_at_contact(FITTERS[method], record, contact, scene.mass, scene.gravity, accelerometer, bulk)
     warnings = notes
+    if goodness.misfit:
+        fit = _rescaled(fit, goodness.widening, fit.noise)  # never the narrow interval of a fit that is not good
+        warnings.append(goodness.warning())
     fall = free_fall(record, contact.time, accelerometer)
     if fall is not None and abs(fall.acceleration - scene.gravity) > max(
         FREE_FALL_SIGMAS * fall.stderr, FREE_FALL_RTOL * scene.gravity
@@ -255,37 +257,115 @@ def invert(
         )
         k_stderr = max(k_stderr, resampled.k_stderr)
     strength = invert_strength(scene, model, fit.k, k_stderr, samples=samples, seed=seed)
-    signal = depth_drag_signal(record, contact, scene.mass, scene.gravity, accelerometer, fit, bulk)
+    signal = depth_drag_signal(record, contact, scene.mass, scene.gravity, accelerometer, fit, bulk, noise.sigma)
     if strength.regime == "unidentifiable" and signal is not None:
         strength = replace(strength, reason=f"{strength.reason}; {signal.describe()}")
-    consistency = None
-    if fit.d1 > 0 and scene.friction is not None:
-        # d1 = f d1s with d1s proportional to 1/(mu rho_g): d1s at mu = rho_g = 1 over d1 is the implied product
-        rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
-        implied = model.d1_factor.value * float(scaling.inertial_length_rigid(1.0, 1.0, rho_p, scene.diameter)) / fit.d1
-        consistency = float(implied / (scene.friction * scene.bulk_density))
-        spread = model.d1_factor.sigma / model.d1_factor.value
-        if not (1 - 2 * spread) < consistency < (1 + 2 * spread) / max(1 - 2 * spread, 0.1):
-            warnings.append(
-                f"d1 implies mu rho_g = {consistency:.2g} x the regolith's: beyond twice the d1-factor "
-                "spread; the regolith's friction or density may be off"
-            )
+    consistency = _d1_consistency(fit, scene, model, warnings)
     if not np.isfinite(fit.k) or fit.k <= 0:
         warnings.append("the fitted k is not positive: the depth drag is not resolved")
-    return Inversion(
-        fit,
-        reason,
-        contact,
-        strength,
-        consistency,
-        record,
-        tuple(warnings),
-        scene,
-        accelerometer,
-        resampled,
-        fall,
-        bulk,
-        model.label,
-        signal,
-    )
+    return Inversion(fit, reason, contact, strength, consistency, record, tuple(warnings), scene, accelerometer,
+                     resampled, fall, bulk, model.label, signal, noise, goodness)
 
+
+def _check_options(record, method, samples, bootstrap, accelerometer, impact_time_error, impact_speed_error) -> None:
+    if method != "auto" and method not in METHODS:
+        raise InputError(f"method must be auto or one of {', '.join(METHODS)}, got '{method}'")
+    check_draws(samples)
+    if 0 < bootstrap < MIN_BOOTSTRAP:
+        raise InputError(
+            f"bootstrap = {bootstrap} refits cannot estimate a standard error: give at least {MIN_BOOTSTRAP}, or 0"
+        )
+    if accelerometer and record.quantity != "acceleration":
+        raise InputError("`accelerometer` applies to acceleration records only")
+    for name, value in (("impact_time_error", impact_time_error), ("impact_speed_error", impact_speed_error)):
+        if not (np.isfinite(value) and value >= 0):
+            raise InputError(f"`{name}` must be finite and >= 0 (0: the value is held exactly), got {value:g}")
+
+
+def _first_noise(record: Record) -> float:
+    """A first noise estimate to weight a fit by, where the record has no quiet segment (replaced by the residual's)."""
+    second = np.diff(record.values, 2)
+    sigma = float(1.4826 * np.median(np.abs(second - np.median(second))) / np.sqrt(6.0)) if second.size else 0.0
+    return sigma if sigma > 0 else max(float(np.std(record.values)), 1e-300) * 1e-3
+
+
+def _contact_and_noise(record, gravity, accelerometer, impact_time, impact_speed, checked):
+    """The contact and stop, and the noise measured on the quiet segments they bound; detected again with that
+    noise when it differs from the first estimate (from the record's ends) by more than NOISE_RTOL."""
+    contact = detect_contact(record, gravity, accelerometer, impact_time, impact_speed, checked)
+    noise = quiet_noise(record.time, record.values, record.quantity, contact.time,
+                        contact.stop_time if contact.stopped else None)
+    if noise is not None and record.quantity != "depth":
+        again = detect_contact(record, gravity, accelerometer, impact_time, impact_speed, checked, noise.sigma)
+        if (again.time, again.stop_time) != (contact.time, contact.stop_time):
+            contact = again
+            noise = quiet_noise(record.time, record.values, record.quantity, contact.time,
+                                contact.stop_time if contact.stopped else None) or noise
+    return contact, noise
+
+
+def _bulk(model: ModelConstants, scene: Scene):
+    if not model.bulk_resistance:
+        return None
+    if scene.bulk_strength is None:
+        raise InputError(
+            "the bulk-strength gravity model needs the regolith's `bulk_strength` (p_b): the catalogue has none "
+            "for this regolith; give it"
+        )
+    return (scene.bulk_strength, scene.diameter)
+
+
+def _rescaled(fit: Fit, factor: float, noise: float) -> Fit:
+    """``fit`` with its standard errors (and covariance) times ``factor``, weighted by ``noise``."""
+    return replace(fit, d1_stderr=fit.d1_stderr * factor, k_stderr=fit.k_stderr * factor,
+                   covariance=fit.covariance * factor**2, noise=noise, widened=fit.widened * factor)
+
+
+def _d1_consistency(fit: Fit, scene: Scene, model: ModelConstants, warnings: list) -> float | None:
+    """(mu rho_g) implied by d1 over the regolith's, with a warning beyond twice the model's d1-factor spread."""
+    if not (fit.d1 > 0 and scene.friction is not None):
+        return None
+    # d1 = f d1s with d1s proportional to 1/(mu rho_g): d1s at mu = rho_g = 1 over d1 is the implied product
+    rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
+    implied = model.d1_factor.value * float(scaling.inertial_length_rigid(1.0, 1.0, rho_p, scene.diameter)) / fit.d1
+    consistency = float(implied / (scene.friction * scene.bulk_density))
+    spread = model.d1_factor.sigma / model.d1_factor.value
+    if not (1 - 2 * spread) < consistency < (1 + 2 * spread) / max(1 - 2 * spread, 0.1):
+        warnings.append(
+            f"d1 implies mu rho_g = {consistency:.2g} x the regolith's: beyond twice the d1-factor "
+            "spread; the regolith's friction or density may be off"
+        )
+    return consistency
+
+
+def _either_reading(ambiguous: AmbiguousReading, record, scene, model, options) -> Inversion:
+    """An acceleration record whose levels cannot tell accelerometer readings from kinematic acceleration (at
+    small-body gravity they differ by g, below the noise): inverted both ways. Where the strengths agree (each
+    reading's median inside the other's 68 % interval, or both rigid with bounds within a factor 2) the
+    accelerometer reading is kept, with a note of how far the other moves the result; else the error stands."""
+    readings = {}
+    for reading in (True, False):
+        try:
+            readings[reading] = invert(record, scene, model, accelerometer=reading, **options)
+        except InputError:
+            raise ambiguous from None
+    kept, other = readings[True].strength, readings[False].strength
+    if kept.regime != other.regime or kept.regime == "unidentifiable":
+        raise ambiguous
+    if kept.regime == "fracture":
+        inside = all(
+            s.low68 <= o.median <= (s.high68 if s.high68 is not None else np.inf)
+            for s, o in ((kept, other), (other, kept))
+        )
+        moved = other.median / kept.median
+    else:
+        moved = other.lower_bound / kept.lower_bound
+        inside = 0.5 <= moved <= 2.0
+    if not inside:
+        raise ambiguous
+    note = (
+        f"{ambiguous}: inverted both ways, the readings agree within the interval; accelerometer readings (a - g) "
+        f"were assumed, and kinematic acceleration would move the grain strength {moved:.3g}x"
+    )
+    result = readings[True]
+    return replace(result, warnings=(note, *result.warnings))

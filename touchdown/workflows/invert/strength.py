@@ -64,7 +64,9 @@ class StrengthEstimate:
 def shared_draws(rng: np.random.Generator, scene: Scene, model: ModelConstants, samples: int):
     """Draws of what every record of ``scene`` shares: k_s [kg/s2] (from the regolith's friction and bulk density
     and the body's gravity, each within its spread, with the model's gravity scaling) and the model's C, alpha and
-    R (within their sigmas). The gravity exponent is drawn last when it has a spread. Returns (k_s, C, alpha, R)."""
+    R (within their sigmas). The gravity exponent is drawn last when it has a spread, and last of all the law's own
+    scatter at a real bed (``depth_drag_scatter``, a factor e^delta on k_s with delta ~ N(0, sigma), sigma itself drawn
+    within its error). Returns (k_s, C, alpha, R)."""
     friction = draw(rng, scene.friction, scene.spreads.get("friction"), samples)
     bulk_density = draw(rng, scene.bulk_density, scene.spreads.get("bulk_density"), samples)
     gravity = draw(rng, scene.gravity, scene.spreads.get("gravity"), samples)
@@ -78,6 +80,10 @@ def shared_draws(rng: np.random.Generator, scene: Scene, model: ModelConstants, 
         spread = Spread(sigma=model.gravity_exponent.sigma)
         gravity_exponent = np.clip(draw(rng, gravity_exponent, spread, samples), 0.0, 1.0)
     ks = rigid_depth_drag(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter, gravity_exponent)
+    scatter = model.depth_drag_scatter
+    if scatter.value > 0:  # the law's own scatter at a real bed (docs/model.md): k/k_s off the law by e^delta
+        width = np.abs(draw(rng, scatter.value, Spread(sigma=scatter.sigma), samples))
+        ks = ks * np.exp(width * rng.standard_normal(samples))
     return ks, coefficient, exponent, plateau
 
 
