@@ -87,6 +87,8 @@ def invert(
     bulk_strength=None,
     impact_speed=None,
     impact_time=None,
+    impact_speed_error=None,
+    impact_time_error=None,
     accelerometer: bool | None = None,
     method: str = "auto",
     samples: int = 4000,
@@ -101,7 +103,9 @@ def invert(
 
     ``record`` is a telemetry file (CSV with 'name [unit]' headers, or ECSV) or a
     :class:`~touchdown.workflows.invert.Record`. The probe (or mass and diameter) and the body (or gravity) are
-    required: an assumed probe or gravity would give a confident, wrong strength.
+    required: an assumed probe or gravity would give a confident, wrong strength. The contact's time and speed are
+    fitted with d1 and k; ``impact_time`` and ``impact_speed`` hold them, or, with ``impact_time_error`` and
+    ``impact_speed_error`` (one sigma), constrain them.
 
     >>> import touchdown
     >>> truth = touchdown.predict(probe="okubo2022_sphere", regolith="wet", speed="1.77 m/s")
@@ -117,6 +121,8 @@ def invert(
     scene = build_scene(load_catalog(list(catalogs)), request, strength_known=False, defaults=False)
     speed = as_quantity(impact_speed, u.m / u.s, "impact_speed")
     time = as_quantity(impact_time, u.s, "impact_time")
+    speed_error = as_quantity(impact_speed_error, u.m / u.s, "impact_speed_error")
+    time_error = as_quantity(impact_time_error, u.s, "impact_time_error")
     return _invert(
         record,
         scene,
@@ -128,6 +134,8 @@ def invert(
         samples=samples,
         seed=seed,
         bootstrap=bootstrap,
+        impact_time_error=0.0 if time_error is None else float(time_error.to_value(u.s)),
+        impact_speed_error=0.0 if speed_error is None else float(speed_error.to_value(u.m / u.s)),
     )
 
 

@@ -52,7 +52,13 @@ def invert_command(
         bool, typer.Option(help="The records share one regolith: one grain strength from all of them.")
     ] = False,
     impact_time: Annotated[
-        str | None, typer.Option(help="Time of contact in the record's clock (else detected).")
+        str | None, typer.Option(help="Time of contact in the record's clock (else fitted with d1 and k).")
+    ] = None,
+    impact_speed_error: Annotated[
+        str | None, typer.Option(help="One-sigma error of --impact-speed (default: the speed is held exactly).")
+    ] = None,
+    impact_time_error: Annotated[
+        str | None, typer.Option(help="One-sigma error of --impact-time (default: the time is held exactly).")
     ] = None,
     accelerometer: Annotated[
         bool | None,
@@ -81,8 +87,10 @@ def invert_command(
         raise typer.BadParameter(f"{len(files)} records given: add --joint to combine them", param_hint="--joint")
     if joint and len(files) < 2:
         raise typer.BadParameter("--joint combines two records or more", param_hint="--joint")
-    if joint and (impact_time is not None or plot is not None):
-        flag = "--impact-time" if impact_time is not None else "--plot"
+    given = {"--impact-time": impact_time, "--plot": plot, "--impact-time-error": impact_time_error,
+             "--impact-speed-error": impact_speed_error}
+    if joint and any(value is not None for value in given.values()):
+        flag = next(name for name, value in given.items() if value is not None)
         raise typer.BadParameter("applies to one record, not with --joint", param_hint=flag)
     if plot is not None:
         check_target(plot, force)
@@ -101,12 +109,19 @@ def invert_command(
         typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())
         return
     time = parse_quantity(impact_time, u.s, "--impact-time")
+    time_error = parse_quantity(impact_time_error, u.s, "--impact-time-error")
+    speed_error = parse_quantity(impact_speed_error, u.m / u.s, "--impact-speed-error")
+    for flag, error, value in (("--impact-time-error", time_error, time), ("--impact-speed-error", speed_error, speeds)):
+        if error is not None and not value:
+            raise typer.BadParameter(f"applies with {flag.removesuffix('-error')} only", param_hint=flag)
     result = invert(
         records[0],
         scene,
         constants,
         impact_time=None if time is None else time.value,
         impact_speed=speeds[0] if speeds else None,
+        impact_time_error=0.0 if time_error is None else time_error.value,
+        impact_speed_error=0.0 if speed_error is None else speed_error.value,
         **options,
     )
     if plot is not None:

@@ -19,9 +19,10 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import least_squares
+from scipy.optimize import brentq, least_squares
 
 from ...exceptions import ConvergenceError, InputError
+from ...kernels import penetration
 from ...kernels.trajectory import sample_motion
 from .contact import FREE_FALL_SAMPLES, Contact
 from .fitting import FIT_FTOL, FIT_LOG_RANGE, FIT_XTOL, Fit, covariance_of, penetration_window, start_values
@@ -41,6 +42,8 @@ INTERVAL_MOVES = 2
 START_GRID_D1 = 4.0
 START_GRID_K = 16.0
 START_GRID_POINTS = 9
+#: Points of the scan of the contact time across its interval that starts the fit.
+TIME_SCAN_POINTS = 11
 #: A fitted time this close to an interval's edge (in sampling intervals) is on the edge.
 EDGE_TOLERANCE = 1e-3
 
@@ -147,16 +150,40 @@ def fit_with_contact(
 def _grid_start(record, contact, mass, gravity, accelerometer, bulk, times, values, first_inside) -> np.ndarray:
     """(log d1, log k) to start from: the best point of a grid about the linear fit's start, the contact held."""
     linear = start_values(record, contact, mass, gravity, accelerometer, bulk)
+    d1_steps = np.linspace(-np.log(START_GRID_D1), np.log(START_GRID_D1), START_GRID_POINTS)
+    k_steps = np.linspace(-np.log(START_GRID_K), np.log(START_GRID_K), START_GRID_POINTS)
+    candidates = [linear + (dx, dy) for dx in d1_steps for dy in k_steps]
+    if contact.stopped:  # the stop the record shows: for each d1, the k whose stopping time it is
+        duration = contact.stop_time - contact.time
+        for dx in d1_steps:
+            matched = _stop_matched_k(mass, float(np.exp(linear[0] + dx)), gravity, contact.speed, duration, linear[1])
+            if matched is not None:
+                candidates.append(np.array([linear[0] + dx, matched]))
     best, start = np.inf, linear
-    for dx in np.linspace(-np.log(START_GRID_D1), np.log(START_GRID_D1), START_GRID_POINTS):
-        for dy in np.linspace(-np.log(START_GRID_K), np.log(START_GRID_K), START_GRID_POINTS):
-            d1, k = np.exp(linear + (dx, dy))
-            predicted = _model(record, mass, gravity, accelerometer, bulk, d1, k, contact.time, contact.speed, times,
-                               contact.depth_offset, first_inside)
-            misfit = float(np.sum((predicted - values) ** 2))
-            if misfit < best:
-                best, start = misfit, linear + (dx, dy)
+    for candidate in candidates:
+        d1, k = np.exp(candidate)
+        predicted = _model(record, mass, gravity, accelerometer, bulk, d1, k, contact.time, contact.speed, times,
+                           contact.depth_offset, first_inside)
+        misfit = float(np.sum((predicted - values) ** 2))
+        if misfit < best:
+            best, start = misfit, candidate
     return start
+
+
+def _stop_matched_k(mass, d1, gravity, speed, duration, log_k) -> float | None:
+    """log k at which the seed's law stops after ``duration`` [s] (None where no k within START_GRID_K^4 of
+    exp(``log_k``) does): near it the fit's cost is smooth, while far from it the modelled stop misses the record's."""
+    def excess(x):
+        return float(penetration(mass, d1, float(np.exp(x)), gravity, speed).t_stop) - duration
+
+    span = 4 * np.log(START_GRID_K)
+    low, high = log_k - span, log_k + span
+    try:
+        if excess(low) * excess(high) > 0:
+            return None
+        return float(brentq(excess, low, high, xtol=1e-6))
+    except (ValueError, ArithmeticError):
+        return None
 
 
 def _unpack(q, contact, fit_time, fit_speed, step):
@@ -198,6 +225,17 @@ def _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constrain
         high.append(SPEED_RANGE)
         q0.append(0.0)
 
+    if fit_time:  # the start's time: the best of a scan across its interval (the cost is steep in it)
+        d1, k = np.exp(start)
+        scan = np.linspace(low[2], high[2], TIME_SCAN_POINTS)
+        costs = [
+            np.sum((_model(record, mass, gravity, accelerometer, bulk, d1, k, contact.time + tau * step,
+                           contact.speed, times, contact.depth_offset, first_inside) - values) ** 2)
+            for tau in scan
+        ]
+        q0[2] = float(np.clip(scan[int(np.argmin(costs))], low[2] + 1e-6 * (high[2] - low[2]),
+                              high[2] - 1e-6 * (high[2] - low[2])))
+
     def residual(q):
         d1, k, contact_time, speed = _unpack(q, contact, fit_time, fit_speed, step)
         predicted = _model(record, mass, gravity, accelerometer, bulk, d1, k, contact_time, speed, times,
@@ -209,7 +247,7 @@ def _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constrain
             out.append([(speed - constraint.speed) / constraint.speed_sigma])
         return np.concatenate(out)
 
-    result = least_squares(residual, q0, bounds=(low, high), method="trf", x_scale="jac", xtol=FIT_XTOL,
+    result = least_squares(residual, q0, bounds=(low, high), method="trf", xtol=FIT_XTOL,
                            ftol=FIT_FTOL, max_nfev=2000)
     if result.status <= 0:
         raise ConvergenceError(f"{record.source}: the fit of d1, k and the contact did not converge: {result.message}")
@@ -232,7 +270,7 @@ def _result(record, contact, mass, gravity, accelerometer, bulk, noise, constrai
                        contact.depth_offset, first_inside)
     raw = values - predicted
     fitted = replace(contact, time=float(contact_time), speed=float(speed))
-    inside = (times >= fitted.time) & (times <= contact.stop_time)
+    inside = times >= fitted.time  # the penetration and the rest after it: the law predicts both
     correlation = float(cov[0, 1] / np.sqrt(cov[0, 0] * cov[1, 1])) if np.all(np.isfinite(cov[:2, :2])) else 0.0
     time_se = float(se[2]) if fit_time else float(constraint.time_sigma if constraint.time is not None else 0.0)
     speed_se = float(se[-1]) if fit_speed else 0.0

@@ -2,13 +2,11 @@
 precision the inversion reaches with it (issue 14, section 2).
 
 A sensor samples one quantity (a camera the depth, an accelerometer the acceleration) at ``rate`` with white noise
-``noise``. With the contact held, the Fisher information of p = (ln d1, ln k) is F = J^T J / sigma^2, J the
-derivatives of the sampled quantity: central differences of the exact trajectory
-(:func:`touchdown.kernels.trajectory.sample_motion`, exact to rounding) with a relative step of DERIVATIVE_STEP, not
-differences of an ODE solve; F^-1 is the Cramer-Rao bound of that fit. The inversion first finds the contact from
-the same record (:func:`expected_precision`), and the contact's own error, carried through the fit, is added: the
-result is the precision of the inversion as it runs, checked against seeded inversions in
-tests/test_identifiability.py (within 30 %, at 1 g and at low gravity).
+``noise``. The inversion fits (ln d1, ln k) together with the contact (issue 20), so the Fisher information is that
+of all of them, F = J^T J / sigma^2, J the derivatives of the sampled quantity: central differences of the exact
+trajectory (:func:`touchdown.kernels.trajectory.sample_motion`, exact to rounding) with a relative step of
+DERIVATIVE_STEP, not differences of an ODE solve; F^-1 is the Cramer-Rao bound (:func:`expected_precision`), checked
+against seeded inversions in tests/test_identifiability.py (within 30 %, at 1 g and at low gravity).
 """
 
 from __future__ import annotations
@@ -120,22 +118,17 @@ def _covariance(jacobian: np.ndarray) -> np.ndarray:
 
 def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sensor, bulk=()) -> Precision:
     """The :class:`Precision` of an inversion of a scene (SI, the kernel's inputs and its stopping time) recorded by
-    ``sensor``, as the inversion estimates it: in two stages.
+    ``sensor``, as the inversion runs (issue 20): one fit of (ln d1, ln k) with the contact's time (and, for a camera,
+    its speed; an accelerometer's is given) over the record from its free fall through the penetration to the rest
+    after it, CAMERA_REST_SHARE of the stopping time past the stop unless a duration is given. Its Cramer-Rao bound
+    is sigma^2 (J^T J)^-1, J the derivatives of the sampled quantity in those parameters (central differences of the
+    exact trajectory; before contact it is the free fall, which places a camera's contact). The contact being a
+    fitted parameter, all of the variance scales as noise^2/rate (``timing_part`` is 0).
 
-    1. The contact. An accelerometer's is the middle of the sampling interval of its jump (an error uniform over one
-       step, variance dt^2/12); its speed is given. A camera's time and speed come from the free fall it records
-       before contact (least squares of z = v0 (t - t_c) + g (t - t_c)^2/2 with g known).
-    2. The fit of (ln d1, ln k) with the contact held: sigma^2 (J^T J)^-1 over the penetration (for a camera, to the
-       record's end, CAMERA_REST_SHARE past the stop by default), plus the contact's covariance carried through the
-       fit's sensitivity to it, A Sigma_c A^T with A = (J^T J)^-1 J^T J_c.
-
-    J and J_c are central differences of the exact trajectory. Raises :class:`InputError` when the sensor takes
-    fewer than 3 samples of the penetration. An unknown sensor ``bias`` is one more fitted parameter."""
+    Raises :class:`InputError` when the sensor takes fewer than 3 samples of the penetration. An unknown sensor
+    ``bias`` is one more fitted parameter."""
     camera = sensor.kind == "camera"
-    if camera:  # a depth record is fitted to its end (CAMERA_REST_SHARE past the stop unless a duration is given)
-        end = t_stop * (1 + CAMERA_REST_SHARE) if sensor.duration is None else sensor.duration
-    else:  # an acceleration record to the stop
-        end = t_stop if sensor.duration is None else min(sensor.duration, t_stop)
+    end = t_stop * (1 + CAMERA_REST_SHARE) if sensor.duration is None else sensor.duration
     before = math.floor(sensor.free_fall * sensor.rate + 1e-9) if camera else 0
     count = math.floor(end * sensor.rate - 0.5) + 1
     if count + before > MAX_SAMPLES:  # before any array is made
@@ -143,12 +136,17 @@ def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sens
             f"`rate` x the record's length gives {count + before:.3g} samples; at most {MAX_SAMPLES:.0e} (lower "
             "`rate`, `duration` or `pre_contact`)"
         )
-    times = (np.arange(count) + 0.5) / sensor.rate
-    during = times <= t_stop
+    times = (np.arange(-before, count) + 0.5) / sensor.rate
+    during = (times >= 0) & (times <= t_stop)
     if during.sum() < 3:
         raise InputError(
             f"the sensor takes {int(during.sum())} sample(s) of a {t_stop:.3g} s penetration: too few for any fit "
             f"(raise the rate above {3 / t_stop:.3g} Hz)"
+        )
+    if camera and before < 2:
+        raise InputError(
+            f"a camera's contact speed comes from its free fall: `pre_contact` = {sensor.free_fall:.3g} s holds "
+            f"{before} frame(s) at {sensor.rate:.3g} Hz; give at least 2"
         )
     column = {"depth": 0, "acceleration": 2}[sensor.quantity]
 
@@ -156,45 +154,26 @@ def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sens
         return sample_motion(mass, d1_value, k_value, gravity, speed, times - shift, *bulk)[column]
 
     h = DERIVATIVE_STEP
+    step = h / sensor.rate
     columns = [
         (recorded(d1 * math.exp(h), k) - recorded(d1 * math.exp(-h), k)) / (2 * h),
         (recorded(d1, k * math.exp(h)) - recorded(d1, k * math.exp(-h))) / (2 * h),
+        (recorded(d1, k, shift=step) - recorded(d1, k, shift=-step)) / (2 * step),
     ]
-    if sensor.bias:
-        columns.append(np.ones(times.size))
-    jacobian = np.column_stack(columns)
-    covariance = sensor.noise**2 * _covariance(jacobian)
-    step = h / sensor.rate
-    by_time = (recorded(d1, k, shift=step) - recorded(d1, k, shift=-step)) / (2 * step)
-    sensitivity = np.linalg.pinv(jacobian)[:2]  # (J^T J)^-1 J^T: how the fit moves with the record
-    timing = 0.0
     if camera:
         dv = h * max(contact_speed, 1e-12)
-        by_speed = (recorded(d1, k, contact_speed + dv) - recorded(d1, k, contact_speed - dv)) / (2 * dv)
-        fall = -(np.arange(1, before + 1) - 0.5) / sensor.rate
-        if fall.size < 2:
-            raise InputError(
-                f"a camera's contact speed comes from its free fall: `pre_contact` = {sensor.free_fall:.3g} s holds "
-                f"{fall.size} frame(s) at {sensor.rate:.3g} Hz; give at least 2"
-            )
-        # z = v0 (t - t_c) + g (t - t_c)^2 / 2 before contact: derivatives in (t_c, v0)
-        contact_jacobian = np.column_stack([-(contact_speed + gravity * fall), fall])
-        contact_covariance = sensor.noise**2 * _covariance(contact_jacobian)
-        shift = sensitivity @ np.column_stack([by_time, by_speed])
-        covariance[:2, :2] += shift @ contact_covariance @ shift.T
-    else:  # an accelerometer's contact: the middle of the interval of the jump, off by up to half a step
-        shift = sensitivity @ by_time
-        timing = float(shift[1] ** 2 / (12.0 * sensor.rate**2))
-        covariance[:2, :2] += np.outer(shift, shift) / (12.0 * sensor.rate**2)
+        columns.append((recorded(d1, k, contact_speed + dv) - recorded(d1, k, contact_speed - dv)) / (2 * dv))
+    if sensor.bias:
+        columns.append(np.ones(times.size))
+    covariance = sensor.noise**2 * _covariance(np.column_stack(columns))
     sigma = np.sqrt(np.diag(covariance))
     finite = np.all(np.isfinite(covariance[:2, :2]))
     correlation = float(covariance[0, 1] / (sigma[0] * sigma[1])) if finite and sigma[0] * sigma[1] > 0 else 0.0
     base = recorded(d1, k)[during]
     d1_signal = float(np.sqrt(np.mean((base - recorded(0.5 * d1, k)[during]) ** 2)))
     k_signal = float(np.sqrt(np.mean((base - recorded(d1, 0.5 * k)[during]) ** 2)))
-    noise_part = float(sigma[1] ** 2 - timing)
     return Precision(
-        float(sigma[0]), float(sigma[1]), correlation, int(during.sum()), d1_signal, k_signal, noise_part, timing
+        float(sigma[0]), float(sigma[1]), correlation, int(during.sum()), d1_signal, k_signal, float(sigma[1] ** 2), 0.0
     )
 
 

@@ -117,7 +117,7 @@ class Inversion:
             + (f" (p_b = {self.bulk[0]:.4g} Pa subtracted before the fit)" if self.bulk is not None else ""),
             f"  d1                 {f.d1:.4g} +- {f.d1_stderr:.2g} m",
             f"  k                  {f.k:.4g} +- {f.k_stderr:.2g} kg/s2 (correlation {f.correlation:+.2f})",
-            f"  fit rms            {f.rms:.3g} (record units, SI) over {f.samples} samples of the penetration",
+            f"  fit rms            {f.rms:.3g} (record units, SI) over {f.samples} samples after contact",
         ]
         if self.noise is not None:
             lines.append(f"  noise              {self.noise.sigma:.3g} (record units, SI) from {self.noise.source}")

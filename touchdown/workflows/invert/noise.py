@@ -12,11 +12,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.stats import f as fisher
 
 #: Fewest samples in a quiet segment that contribute to the noise (with the fitted polynomial's terms, below).
 MIN_QUIET_SAMPLES = 8
 #: Polynomial degree of the motion inside a free-fall segment, per recorded quantity (depth: a parabola).
 FREE_FALL_DEGREE = {"depth": 2, "velocity": 1, "acceleration": 0}
+#: The two segments' variances differ beyond chance (F test at this probability): the larger is not quiet.
+NOT_QUIET_PROBABILITY = 1e-3
 #: Samples next to contact and the stop that belong to neither segment (the contact or the stop may lie between them).
 MARGIN_SAMPLES = 1
 
@@ -69,16 +72,23 @@ def quiet_noise(time: np.ndarray, values: np.ndarray, quantity: str, contact_tim
     before = index < np.searchsorted(time, contact_time, side="left") - MARGIN_SAMPLES
     squares, dof = _segment(time[before], values[before], FREE_FALL_DEGREE[quantity])
     fall = int(before.sum()) if dof else 0
-    rest = 0
+    rest, rest_squares, rest_dof = 0, 0.0, 0
     if stop_time is not None:
         after = index > np.searchsorted(time, stop_time, side="right") + MARGIN_SAMPLES - 1
         rest_squares, rest_dof = _segment(time[after], values[after], 0)
-        squares, dof = squares + rest_squares, dof + rest_dof
         rest = int(after.sum()) if rest_dof else 0
+    moving = ""
+    if dof and rest_dof:  # a segment whose variance stands out of the other's is not quiet (a rebound, a settling)
+        ratio = (rest_squares / rest_dof) / (squares / dof)
+        if ratio > fisher.isf(NOT_QUIET_PROBABILITY, rest_dof, dof):
+            moving, rest, rest_squares, rest_dof = "; the rest after the stop moves, so it is left out", 0, 0.0, 0
+        elif 1 / ratio > fisher.isf(NOT_QUIET_PROBABILITY, dof, rest_dof):
+            moving, fall, squares, dof = "; the free fall before contact is not quiet, so it is left out", 0, 0.0, 0
+    squares, dof = squares + rest_squares, dof + rest_dof
     if dof == 0:
         return None
     parts = [f"{n} samples of {what}" for n, what in ((fall, "free fall before contact"), (rest, "rest after the stop")) if n]
-    return Noise(float(np.sqrt(squares / dof)), dof, " and ".join(parts), fall, rest)
+    return Noise(float(np.sqrt(squares / dof)), dof, " and ".join(parts) + moving, fall, rest)
 
 
 def residual_noise(residual: np.ndarray, parameters: int) -> Noise:

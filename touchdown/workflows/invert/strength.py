@@ -96,9 +96,9 @@ def invert_strength(
     """
     if scene.friction is None or scene.bulk_density is None:
         raise InputError("strength inversion needs the regolith's friction and bulk density")
-    if not (np.isfinite(k) and np.isfinite(k_stderr)) or k_stderr < 0:
-        raise InputError(f"k and its standard error must be finite (got {k} +- {k_stderr})")
-    if k <= 0 or k_stderr > UNRESOLVED_SHARE * k:
+    if not np.isfinite(k) or np.isnan(k_stderr) or k_stderr < 0:
+        raise InputError(f"k must be finite and its standard error >= 0 (got {k} +- {k_stderr})")
+    if k <= 0 or k_stderr > UNRESOLVED_SHARE * k:  # an infinite error (a direction the data do not constrain) too
         return StrengthEstimate(
             "unidentifiable",
             reason=f"the depth drag is not resolved by the data: k = {k:.3g} +- {k_stderr:.2g} kg/s2 "
