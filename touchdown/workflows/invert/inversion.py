@@ -222,7 +222,7 @@ def invert(
     fit, contact = fit_with_contact(record, contact, scene.mass, scene.gravity, accelerometer, weight, constraint, bulk)
     if noise is None:  # no quiet segment: the noise is the fit's residual, and the fit cannot be judged against it
         noise = residual_noise(fit.residuals, fit.parameters)
-        fit = _rescaled(fit, noise.sigma / weight, noise.sigma)
+        fit = replace(_rescaled(fit, noise.sigma / weight, noise.sigma), widened=fit.widened)  # a rescale, not a widening
     goodness = judge_fit(fit, noise)  # of the whole fit, whichever method then gives d1 and k
     if method != "trajectory":
         fit = refit_at_contact(FITTERS[method], record, contact, scene.mass, scene.gravity, accelerometer, bulk)
