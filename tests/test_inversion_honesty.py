@@ -167,3 +167,14 @@ def test_a_reading_that_moves_nothing_proceeds_and_says_how_far_the_other_would(
     result = _quiet(touchdown.invert, record, impact_speed="1 m/s", seed=1, **scene)
     assert result.accelerometer and _covers(result.strength, 1e3)
     assert any("kinematic acceleration would move the grain strength" in w for w in result.warnings)
+
+
+def test_a_noiseless_quiet_segment_gives_no_noise_instead_of_a_division_by_zero():
+    """A rest without noise (a noiseless simulation, a sensor that holds a constant) cannot give the noise: the other
+    segment does, and two noiseless segments leave it to the fit's residual."""
+    t = np.arange(100) * 1e-3
+    values = np.where(t < 0.03, 0.0, np.where(t > 0.07, 0.0, 50.0))
+    assert quiet_noise(t, values, "acceleration", 0.03, 0.07) is None
+    values[:25] += np.random.default_rng(8).normal(0, 1.0, 25)
+    noise = quiet_noise(t, values, "acceleration", 0.03, 0.07)
+    assert noise.rest_samples == 0 and noise.free_fall_samples == 29 and noise.sigma > 0

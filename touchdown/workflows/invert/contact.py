@@ -67,7 +67,7 @@ def _noise_window(n: int) -> int:
     return max(_head(n), n // 5)
 
 
-def _noise(values) -> float:
+def second_difference_noise(values) -> float:
     """Robust noise sigma of a sequence from its second differences (MAD)."""
     if values.size < 4:
         return 0.0
@@ -133,7 +133,7 @@ def _free_fall_start(t, v, g, noise=None) -> tuple[int, str]:
     head = _head(t.size)
     offset = np.median(v[:head] - g * t[:head])
     residual = v - (offset + g * t)
-    sigma = _noise(v[: _noise_window(t.size)]) if noise is None else noise
+    sigma = second_difference_noise(v[: _noise_window(t.size)]) if noise is None else noise
     j = _first_departure(residual, sigma)
     if j is None or j == 0:
         return 0, "no free-fall segment: the first sample is taken as contact"
@@ -218,7 +218,7 @@ def detect_contact(
 def _still_rising(y) -> bool:
     """True when the last DEPARTURE_SAMPLES depths rise by more than their noise."""
     tail = y[-(DEPARTURE_SAMPLES + 1) :]
-    return bool(tail[-1] - tail[0] > DEPARTURE_SIGMAS * max(_noise(y[-_head(y.size) :]), 1e-300))
+    return bool(tail[-1] - tail[0] > DEPARTURE_SIGMAS * max(second_difference_noise(y[-_head(y.size) :]), 1e-300))
 
 
 def speed_tolerance(first: float, last: float, step: float, sigma: float, samples: int) -> float:
@@ -239,7 +239,7 @@ def _rest_zero(ts, a, sigma) -> tuple[float, float] | None:
         tail_t, tail = ts[-n:] - ts[-1], a[-n:]
         slope, intercept = np.polyfit(tail_t, tail, 1)
         residual = tail - (intercept + slope * tail_t)
-        if np.std(residual) > 1.5 * max(sigma, _noise(tail), 1e-300):
+        if np.std(residual) > 1.5 * max(sigma, second_difference_noise(tail), 1e-300):
             return None
         off = np.abs(a - (intercept + slope * (ts - ts[-1]))) > DEPARTURE_SIGMAS * max(float(np.std(residual)), 1e-300)
         outside = np.flatnonzero(off)
@@ -261,7 +261,7 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
     sensor's zero. Without ``checked`` (clipped samples masked) the stop is the signal's and the speed is not checked."""
     t = record.time
     kinematic = record.values + (g if accelerometer else 0.0)
-    sigma = _noise(kinematic[: _noise_window(t.size)]) if noise is None else noise
+    sigma = second_difference_noise(kinematic[: _noise_window(t.size)]) if noise is None else noise
     if impact_time is not None:
         tc, how = impact_time, "given (impact time)"
     else:
@@ -297,7 +297,7 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
         a = raw - (bias + drift * (ts - ts[-1]))
         # the first sample is already (ts[0] - tc) into the penetration, at about its own deceleration
         v = impact_speed + a[0] * (ts[0] - tc) + cumulative_trapezoid(a, ts, initial=0.0)
-        rest_sigma = _noise(a[-_noise_window(a.size) :]) if noise is None else noise
+        rest_sigma = second_difference_noise(a[-_noise_window(a.size) :]) if noise is None else noise
         off = np.abs(a) > DEPARTURE_SIGMAS * max(rest_sigma, sigma, 1e-300)
         # the last run of DEPARTURE_SAMPLES samples off rest ends at the stop (a lone noise sample is no motion)
         runs = np.flatnonzero(np.convolve(off, np.ones(DEPARTURE_SAMPLES, int), "valid") == DEPARTURE_SAMPLES)

@@ -13,7 +13,7 @@ from ...physics.constants import ModelConstants
 from ...physics.validation import check_representable, to_si
 from ..common.montecarlo import check_draws
 from ..common.scene import Scene
-from .contact import Contact, FreeFall, detect_contact, free_fall
+from .contact import Contact, FreeFall, detect_contact, free_fall, second_difference_noise
 from .contact_fit import ContactConstraint, fit_with_contact
 from .fitting import FITTERS, METHODS, Bootstrap, Fit, residual_bootstrap
 from .goodness import Goodness, judge_fit
@@ -173,7 +173,8 @@ def invert(
     a misfit beyond what noise explains widens the errors and says so. With ``bootstrap`` > 0 the standard errors are
     also estimated by a residual bootstrap, and the larger of the two standard errors of k enters the strength.
     """
-    _check_options(record, method, samples, bootstrap, accelerometer, impact_time_error, impact_speed_error)
+    _check_options(record, method, samples, bootstrap, accelerometer, impact_time_error, impact_speed_error,
+                   impact_time, impact_speed)
     notes = list(record.notes)
     if record.quantity == "acceleration":
         if impact_speed is None:
@@ -267,7 +268,8 @@ def invert(
                      resampled, fall, bulk, model.label, signal, noise, goodness)
 
 
-def _check_options(record, method, samples, bootstrap, accelerometer, impact_time_error, impact_speed_error) -> None:
+def _check_options(record, method, samples, bootstrap, accelerometer, impact_time_error, impact_speed_error,
+                   impact_time=None, impact_speed=None) -> None:
     if method != "auto" and method not in METHODS:
         raise InputError(f"method must be auto or one of {', '.join(METHODS)}, got '{method}'")
     check_draws(samples)
@@ -280,12 +282,15 @@ def _check_options(record, method, samples, bootstrap, accelerometer, impact_tim
     for name, value in (("impact_time_error", impact_time_error), ("impact_speed_error", impact_speed_error)):
         if not (np.isfinite(value) and value >= 0):
             raise InputError(f"`{name}` must be finite and >= 0 (0: the value is held exactly), got {value:g}")
+    for name, error, value in (("impact_time", impact_time_error, impact_time), ("impact_speed", impact_speed_error,
+                                                                                 impact_speed)):
+        if error > 0 and value is None:
+            raise InputError(f"`{name}_error` applies with `{name}` only: give the value it is the error of")
 
 
 def _first_noise(record: Record) -> float:
     """A first noise estimate to weight a fit by, where the record has no quiet segment (replaced by the residual's)."""
-    second = np.diff(record.values, 2)
-    sigma = float(1.4826 * np.median(np.abs(second - np.median(second))) / np.sqrt(6.0)) if second.size else 0.0
+    sigma = second_difference_noise(record.values)
     return sigma if sigma > 0 else max(float(np.std(record.values)), 1e-300) * 1e-3
 
 

@@ -78,14 +78,18 @@ def quiet_noise(time: np.ndarray, values: np.ndarray, quantity: str, contact_tim
         rest_squares, rest_dof = _segment(time[after], values[after], 0)
         rest = int(after.sum()) if rest_dof else 0
     moving = ""
+    if dof and squares == 0.0:  # a segment without noise (a sensor holding a constant) cannot measure it
+        fall, dof = 0, 0
+    if rest_dof and rest_squares == 0.0:
+        rest, rest_dof = 0, 0
     if dof and rest_dof:  # a segment whose variance stands out of the other's is not quiet (a rebound, a settling)
-        ratio = (rest_squares / rest_dof) / (squares / dof)
-        if ratio > fisher.isf(NOT_QUIET_PROBABILITY, rest_dof, dof):
+        fall_variance, rest_variance = squares / dof, rest_squares / rest_dof
+        if rest_variance > fisher.isf(NOT_QUIET_PROBABILITY, rest_dof, dof) * fall_variance:
             moving, rest, rest_squares, rest_dof = "; the rest after the stop moves, so it is left out", 0, 0.0, 0
-        elif 1 / ratio > fisher.isf(NOT_QUIET_PROBABILITY, dof, rest_dof):
+        elif fall_variance > fisher.isf(NOT_QUIET_PROBABILITY, dof, rest_dof) * rest_variance:
             moving, fall, squares, dof = "; the free fall before contact is not quiet, so it is left out", 0, 0.0, 0
     squares, dof = squares + rest_squares, dof + rest_dof
-    if dof == 0:
+    if dof == 0 or squares == 0.0:  # no quiet segment, or one without noise: the fit's residual gives it instead
         return None
     parts = [f"{n} samples of {what}" for n, what in ((fall, "free fall before contact"), (rest, "rest after the stop")) if n]
     return Noise(float(np.sqrt(squares / dof)), dof, " and ".join(parts) + moving, fall, rest)
