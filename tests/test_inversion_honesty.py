@@ -178,3 +178,18 @@ def test_a_noiseless_quiet_segment_gives_no_noise_instead_of_a_division_by_zero(
     values[:25] += np.random.default_rng(8).normal(0, 1.0, 25)
     noise = quiet_noise(t, values, "acceleration", 0.03, 0.07)
     assert noise.rest_samples == 0 and noise.free_fall_samples == 29 and noise.sigma > 0
+
+
+def test_a_contact_speed_on_the_edge_of_its_range_is_warned(monkeypatch):
+    """A fitted contact speed that ends on the edge of its allowed range is no minimum: the inversion says so. The
+    range is narrowed here to 1e-5 of the detected speed so that the record's noise pushes the fit onto its edge."""
+    import touchdown.workflows.invert.contact_fit as contact_fit
+
+    monkeypatch.setattr(contact_fit, "SPEED_RANGE", 1e-5)
+    truth = _quiet(touchdown.predict, probe="okubo2022_sphere", regolith="wet", speed="1.77 m/s")
+    m, d1, k, g, v0 = truth.kernel_inputs
+    t = np.arange(-36, 200) / 12e3
+    z = sample_motion(m, d1, 1.5 * k, g, v0 * 1.01, t)[0] + np.random.default_rng(9).normal(0.0, 3e-5, t.size)
+    result = _quiet(touchdown.invert, Record("edge", "depth", t, z, 0), probe="okubo2022_sphere", body="earth_lab",
+                    regolith="wet", seed=1)
+    assert any("not a minimum" in w and "not to be trusted" in w for w in result.warnings)

@@ -42,6 +42,8 @@ INTERVAL_MOVES = 2
 START_GRID_D1 = 4.0
 START_GRID_K = 16.0
 START_GRID_POINTS = 9
+#: Marks a fitted contact that ended on the edge of its range (the inversion warns).
+EDGE_NOTE = "not a minimum"
 #: Points of the scan of the contact time across its interval that starts the fit.
 TIME_SCAN_POINTS = 11
 #: A fitted time this close to an interval's edge (in sampling intervals) is on the edge.
@@ -102,7 +104,7 @@ def fit_with_contact(
 ) -> tuple[Fit, Contact]:
     """Fit d1, k and the contact's time and speed (those not held by ``constraint``) to ``record``, each residual
     weighted by ``noise`` [record unit]. Returns the fit (d1 and k with their errors marginal over the contact's, its
-    chi-square over the penetration) and the contact with its fitted time and speed and their standard errors.
+    chi-square over the samples after contact) and the contact with its fitted time and speed and their standard errors.
 
     The time is held where the record has no free fall before contact (nothing places it) or, for a depth record,
     where the record does not cross the surface (its zero is not the surface)."""
@@ -274,6 +276,9 @@ def _result(record, contact, mass, gravity, accelerometer, bulk, noise, constrai
     correlation = float(cov[0, 1] / np.sqrt(cov[0, 0] * cov[1, 1])) if np.all(np.isfinite(cov[:2, :2])) else 0.0
     time_se = float(se[2]) if fit_time else float(constraint.time_sigma if constraint.time is not None else 0.0)
     speed_se = float(se[-1]) if fit_speed else 0.0
+    if fit_speed and abs(q[-1]) >= SPEED_RANGE * (1 - 1e-6):  # not a minimum: the errors do not describe it
+        notes.append(f"{EDGE_NOTE}: the contact speed ended on the edge of its range (+-{SPEED_RANGE:.0%} of the "
+                     "detected speed); give `impact_speed`")
     parts = []
     if fit_time:
         parts.append(f"time {contact_time:.6g} +- {time_se:.2g} s")

@@ -14,7 +14,7 @@ from ...physics.validation import check_representable, to_si
 from ..common.montecarlo import check_draws
 from ..common.scene import Scene
 from .contact import Contact, FreeFall, detect_contact, free_fall, second_difference_noise
-from .contact_fit import ContactConstraint, fit_with_contact
+from .contact_fit import EDGE_NOTE, ContactConstraint, fit_with_contact
 from .fitting import FITTERS, METHODS, Bootstrap, Fit, residual_bootstrap
 from .goodness import Goodness, judge_fit
 from .identifiability import DepthDragSignal, depth_drag_signal
@@ -240,6 +240,9 @@ def invert(
             f"given is {scene.gravity:.4g} m/s2: check the body or gravity (and whether the record is an accelerometer's); the strength "
             "scales with the gravity assumed"
         )
+    if EDGE_NOTE in contact.how:
+        warnings.append(f"the fit of the contact is {EDGE_NOTE} ({contact.how.split(EDGE_NOTE)[1].lstrip(': ')}): "
+                        "d1, k and the strength are not to be trusted")
     if not contact.stopped:
         warnings.append(
             f"{contact.stop_how}, {contact.stop_time - contact.time:.3g} s after contact: the fit uses the penetration "
