@@ -23,6 +23,10 @@ def _lab_depths() -> np.ndarray:
     return depth + np.random.default_rng(1).normal(0, 3e-6, _TIMES.size)  # 3 um: the free fall is resolved
 
 
+def _model_text() -> str:
+    return (Path(__file__).parent.parent / "catalogs" / "models" / "okubo2022.toml").read_text()
+
+
 def write_files(folder: Path) -> dict[str, Path]:
     """Write every input file of the hostile table into ``folder``; returns them by name."""
     depth = _lab_depths()
@@ -67,6 +71,18 @@ def write_files(folder: Path) -> dict[str, Path]:
         "# - {name: mass, unit: kg, datatype: float64}\n# - {name: contact_diameter, unit: m, datatype: float64}\n"
         "# meta: {kind: probes}\n# schema: astropy-2.0\nname mass contact_diameter\nheavy 1e300 0.3\n",
         "catalog_text.ecsv": "not an ecsv file at all\n",
+        # issue 26: a ragged row, records whose units lie, model files that contradict themselves, a user catalogue
+        # that replaces a shipped entry
+        "ragged.csv": "time [s],depth [m]\n0,0\n0.001,0.002,3\n",
+        "lie_ms.csv": "time [ms],depth [m]\n" + rows + "\n",
+        "lie_mm.csv": "time [s],depth [mm]\n" + rows + "\n",
+        "lie_km.csv": "time [s],depth [km]\n" + rows + "\n",
+        "model_exponent_missing.toml": _model_text().replace('name = "okubo2022"', 'name = "x"\ngravity_model = "exponent"'),
+        "model_lithostatic_exponent.toml": _model_text().replace('name = "okubo2022"', 'name = "x"\ngravity_model = '
+                                                                 '"lithostatic"') + "\n[constants.gravity_exponent]\nvalue = 0.5\n",
+        "catalog_ryugu.ecsv": "# %ECSV 1.0\n# ---\n# datatype:\n# - {name: name, datatype: string}\n"
+        "# - {name: gravity, unit: m / s2, datatype: float64}\n# meta: {kind: bodies}\n# schema: astropy-2.0\n"
+        "name gravity\nryugu 2e-4\n",
     }
     files = {}
     for name, text in texts.items():

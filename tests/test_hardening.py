@@ -103,8 +103,12 @@ def test_free_fall_is_measured_and_checked_against_the_given_gravity(catalog, mo
     at_ryugu = build_scene(
         catalog, probe="okubo2022_sphere", regolith="wet", body="ryugu", contact_speed=1.77 * u.m / u.s
     )
-    warned = invert(record, at_ryugu, model, seed=1).warnings
-    assert any("falls at 9.8" in w and "gravity given is 0.00015" in w for w in warned)
+    with pytest.raises(InputError, match=r"falls at 9.8.* [0-9.]+e\+04 times the gravity given \(0.00015 m/s2 of ryugu\)"):
+        invert(record, at_ryugu, model, seed=1)  # beyond a factor 3: the record's units or the body are wrong
+    heavier = build_scene(catalog, probe="okubo2022_sphere", regolith="wet", gravity=14.7 * u.m / u.s**2,
+                          contact_speed=1.77 * u.m / u.s)
+    warned = invert(record, heavier, model, seed=1).warnings  # within it: a warning with both values
+    assert any("falls at 9.8" in w and "gravity given is 14.7" in w for w in warned)
 
 
 def test_noise_that_hides_the_free_fall_gives_no_warning(catalog, model):

@@ -23,6 +23,7 @@ from .workflows.invert import simulate as _simulate
 from .workflows.predict import Prediction
 from .workflows.predict import predict as _predict
 from .workflows.trade import TradeResult, build_grid, load_study, run_trade
+from .workflows.trade.run import MAX_EVALUATIONS, MAX_MEMORY
 
 __all__ = ["invert", "predict", "simulate", "trade"]
 
@@ -68,7 +69,7 @@ def predict(
     >>> result.to_dict()["t_stop"]["unit"]
     's'
     """
-    scene = build_scene(load_catalog(list(catalogs)), _request(locals(), contact_speed=speed))
+    scene = build_scene(load_catalog(catalogs), _request(locals(), contact_speed=speed))
     constants = _model(model, gravity_model, gravity_exponent, bulk_strength)
     return _predict(scene, constants, samples=samples, seed=seed)
 
@@ -117,12 +118,12 @@ def invert(
     """
     if not isinstance(record, Record):
         record = read_telemetry(record)
-    request = _request(locals(), contact_speed=impact_speed if impact_speed is not None else 0.0)  # the record's wins
-    scene = build_scene(load_catalog(list(catalogs)), request, strength_known=False, defaults=False)
-    speed = as_quantity(impact_speed, u.m / u.s, "impact_speed")
-    time = as_quantity(impact_time, u.s, "impact_time")
-    speed_error = as_quantity(impact_speed_error, u.m / u.s, "impact_speed_error")
-    time_error = as_quantity(impact_time_error, u.s, "impact_time_error")
+    speed = as_quantity(impact_speed, u.m / u.s, "`impact_speed`")
+    request = _request(locals(), contact_speed=speed if speed is not None else 0.0)  # the record's wins
+    scene = build_scene(load_catalog(catalogs), request, strength_known=False, defaults=False)
+    time = as_quantity(impact_time, u.s, "`impact_time`")
+    speed_error = as_quantity(impact_speed_error, u.m / u.s, "`impact_speed_error`")
+    time_error = as_quantity(impact_time_error, u.s, "`impact_time_error`")
     return _invert(
         record,
         scene,
@@ -196,6 +197,8 @@ def trade(
     fmt: str | None = None,
     force: bool = False,
     workers: int = 1,
+    max_evaluations: float = MAX_EVALUATIONS,
+    max_memory=None,
     model: str | Path | None = None,
     gravity_model: str | None = None,
     gravity_exponent: float | None = None,
@@ -206,13 +209,15 @@ def trade(
     'all', or 'home'; speeds a list ("0.05, 0.1 m/s"), a range ("log:1 cm/s:1 m/s:9") or a sequence of values.
     ``out`` streams the rows to a file (CSV and Parquet with flat memory). ``percentile`` (95 unless given) and
     ``envelope_resolution`` (0.01) apply to the envelope, so only with ``max_depth`` or ``max_deceleration``.
+    A trade larger than ``max_evaluations`` scene evaluations or ``max_memory`` ("4 GiB", or bytes; 2 GiB unless
+    given) is refused before any work; ``inf`` lifts a limit.
 
     >>> import touchdown
     >>> result = touchdown.trade("mascot", "ryugu", "ryugu", speed="0.05, 0.1, 0.2 m/s", max_depth="15 cm")
     >>> result.rows, list(result.envelope["limited_by"])
     (3, ['depth'])
     """
-    catalog = load_catalog(list(catalogs))
+    catalog = load_catalog(catalogs)
     options = dict(
         probe=probe,
         body=body,
@@ -232,7 +237,9 @@ def trade(
     meta = {"touchdown": "trade", "samples": study.samples, "seed": study.seed}
     grid = build_grid(catalog, study)
     constants = _model(model, gravity_model, gravity_exponent, None)
-    return run_trade(grid, constants, workers=workers, out=out, fmt=fmt, force=force, meta=meta)
+    memory = MAX_MEMORY if max_memory is None else as_quantity(max_memory, u.byte, "max_memory").to_value(u.byte)
+    return run_trade(grid, constants, workers=workers, out=out, fmt=fmt, force=force, meta=meta,
+                     max_evaluations=max_evaluations, max_memory=memory)
 
 
 def _model(path, gravity_model, gravity_exponent, bulk_strength):

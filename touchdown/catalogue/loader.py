@@ -106,6 +106,14 @@ class Catalog:
     regolith: dict[str, Regolith] = field(default_factory=dict)
     bodies: dict[str, Body] = field(default_factory=dict)
     probes: dict[str, Probe] = field(default_factory=dict)
+    #: Entries a user catalogue replaced: (kind, lower-case name) -> the file whose entry is used.
+    replaced: dict[tuple[str, str], str] = field(default_factory=dict)
+
+    def replaced_note(self, kind: str, name: str) -> str | None:
+        """'probe mascot: the entry of my.ecsv, which replaces the shipped one', or None when ``name`` is shipped
+        as it is (a user catalogue that overrides an entry changes every result that uses it)."""
+        path = self.replaced.get((kind, name.strip().lower()))
+        return None if path is None else f"{_SINGULAR[kind]} {name}: the entry of {path}, which replaces the shipped one"
 
     def names(self, kind: str) -> list[str]:
         """Names of one catalogue, in file order."""
@@ -145,15 +153,23 @@ class Catalog:
 _SINGULAR = {"regolith": "regolith", "bodies": "body", "probes": "probe"}
 
 
-def load_catalog(extra: list[str | Path] | tuple = ()) -> Catalog:
-    """Read the shipped catalogues, then each file in ``extra`` (user catalogues), which add or override entries."""
+def load_catalog(extra: list[str | Path] | tuple | str | Path = ()) -> Catalog:
+    """Read the shipped catalogues, then each file in ``extra`` (user catalogues: one path or a list), which add or
+    override entries (an overridden entry is listed in ``Catalog.replaced``)."""
     tables = {kind: read_table(catalog_dir() / filename, kind) for kind, filename in _SHIPPED.items()}
     merged = {kind: _records(kind, table, str(table.meta["_path"])) for kind, table in tables.items()}
+    if isinstance(extra, str | Path):
+        extra = [extra]
+    replaced = {}
     for path in extra:
+        if not isinstance(path, str | Path):
+            raise CatalogError(f"a catalogue is a file path (a string or a Path), got {path!r}")
         table = read_table(Path(path))
         kind = table.meta["_kind"]
-        merged[kind].update(_records(kind, table, str(path)))
-    return Catalog(**merged)
+        records = _records(kind, table, str(path))
+        replaced |= {(kind, name): str(path) for name in records if name in merged[kind]}
+        merged[kind].update(records)
+    return Catalog(**merged, replaced=replaced)
 
 
 def detect_kind(table: Table, path: Path) -> str:

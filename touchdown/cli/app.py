@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import importlib
 import re
+import signal
 import sys
+import threading
 import traceback
 import warnings
 
@@ -105,8 +107,31 @@ def _flags(message: str, command) -> str:
     return re.sub(r"`([A-Za-z_][A-Za-z0-9_]*)`", lambda m: options.get(m.group(1), m.group(1)), message)
 
 
+class Terminated(BaseException):
+    """SIGTERM (a batch system's kill, ``kill PID``), raised in the main thread like Ctrl-C's KeyboardInterrupt, so
+    that a write in progress removes its temporary file and the previous file stays."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the CLI; return the exit code (0 success, 2 usage error, 1 data or physics error)."""
+    """Run the CLI; return the exit code (0 success, 2 usage error, 1 data or physics error, 130 interrupted,
+    143 terminated)."""
+    if threading.current_thread() is not threading.main_thread():  # a signal handler is the main thread's only
+        return _main(argv)
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        return _main(argv)
+    except Terminated:
+        typer.echo("touchdown: terminated", err=True)
+        return 128 + signal.SIGTERM
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv: list[str] | None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     named = _register(argv)
     if named in KERNEL_COMMANDS and "--help" not in argv and sys.stderr.isatty():  # for people, not for pipes

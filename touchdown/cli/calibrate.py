@@ -12,7 +12,7 @@ from ..catalogue import load_catalog
 from ..physics import load_model
 from ..workflows.calibrate.calibration import calibrate
 from ..workflows.calibrate.experiments import load_experiments
-from ..workflows.common.files import check_target, write_text_atomically
+from ..workflows.common.files import check_distinct, check_target, write_text_atomically
 from .app import app
 
 
@@ -42,6 +42,7 @@ def calibrate_command(
     ] = None,
 ):
     """Refit C, alpha, the rigid plateau R and the d1 factor; bootstrap intervals; leave-one-material-out score."""
+    check_distinct(data=data, out=out, model=model)
     if out is not None:
         check_target(out, force)  # before the fit, which takes seconds
     result = calibrate(

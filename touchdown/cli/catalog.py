@@ -62,12 +62,15 @@ def list_command(
     if as_csv:
         buffer = io.StringIO()
         for k, rs in rows.items():
-            header = ["kind"] + [f"{c} [{v.unit:s}]" if isinstance(v, u.Quantity) else c for c, v in rs[0].items()]
+            # a column's unit from any entry that has the value (the first may lack it: a lab sphere has no speed)
+            units = {c: next((r[c].unit for r in rs if isinstance(r[c], u.Quantity)), None) for c in rs[0]}
+            header = ["kind"] + [c if unit is None else f"{c} [{unit:s}]" for c, unit in units.items()]
             writer = csv.writer(buffer)
             writer.writerow(header)
             for r in rs:
                 writer.writerow(
-                    [k] + [v.value if isinstance(v, u.Quantity) else ("" if v is None else v) for v in r.values()]
+                    [k] + [v.to_value(units[c]) if isinstance(v, u.Quantity) else ("" if v is None else v)
+                           for c, v in r.items()]
                 )
         typer.echo(buffer.getvalue().rstrip("\n"))
         return

@@ -12,7 +12,7 @@ import typer
 
 from ..catalogue import load_catalog
 from ..physics.quantities import parse_quantity
-from ..workflows.common.files import check_target, write_figure
+from ..workflows.common.files import check_distinct, check_target, write_figure
 from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.invert.inversion import invert
 from ..workflows.invert.joint import invert_joint
@@ -92,6 +92,8 @@ def invert_command(
     if joint and any(value is not None for value in given.values()):
         flag = next(name for name, value in given.items() if value is not None)
         raise typer.BadParameter("applies to one record, not with --joint", param_hint=flag)
+    for file in files:  # (a record given twice is the joint inversion's own error)
+        check_distinct(record=file, plot=plot)
     if plot is not None:
         check_target(plot, force)
     records = [read_telemetry(file) for file in files]

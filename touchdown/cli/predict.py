@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from ..catalogue import load_catalog
-from ..workflows.common.files import check_target, write_figure, write_text_atomically
+from ..workflows.common.files import check_distinct, check_target, write_figure, write_text_atomically
 from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.predict import predict
 from . import scene_options as so
@@ -42,6 +42,7 @@ def predict_command(
     force: Annotated[bool, typer.Option(help="Overwrite --plot, --trajectory or --out if they exist.")] = False,
 ):
     """Predict how a probe penetrates a body's surface (with no options: MASCOT on Ryugu)."""
+    check_distinct(plot=plot, trajectory=trajectory, out=out, scenarios=scenarios)
     for target in (plot, trajectory, out):  # refuse before any work
         if target is not None:
             check_target(target, force)

@@ -14,7 +14,7 @@ import typer
 
 from ..catalogue import load_catalog
 from ..physics.quantities import parse_quantity
-from ..workflows.common.files import check_target, write_figure
+from ..workflows.common.files import check_distinct, check_target, write_figure
 from ..workflows.trade.run import MAX_EVALUATIONS, run_trade
 from ..workflows.trade.study import build_grid, load_study
 from ..workflows.trade.tables import FORMATS, table_format, write_table
@@ -122,6 +122,7 @@ def trade_command(
     )
     limits = study.max_depth is not None or study.max_deceleration is not None
     beside = None if out is None else out.with_name(f"{out.stem}_envelope{out.suffix}")
+    check_distinct(out=out, envelope=beside if limits else None, plot=plot, file=file)
     for target in (out, beside if limits else None, plot):  # refuse before any work, and before either file
         if target is not None:
             check_target(target, force)

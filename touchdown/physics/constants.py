@@ -193,6 +193,13 @@ def load_model(path: str | Path | None = None) -> ModelConstants:
         )
     bulk = gravity_model == "bulk-strength"
     exponent = constants.get("gravity_exponent")
+    if gravity_model == "exponent" and exponent is None:
+        raise InputError(f"model file {source}: the exponent gravity model needs constants.gravity_exponent (0 to 1)")
+    if gravity_model == "lithostatic" and exponent is not None and (exponent.value != 1.0 or exponent.sigma != 0.0):
+        raise InputError(
+            f"model file {source}: constants.gravity_exponent = {exponent.value} applies to the exponent gravity model, "
+            "not to lithostatic (k ~ g): drop one of them"
+        )
     if bulk and exponent is not None and (exponent.value != 1.0 or exponent.sigma != 0.0):
         raise InputError(f"model file {source}: the bulk-strength gravity model takes the lithostatic k (gravity exponent 1)")
     return ModelConstants(

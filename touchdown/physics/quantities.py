@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import numbers
 import re
 
 import astropy.units as u
+import numpy as np
 from astropy.constants import g0
 
 from ..exceptions import InputError, QuantityFormatError
@@ -85,20 +87,31 @@ def _kind(unit: u.UnitBase) -> str:
 def as_quantity(value, unit: u.UnitBase, name: str) -> u.Quantity | None:
     """A value given as a unit string ('0.2 m/s', parsed by :func:`parse_quantity`), an astropy Quantity (kept: a
     wrong unit is astropy's error when it is converted), or a bare number read in ``unit`` (SI); None stays None.
-    What the Python API takes wherever the command line takes a quantity string.
+    What the Python API takes wherever the command line takes a quantity string: one real value (an array, a
+    complex number or another type is an :class:`InputError` naming ``name``).
 
     >>> as_quantity("20 cm/s", u.m / u.s, "speed")
     <Quantity 0.2 m / s>
     >>> as_quantity(0.2, u.m / u.s, "speed"), as_quantity("1 g0", u.m / u.s**2, "gravity")
     (<Quantity 0.2 m / s>, <Quantity 9.80665 m / s2>)
     """
-    if value is None or isinstance(value, u.Quantity):
-        return value
+    if value is None:
+        return None
     if isinstance(value, str):
         return parse_quantity(value, unit, name)
-    if isinstance(value, bool):
+    if isinstance(value, bool) or not isinstance(value, u.Quantity | numbers.Number | np.ndarray | list | tuple):
+        raise InputError(f"{name}: {value!r} is not a number, a Quantity or a unit string such as '1.5 {unit:s}'")
+    quantity = value if isinstance(value, u.Quantity) else u.Quantity(np.asarray(value), unit)
+    if quantity.ndim != 0:
+        raise InputError(
+            f"{name}: one value is taken here, got an array of shape {quantity.shape} "
+            "(call once per value, or give many scenes as a batch file: touchdown predict --scenarios)"
+        )
+    if np.iscomplexobj(quantity.value):
+        raise InputError(f"{name}: {value!r} is complex; a physical input is a real number")
+    if not np.issubdtype(quantity.dtype, np.number):
         raise InputError(f"{name}: {value!r} is not a number")
-    return u.Quantity(value, unit)
+    return quantity
 
 
 def parse_number(text: str | None, name: str) -> float | None:

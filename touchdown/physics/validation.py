@@ -3,6 +3,7 @@ input inside the range the kernels represent and every result finite before it i
 
 from __future__ import annotations
 
+import numbers
 from pathlib import Path
 
 import astropy.units as u
@@ -72,6 +73,16 @@ def check_representable(name: str, value) -> None:
             f"{name} = {shown:g} {REPRESENTABLE[name][2]} is outside the range the model's numerics represent "
             f"({representable_range(name)})".replace("  ", " ")
         )
+
+
+def check_count(name: str, value, minimum: int = 0) -> int:
+    """``value`` as an int if it is a whole number >= ``minimum`` (a count: draws, refits, a seed); anything else
+    (2.5, -1, True, '10') is an :class:`InputError` naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InputError(f"`{name}` must be a whole number >= {minimum}, got {value!r}")
+    if value < minimum:
+        raise InputError(f"`{name}` must be >= {minimum}, got {value}")
+    return int(value)
 
 
 def require_finite(what: str, **values) -> None:

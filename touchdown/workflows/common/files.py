@@ -9,6 +9,7 @@ file and no partial one.
 from __future__ import annotations
 
 import os
+import shutil
 import tempfile
 from collections.abc import Callable, Iterable
 from pathlib import Path
@@ -30,6 +31,32 @@ def check_target(path: str | Path, force: bool = False) -> Path:
     if not os.access(folder, os.W_OK | os.X_OK):
         raise InputError(f"{path}: the folder {folder} is not writable")
     return path
+
+
+def check_disk_space(path: str | Path, size: float) -> None:
+    """:class:`InputError` if the estimated ``size`` [bytes] of a file to be written at ``path`` is more than its
+    folder's file system has free (checked before any work, so a large table does not fill the disk and fail
+    at the end)."""
+    folder = Path(path).parent
+    free = shutil.disk_usage(folder if folder.is_dir() else ".").free
+    if size > free:
+        raise InputError(
+            f"{path}: the table would take about {size / 1e9:.3g} GB and {folder} has {free / 1e9:.3g} GB free: "
+            "write fewer rows, Parquet (about a third of CSV), or to a larger disk"
+        )
+
+
+def check_distinct(**paths) -> None:
+    """:class:`InputError` if two of the outputs ``paths`` (name -> path or None) are one file: the second would
+    replace the first without a word."""
+    seen: dict[Path, str] = {}
+    for name, path in paths.items():
+        if path is None:
+            continue
+        key = Path(path).resolve()
+        if key in seen:
+            raise InputError(f"`{seen[key]}` and `{name}` are the same file {path}: give each output its own path")
+        seen[key] = name
 
 
 def check_folder_target(folder: str | Path, names: Iterable[str], force: bool = False) -> Path:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...exceptions import InputError
+from ...physics.validation import check_count
 from .scene import Spread
 
 #: A range wider than this ratio is sampled log-uniformly, a narrower one uniformly.
@@ -13,9 +14,13 @@ LOG_UNIFORM_RATIO = 10.0
 MAX_DRAWS = 10_000_000
 
 
-def check_draws(samples: int) -> None:
-    """:class:`InputError` unless 0 <= ``samples`` <= ``MAX_DRAWS`` (checked before any draw is made)."""
-    if not 0 <= samples <= MAX_DRAWS:
+def check_draws(samples: int, seed: int | None = None) -> None:
+    """:class:`InputError` unless ``samples`` is a whole number from 0 to ``MAX_DRAWS`` and ``seed`` None or a whole
+    number >= 0 (checked before any draw is made)."""
+    check_count("samples", samples)
+    if seed is not None:
+        check_count("seed", seed)
+    if not samples <= MAX_DRAWS:
         raise InputError(
             f"samples = {samples} draws: give 0 to {MAX_DRAWS:.0e} (about {samples * 100 / 2**30:.2g} GiB would be "
             "needed); percentiles settle long before"

@@ -121,6 +121,9 @@ def build_scene(
     """
     asked = replace(request or SceneRequest(), **values)
     probe, body, regolith = asked.probe, asked.body, asked.regolith
+    for name, value in (("probe", probe), ("body", body), ("regolith", regolith)):
+        if value is not None and not isinstance(value, str):
+            raise InputError(f"`{name}` = {value!r} must be a catalogue name (a string)")
     given = {name: as_quantity(getattr(asked, name), unit, f"`{name}`") for name, unit in REQUEST_UNITS.items()}
     mass, diameter, gravity, contact_speed, d1, k = (
         given[n] for n in ("mass", "diameter", "gravity", "contact_speed", "d1", "k")
@@ -222,6 +225,8 @@ def build_scene(
                 spreads[key] = spread_of(value)
                 if value.assumed:
                     notes.append(f"regolith {entry.name}: {key} is an assumption")
+    kinds = {"probe": "probes", "body": "bodies", "regolith": "regolith"}
+    notes += [n for key, kind in kinds.items() if key in labels and (n := catalog.replaced_note(kind, labels[key]))]
     return Scene(
         mass=mass_si,
         diameter=diameter_si,

@@ -141,7 +141,7 @@ def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sens
     if during.sum() < 3:
         raise InputError(
             f"the sensor takes {int(during.sum())} sample(s) of a {t_stop:.3g} s penetration: too few for any fit "
-            f"(raise the rate above {3 / t_stop:.3g} Hz)"
+            f"(raise the rate to at least {2.5 / t_stop:.3g} Hz)"
         )
     if camera and before < 2:
         raise InputError(

@@ -141,7 +141,9 @@ class Corrections:
 
 
 def clipped_samples(values: np.ndarray) -> np.ndarray:
-    """Mask of the samples in runs of at least CLIPPED_RUN at the record's largest or smallest value (saturation)."""
+    """Mask of the samples in runs of at least CLIPPED_RUN at the record's largest or smallest value (saturation).
+    A run that starts the record or ends it is its free fall or rest (a noise-free record holds g, or 0, exactly
+    there), not a saturated peak, which the penetration brackets."""
     mask = np.zeros(values.size, bool)
     for extreme in (values.max(), values.min()):
         at = np.append(values == extreme, False)
@@ -150,7 +152,7 @@ def clipped_samples(values: np.ndarray) -> np.ndarray:
             if flag and start is None:
                 start = i
             elif not flag and start is not None:
-                if i - start >= CLIPPED_RUN:
+                if i - start >= CLIPPED_RUN and start > 0 and i < values.size:
                     mask[start:i] = True
                 start = None
     return mask

@@ -107,7 +107,7 @@ def joint_strength(
 ) -> JointStrength:
     """The grain strength shared by records of ``scene``'s probe, body and regolith with these contact speeds [m/s]
     and fitted k +- k_stderr [kg/s2] (see the module docstring)."""
-    check_draws(samples)
+    check_draws(samples, seed)
     speeds, ks, errors = (np.asarray(a, float) for a in (contact_speeds, ks, k_stderrs))
     if not (speeds.size == ks.size == errors.size) or speeds.size < 2:
         raise InputError("a joint strength needs at least two records, each with a contact speed, k and its error")

@@ -11,6 +11,7 @@ add in quadrature. In the rigid regime the strength barely acts on the motion (k
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -19,7 +20,7 @@ from ...exceptions import InputError
 from ...physics.constants import ModelConstants
 from ..common.rows import evaluate_scenes
 from ..common.scene import Scene
-from .identifiability import Precision, Sensor, expected_precision
+from .identifiability import PRE_CONTACT_FRAMES, Precision, Sensor, expected_precision
 from .strength import StrengthEstimate, invert_strength
 
 #: The 95 % two-sided quantile of a normal (the intervals are log-normal in Y_g, d1 and k).
@@ -49,6 +50,7 @@ class Requirement:
     noise_allowed: float | None  # in the sensor's unit, at the given rate; None: none does
     verdict: str
     strength_exponent: float = math.nan  # alpha of the strength law (ln Y_g moves by -ln k / alpha)
+    notes: tuple[str, ...] = ()
 
     def factor_at(self, rate_factor, noise_factor):
         """Y_g's 95 % factor with the sensor's rate and noise scaled by these factors (arrays broadcast)."""
@@ -83,6 +85,7 @@ class Requirement:
             "rate_needed": None if self.rate_needed is None else {"value": self.rate_needed, "unit": "Hz"},
             "noise_allowed": None if self.noise_allowed is None else {"value": self.noise_allowed, "unit": unit},
             "verdict": self.verdict,
+            "notes": list(self.notes),
             "precision": self.precision.to_dict(),
         }
 
@@ -94,12 +97,12 @@ class Requirement:
             + (", with an unknown bias" if s.bias else ""),
             f"  regime             {self.regime}",
             f"  samples            {self.precision.samples} over the penetration",
-            f"  d1, k (95 %)       within a factor {self.d1_factor:.3g} and {self.k_factor:.3g}",
+            f"  d1, k (95 %)       within a factor {_shown(self.d1_factor)} and {_shown(self.k_factor)}",
         ]
         if self.regime == "fracture":
             lines.append(
-                f"  grain strength     {self.grain_strength:.3g} Pa within a factor {self.factor:.3g} at 95 % "
-                f"(sensor alone {self.sensor_factor:.3g}, model alone {self.model_factor:.3g})"
+                f"  grain strength     {self.grain_strength:.3g} Pa within a factor {_shown(self.factor)} at 95 % "
+                f"(sensor alone {_shown(self.sensor_factor)}, model alone {_shown(self.model_factor)})"
             )
         lines.append(f"  target             Y_g within a factor {self.target:g} at 95 %")
         if self.rate_needed is not None:
@@ -107,11 +110,27 @@ class Requirement:
         if self.noise_allowed is not None:
             lines.append(f"  noise allowed      {self.noise_allowed:.3g} {unit} at this rate")
         lines.append(f"  verdict            {self.verdict}")
+        lines += [f"  note: {note}" for note in self.notes]
         return "\n".join(lines)
 
 
+#: A 95 % factor beyond this is shown as unresolved (the record says nothing of the value).
+UNRESOLVED_FACTOR = 1e6
+
+
+def _shown(factor: float) -> str:
+    """'1.65', or 'over 1e+06 (unresolved)' for a factor so large (or infinite) that its digits mean nothing."""
+    return f"{factor:.3g}" if factor <= UNRESOLVED_FACTOR else f"over {UNRESOLVED_FACTOR:.0e} (unresolved)"
+
+
 def _factor(sigma: float) -> float:
-    return math.exp(Z95 * sigma) if math.isfinite(sigma) else math.inf
+    """The 95 % factor exp(Z95 sigma) of a log-normal error; inf where it overflows (no resolution at all)."""
+    return _exp(Z95 * sigma)
+
+
+def _exp(x: float) -> float:
+    """exp(x), inf above the largest float instead of an OverflowError."""
+    return math.exp(x) if x < math.log(sys.float_info.max) else math.inf
 
 
 def _rate_for(precision: Precision, sigma: float) -> float:
@@ -138,6 +157,13 @@ def requirement(
         raise InputError("a requirement needs the regolith's grain strength (the value to resolve): give `regolith`")
     # the free fall before contact as a duration (at the given rate's default frames), so that the rate and noise
     # needed, which scale the record at a fixed duration, describe a sensor that records the same free fall
+    notes = []
+    if sensor.pre_contact is None and sensor.kind == "camera":
+        notes.append(
+            f"the free fall before contact is {PRE_CONTACT_FRAMES} frames ({sensor.free_fall:.3g} s) by default; the "
+            "rate and noise needed keep this free fall, while another `rate` given brings its own 10 frames, so the "
+            "precision at different rates is not monotonic: give `pre_contact` to compare sensors"
+        )
     sensor = replace(sensor, pre_contact=sensor.free_fall)
     bulk = (scene.bulk_strength, scene.diameter) if model.bulk_resistance else ()
     names = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength", "d1", "k")
@@ -179,17 +205,18 @@ def requirement(
             None,
             None,
             verdict,
+            notes=tuple(notes),
         )
     alpha = model.strength_exponent.value
     model_half = _half_width(model_only)
     sensor_half = Z95 * precision.sigma_ln_k / alpha
-    total = math.exp(math.hypot(model_half, sensor_half))
+    total = _exp(math.hypot(model_half, sensor_half))
     goal = math.log(target)
     rate_needed = noise_allowed = None
     if model_half >= goal:
         verdict = (
             f"the model limits the precision: its uncertainty alone (C, alpha, R, the catalogue spreads) leaves a "
-            f"factor {math.exp(model_half):.3g}, above the target {target:g}; no sensor can reach it"
+            f"factor {_exp(model_half):.3g}, above the target {target:g}; no sensor can reach it"
         )
     else:
         needed_sigma = math.sqrt(goal**2 - model_half**2) * alpha / Z95  # sigma_ln_k the target allows
@@ -198,7 +225,12 @@ def requirement(
             (needed_sigma**2 - precision.timing_part) / precision.noise_part
         )
         if rate_factor <= SEARCH_RANGE:
-            rate_needed = sensor.rate * rate_factor
+            rate_needed = _rate_reaching(
+                sensor.rate * rate_factor,
+                lambda rate: expected_precision(m, d1, k, g, v0, t_stop, replace(sensor, rate=rate), bulk),
+                lambda found: found.sigma_ln_k <= needed_sigma,
+                sensor.rate * SEARCH_RANGE,
+            )
         if noise_factor >= 1 / SEARCH_RANGE and math.isfinite(noise_factor):
             noise_allowed = sensor.noise * noise_factor
         if total <= target:
@@ -214,8 +246,8 @@ def requirement(
         regime,
         scene.grain_strength,
         total,
-        math.exp(sensor_half),
-        math.exp(model_half),
+        _exp(sensor_half),
+        _exp(model_half),
         d1_factor,
         k_factor,
         target,
@@ -223,7 +255,28 @@ def requirement(
         noise_allowed,
         verdict,
         alpha,
+        tuple(notes),
     )
+
+
+#: Step of the search for a rate that reaches the target when the noise^2/rate scaling does not yet hold.
+RATE_STEP = 1.05
+
+
+def _rate_reaching(start: float, precision_at, reaches, ceiling: float) -> float | None:
+    """The first rate from ``start`` up (by RATE_STEP) at which ``reaches(precision_at(rate))``: the rate the
+    scaling noise^2/rate proposes, checked by the precision itself (with few samples the scaling is approximate,
+    and below 3 samples of the penetration, or 2 frames of free fall, there is no fit at all). None below
+    ``ceiling``."""
+    rate = start
+    while rate <= ceiling:
+        try:
+            if reaches(precision_at(rate)):
+                return rate
+        except InputError:  # too few samples at this rate: faster
+            pass
+        rate *= RATE_STEP
+    return None
 
 
 def _half_width(estimate: StrengthEstimate) -> float:

@@ -15,6 +15,7 @@ import pandas as pd
 
 from ...exceptions import InputError
 from ...kernels.trajectory import sample_motion
+from ...physics.validation import check_count
 from .telemetry import Record
 
 QUANTITIES = {"depth": "m", "velocity": "m/s", "acceleration": "m/s2"}
@@ -51,6 +52,10 @@ def simulate(
     """Sample ``quantity`` at ``rate`` [Hz] with Gaussian ``noise`` (one sigma) and constant ``bias`` (SI units).
 
     ``prediction`` is a :class:`~touchdown.workflows.predict.Prediction` (its ``kernel_inputs`` and ``t_stop``)."""
+    if not hasattr(prediction, "kernel_inputs"):
+        raise InputError(f"simulate records a Prediction (from predict), got {prediction!r}")
+    if seed is not None:
+        check_count("seed", seed)
     if quantity not in QUANTITIES:
         raise InputError(f"quantity must be one of {', '.join(QUANTITIES)}, got '{quantity}'")
     if accelerometer and quantity != "acceleration":

@@ -91,8 +91,15 @@ def _columns(names, units, source) -> tuple[tuple, str, list[tuple]]:
     return found["time"], recorded[0], [found[recorded[0]]]
 
 
+def _first_line(error: Exception) -> str:
+    """pandas' parser message without its 'C error' prefix: 'Expected 2 fields in line 3, saw 3'."""
+    return str(error).strip().splitlines()[0].split("C error: ")[-1]
+
+
 def read_telemetry(path: str | Path) -> Record:
     """Read a CSV or ECSV telemetry file (see the module docstring)."""
+    if not isinstance(path, str | Path):
+        raise InputError(f"a telemetry record is a file path or a Record, got {path!r}")
     path = readable_file(path, "telemetry file")
     source = str(path)
     if path.stat().st_size == 0:
@@ -111,6 +118,8 @@ def read_telemetry(path: str | Path) -> Record:
             frame = pd.read_csv(io.StringIO(text), dtype=str, keep_default_na=False, comment="#", skipinitialspace=True)
         except pd.errors.EmptyDataError:
             raise InputError(f"{source}: the file is empty") from None
+        except pd.errors.ParserError as exc:  # a ragged row: more fields than the header names
+            raise InputError(f"{source}: not a table of the header's columns ({_first_line(exc)})") from None
         names = list(frame.columns)
         units = [None] * len(names)
         raw = {c: frame[c].to_numpy() for c in names}

@@ -195,3 +195,6 @@ def read_scenarios(path: str | Path) -> pd.DataFrame:
         return pd.read_csv(io.StringIO(text), dtype=str, keep_default_na=False, skipinitialspace=True)
     except pd.errors.EmptyDataError:
         raise InputError(f"{path}: no scenarios (the file is empty)") from None
+    except pd.errors.ParserError as exc:  # a ragged row: more fields than the header names
+        message = str(exc).strip().splitlines()[0].split("C error: ")[-1]
+        raise InputError(f"{path}: not a table of the header's columns ({message})") from None

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import astropy.units as u
 import numpy as np
 
-from ...exceptions import AssumedValueWarning, DomainWarning
+from ...exceptions import AssumedValueWarning, DomainWarning, InputError
 from ...kernels.trajectory import Trajectory, trajectory
 from ...physics.constants import ModelConstants
 from ...physics.quantities import STANDARD_GRAVITY
@@ -90,8 +90,12 @@ class Prediction:
         }
 
     def trajectory_table(self, samples: int = 400):
-        """The trajectory as a pandas DataFrame with unit headers ('time [s]', 'depth [m]', ...)."""
+        """The trajectory as a pandas DataFrame with unit headers ('time [s]', 'depth [m]', ...); an
+        :class:`InputError` when the probe never stops (k = 0: there is no trajectory to the stop to tabulate)."""
         import pandas as pd
+
+        if not np.isfinite(self.z_max.value):
+            raise InputError("the probe never stops (k = 0): there is no trajectory to the stop to write")
 
         return pd.DataFrame({f"{name} [{q.unit.to_string()}]": q.value for name, q in self.trajectory(samples).items()})
 
@@ -278,7 +282,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
     gravity range, and the model constants C, alpha, R and the d1 factor (normal within their one-sigma spreads,
     truncated positive). ``seed`` makes it repeatable.
     """
-    check_draws(samples)
+    check_draws(samples, seed)
     row = {name: value[()] for name, value in _evaluate(scene, model, cases=True).items()}  # 0-d arrays to scalars
     d1, k, z_max, t_stop, peak = (float(row[n]) for n in ("d1", "k", "z_max", "t_stop", "peak_deceleration"))
     froude, stops = float(row["froude"]), bool(row["stops"])

@@ -18,6 +18,7 @@ import pandas as pd
 from ...exceptions import InputError
 from ...physics.constants import ModelConstants
 from ...physics.quantities import STANDARD_GRAVITY
+from ..common.files import check_disk_space
 from ..common.rows import evaluate_scenes
 from .envelope import design_envelope, scan_size
 from .result import FLAGS, PERCENTILE_LEVELS, SAMPLED, UNITS, TradeResult, header
@@ -42,6 +43,9 @@ BYTES_PER_EVALUATION = 400
 BASE_MEMORY = 350e6
 #: Kernel time per scene evaluation on one core [s] (docs/performance.md: about 1 us, percentiles included).
 SECONDS_PER_EVALUATION = 1.2e-6
+#: Bytes a table row takes on disk, per format (measured: 506 per CSV row and 171 per Parquet row for 3.6e6 rows
+#: without percentiles, 657 per CSV row with them; the text formats with markup are wider), rounded up.
+DISK_BYTES_PER_ROW = {"csv": 700, "parquet": 250, "ecsv": 700, "md": 800, "tex": 800, "json": 1500, "html": 2000}
 
 
 def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: TradeStudy, draws=None) -> dict:
@@ -127,9 +131,13 @@ def trade_size(grid: Grid, *, in_memory: bool, workers: int = 1, chunk_size: int
     study = grid.study
     rows, draws = len(grid), max(1, study.samples)
     evaluations = rows * draws + scan_size(grid)
-    per_chunk = max(chunk_size * draws if chunk_size else EVALUATIONS_PER_CHUNK, draws)
-    in_flight = (IN_FLIGHT_PER_WORKER * workers + 1) * per_chunk * BYTES_PER_EVALUATION
-    table = (rows if in_memory else min(rows, per_chunk // draws + REPORT_ROWS)) * BYTES_PER_ROW
+    rows_per_chunk = chunk_size or max(1, EVALUATIONS_PER_CHUNK // draws)
+    chunks = -(-rows // rows_per_chunk)
+    # the chunks pending at once: bounded by the workers' queue, and by how many chunks the trade has
+    pending = min(IN_FLIGHT_PER_WORKER * workers + 1, chunks)
+    per_chunk = min(rows_per_chunk, rows) * draws
+    in_flight = pending * per_chunk * BYTES_PER_EVALUATION
+    table = (rows if in_memory else min(rows, rows_per_chunk + REPORT_ROWS)) * BYTES_PER_ROW
     return TradeSize(rows, evaluations, BASE_MEMORY + in_flight + table, evaluations * SECONDS_PER_EVALUATION)
 
 
@@ -190,10 +198,12 @@ def run_trade(
     if size.evaluations > max_evaluations or size.memory > max_memory:
         raise InputError(
             f"this trade is too large: {size.describe()}; the limits are {max_evaluations:.3g} evaluations and "
-            f"{max_memory / 2**30:.3g} GiB (raise them with max_evaluations and max_memory"
+            f"{max_memory / 2**30:.3g} GiB (raise them with `max_evaluations` and `max_memory`"
             + ("" if streamed else ", or write CSV or Parquet to out, which stream to the file")
             + ")"
         )
+    if out is not None:
+        check_disk_space(out, rows * DISK_BYTES_PER_ROW[table_format(out, fmt)])
     per_chunk = chunk_size or max(1, EVALUATIONS_PER_CHUNK // max(1, study.samples))
     parts = _chunks(rows, per_chunk)
     fields = {name: np.array([getattr(g, name) for g in grid.groups]) for name in GROUP_FIELDS}

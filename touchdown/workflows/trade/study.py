@@ -10,6 +10,7 @@ curves are continuous in speed, though not monotonic, and the envelope scan refi
 from __future__ import annotations
 
 import functools
+import numbers
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -212,6 +213,9 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
                 for regolith in regoliths:
                     caveats = [f"probe {probe.name}: {n} is a placeholder" for n in probe.placeholders]
                     caveats += [f"regolith {regolith.name}: {n} is an assumption" for n in regolith.assumed_inputs]
+                    replaced = (catalog.replaced_note(kind, entry.name) for kind, entry in
+                                (("bodies", body), ("probes", probe), ("regolith", regolith)))
+                    caveats += [note for note in replaced if note]
                     notes += [c for c in caveats if c not in notes]
                     groups.append(_group(body, case, gravity, gravity_spread, probe, regolith, values))
     if not groups:
@@ -288,7 +292,7 @@ STUDY_KEYS = (
 )
 
 
-_TEXT, _NUMBER, _LIST = (str,), (int, float), (list,)
+_TEXT, _NUMBER, _LIST = (str,), (numbers.Real,), (list, tuple)
 #: What each key of a trade file may hold (TOML types): names and value lists as a string or a list, counts as
 #: integers, limits as a quantity string or a bare SI number.
 _KEY_TYPES = {
@@ -299,14 +303,14 @@ _KEY_TYPES = {
     "drop_height": _TEXT + _NUMBER + _LIST,
     "separation_speed": _TEXT + _NUMBER,
     "gravity_case": _TEXT + _LIST,
-    "samples": (int,),
-    "seed": (int,),
+    "samples": (numbers.Integral,),
+    "seed": (numbers.Integral,),
     "max_depth": _TEXT + _NUMBER,
     "max_deceleration": _TEXT + _NUMBER,
     "percentile": _NUMBER,
     "envelope_resolution": _NUMBER,
 }
-_TYPE_NAMES = {str: "a string", int: "an integer", float: "a number", list: "a list"}
+_TYPE_NAMES = {str: "a string", numbers.Integral: "an integer", numbers.Real: "a number", list: "a list", tuple: "a list"}
 
 
 def read_study_file(path: str | Path) -> dict:
@@ -318,10 +322,17 @@ def read_study_file(path: str | Path) -> dict:
     unknown = sorted(set(data) - set(STUDY_KEYS))
     if unknown:
         raise InputError(f"trade file {path}: unknown key(s) {', '.join(unknown)}; known: {', '.join(STUDY_KEYS)}")
-    for key, value in data.items():
+    check_study_types(data, f"trade file {path}:")
+    return data
+
+
+def check_study_types(settings: dict, where: str) -> None:
+    """:class:`InputError` naming the key (and ``where`` it was set) when a setting is not of a type its key may
+    hold (:data:`_KEY_TYPES`): a trade file's keys and the API's options are checked alike."""
+    for key, value in settings.items():
         allowed = _KEY_TYPES[key]
-        items = value if isinstance(value, list) else [value]
-        scalar_types = tuple(t for t in allowed if t is not list) or allowed
+        items = value if isinstance(value, list | tuple) else [value]
+        scalar_types = tuple(t for t in allowed if t not in _LIST) or allowed
         if (
             isinstance(value, bool)
             or not isinstance(value, allowed)
@@ -329,8 +340,7 @@ def read_study_file(path: str | Path) -> dict:
         ):
             kinds = list(dict.fromkeys(_TYPE_NAMES[t] for t in allowed))
             kinds = ", ".join(kinds[:-1]) + " or " + kinds[-1] if len(kinds) > 1 else kinds[0]
-            raise InputError(f"trade file {path}: {key} = {value!r} must be {kinds}")
-    return data
+            raise InputError(f"{where} {key} = {value!r} must be {kinds}")
 
 
 def _quantity(value, unit, name) -> float | None:
@@ -352,7 +362,9 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
     if unknown:
         raise InputError(f"unknown trade option(s) {', '.join(unknown)}")
     settings = read_study_file(file) if file is not None else {}
-    settings.update({key: value for key, value in options.items() if value is not None})
+    given = {key: value for key, value in options.items() if value is not None}
+    check_study_types(given, "trade option")
+    settings.update(given)
     if "separation_speed" in settings and "drop_height" not in settings:
         raise InputError("separation_speed applies to drop heights only: give drop_height too, or drop it")
     cases = settings.get("gravity_case", "nominal")
@@ -381,5 +393,10 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
         raise InputError(
             f"{' and '.join(f'`{key}`' for key in given)} apply to the design envelope: give `max_depth` "
             "or `max_deceleration` too"
+        )
+    if "percentile" in settings and study.samples == 0:
+        raise InputError(
+            "`percentile` is a level of the Monte Carlo draws: give `samples` (e.g. 200) too; without them the "
+            "envelope is of the nominal values"
         )
     return study
