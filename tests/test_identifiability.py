@@ -57,16 +57,7 @@ def _predicted_and_seeded(name):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(name, marks=pytest.mark.xfail(
-            reason="issue 20, open: the fit of an accelerometer's contact time stops (xtol) where its start scan puts "
-            "it in about a third of the records, so ln k scatters 1.3x the Cramer-Rao bound of the joint fit",
-            strict=False)) if "accelerometer" in name else name
-        for name in CASES
-    ],
-)
+@pytest.mark.parametrize("name", CASES)
 def test_the_predicted_precision_matches_seeded_inversions(name):
     """60 seeded records per scene (random clock phase, white noise), inverted by the trajectory fit. Measured:
     ln k 0.98, 0.96, 0.80 of the prediction; ln d1 0.97, 0.97, 0.83."""

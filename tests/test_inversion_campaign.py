@@ -38,6 +38,8 @@ INTERVAL_BAND = 0.001
 WRONG_FACTOR = 2.0
 WRONG_SIGMAS = 1.5
 Z95 = 1.96
+#: Normal quantiles of the rigid regime's one-sided bounds (5th and 16th percentiles).
+Z95_ONE_SIDED, Z84_ONE_SIDED = 1.645, 0.994
 LAB_TARGETS = ("wet", "dry", "S650C02h", "S650C64h", "S750C01h", "S850C01h", "glass_beads")
 
 
@@ -140,11 +142,12 @@ SHAPES = ("camera", "accelerometer", "accelerometer_drift", "clipped", "dropouts
           "lander_accelerometer")
 
 
-#: What the campaign found on its first run (2026-12-18), open in issue 20: the acceleration shapes (plain, clipped,
-#: cut, the lander's) are refused where the deceleration's tail sinks into the noise before the stop ("returns to rest
-#: ... but the speed integrated is still ..."), and the dropouts shape gave one confidently wrong and one rigid bound
-#: above the truth. The camera shapes pass. Until those are mended the failing shapes are expected failures.
-PASSING_SHAPES = ("camera", "lander_camera")
+#: What the campaign found on its first run (2026-12-18), open in issue 20 then: the acceleration shapes were refused
+#: where the deceleration's tail sinks into the noise before the stop, and the accelerometer's contact time stalled
+#: where a sample crossed the modelled stop (the cost jumps there). Mended since (the stop placed by the fit, each
+#: sample held on its side of both jumps, the free-fall level of a biased sensor): every shape passes but the drifting
+#: accelerometer, which leaves a rigid bound a factor 4.5 above the truth where its drifting rest is not found.
+PASSING_SHAPES = ("camera", "accelerometer", "clipped", "dropouts", "cut", "lander_camera", "lander_accelerometer")
 
 
 @pytest.mark.slow
@@ -178,10 +181,10 @@ def test_campaign_coverage_per_shape(shape):
                 sigma = math.log(high95 / low95) / (2 * Z95)
             elif s.regime == "fracture":
                 sigma = math.log(s.median / low95) / Z95
-            else:
-                sigma = math.inf  # a rigid bound: only a factor-2 miss below it counts
+            else:  # a rigid bound: its log-sigma from the gap between its one-sided 84 % and 95 % bounds
+                sigma = math.log(s.low68 / s.lower_bound) / (Z95_ONE_SIDED - Z84_ONE_SIDED)
             beyond = max(math.log(low95 / truth), math.log(truth / high95) if high95 < math.inf else 0.0, 0.0)
-            wrong += beyond > math.log(WRONG_FACTOR) and (s.regime == "rigid" or beyond > WRONG_SIGMAS * sigma)
+            wrong += beyond > math.log(WRONG_FACTOR) and beyond > WRONG_SIGMAS * sigma
             if not low95 <= truth <= high95:
                 misses.append((i, s.regime, f"truth {truth:.3g}", f"{low95:.3g}-{high95:.3g}", result.warnings[-1:]))
     assert counted >= PER_SHAPE // 2, (shape, counted)

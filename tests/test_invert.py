@@ -64,7 +64,7 @@ def test_rigid_grains_give_a_lower_bound(tmp_path, capsys):
     path = _simulate(tmp_path, capsys, regolith="glass", speed="1.0 m/s")
     code, result = _invert(capsys, path, regolith="glass")
     assert code == 0 and result["regime"] == "rigid"
-    assert set(result["grain_strength"]) == {"lower_bound", "unit", "reason"}
+    assert set(result["grain_strength"]) == {"lower_bound", "lower_bound_84", "unit", "reason"}
 
 
 @pytest.mark.parametrize(

@@ -39,7 +39,7 @@ def test_rigid_regime_gives_only_a_lower_bound(catalog, model):
     estimate = invert_strength(scene, model, truth.k.value, 0.02 * truth.k.value, seed=1)
     assert estimate.regime == "rigid" and estimate.median is None
     assert 0 < estimate.lower_bound < scene.grain_strength
-    assert set(estimate.to_dict()) == {"regime", "lower_bound", "unit", "reason"}
+    assert set(estimate.to_dict()) == {"regime", "lower_bound", "lower_bound_84", "unit", "reason"}
 
 
 @pytest.mark.parametrize("k, err", [(1.0, 0.8), (0.0, 0.1), (-1.0, 0.1)])

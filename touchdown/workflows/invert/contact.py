@@ -253,6 +253,17 @@ def _rest_zero(ts, a, sigma) -> tuple[float, float] | None:
     return bias, drift
 
 
+def _free_fall_level(kinematic, g, sigma) -> float:
+    """The level the record holds in free fall, from which contact departs: g, or the median of the record's first
+    samples where they are flat (within 2 noise sigmas) and off g by more than their standard error allows (a
+    sensor's bias, which the rest after the stop corrects; departing from g would put contact on the first sample)."""
+    head = kinematic[: _head(kinematic.size)]
+    level = float(np.median(head))
+    flat = float(np.std(head)) <= 2.0 * max(sigma, 1e-300)
+    offset = abs(level - g) > DEPARTURE_SIGMAS * sigma / math.sqrt(head.size)
+    return level if flat and offset else g
+
+
 def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_speed, checked=True, noise=None) -> Contact:
     """Contact and stop of an acceleration record at sample resolution: the kinematic acceleration jumps off free
     fall (g) at contact and onto rest at the stop, each between two samples; the speed integrated from the contact
@@ -265,7 +276,7 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
     if impact_time is not None:
         tc, how = impact_time, "given (impact time)"
     else:
-        j = _first_departure(kinematic - g, sigma)
+        j = _first_departure(kinematic - _free_fall_level(kinematic, g, sigma), sigma)
         if j is None:
             away = np.abs(kinematic - g)  # the departure held over DEPARTURE_SAMPLES samples, as detection needs
             held = np.min(np.lib.stride_tricks.sliding_window_view(away, DEPARTURE_SAMPLES), axis=1)
@@ -322,6 +333,16 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
                 f"is within the {tolerance:.2g} m/s that sampling and noise allow){zero_text}"
             )
             return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias=zero_at_stop, drift=drift)
+        if bias == drift == 0.0 and left > tolerance:  # still moving where the deceleration sinks into the noise
+            later = np.flatnonzero(v[last + 1 :] <= tolerance)
+            if later.size:  # the tail below the noise stops it later: the fit places that stop (contact_fit)
+                stop = float(ts[last + 1 + int(later[0])])
+                stop_how = (
+                    f"the deceleration sinks into the noise at t = {ts[last]:.6g} s with the integrated speed still "
+                    f"{left:.2g} m/s, which falls within the {tolerance:.2g} m/s of rest that sampling and noise "
+                    f"allow at t = {stop:.6g} s: the stop, placed by the fit"
+                )
+                return Contact(float(tc), float(impact_speed), how, stop, stop_how, True)
         if bias == drift == 0.0:  # a rest at the true zero that the speed disagrees with: a wrong input
             refused = (ts[last], left, tolerance)
         # a flat tail that is not a rest at its own level either: the record may end in motion

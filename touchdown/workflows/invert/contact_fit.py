@@ -48,6 +48,12 @@ EDGE_NOTE = "not a minimum"
 TIME_SCAN_POINTS = 11
 #: A fitted time this close to an interval's edge (in sampling intervals) is on the edge.
 EDGE_TOLERANCE = 1e-3
+#: Refits with the samples at rest reassigned to the fit's own stop, while the cost falls (the stop the record shows
+#: is placed by its samples' departure from rest, which a deceleration sinking into the noise makes early).
+STOP_MOVES = 4
+#: A sample held on the moving side of the modelled stop is evaluated this relative time before it (and one held at
+#: rest this much after), so that it stays on its side whatever the kernels' rounding of the stopping time.
+STOP_HOLD_RTOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -77,13 +83,23 @@ def _window(record: Record, contact: Contact) -> np.ndarray:
     return np.arange(max(first - count, 0), min(last + count + 1, record.time.size))
 
 
-def _model(record, mass, gravity, accelerometer, bulk, d1, k, contact_time, speed, times, offset, first_inside):
-    """The record's quantity at ``times`` for a contact at ``contact_time`` with ``speed``; for an acceleration
-    record, the samples from index ``first_inside`` on are in the penetration and the ones before in free fall."""
+def _model(record, mass, gravity, accelerometer, bulk, d1, k, contact_time, speed, times, offset, first_inside,
+           first_rest=None):
+    """The record's quantity at ``times`` for a contact at ``contact_time`` with ``speed``. For an acceleration
+    record, which jumps at the contact and at the stop, the samples from index ``first_inside`` on are in the
+    penetration and the ones before in free fall, and those from ``first_rest`` on (None: none) at rest after the
+    stop: each sample keeps its side of either jump while the parameters move, so the fit's cost is continuous in
+    them (a sample crossing the stop would change it by the whole jump, and a local fit stalls on such steps)."""
     since = times - contact_time
     if record.quantity == "acceleration":
         since[:first_inside] = np.minimum(since[:first_inside], -1e-300)
         since[first_inside:] = np.maximum(since[first_inside:], 0.0)
+        if first_rest is not None:
+            stop = float(penetration(mass, d1, k, gravity, speed, True, *(bulk or ())).t_stop)
+            if np.isfinite(stop):
+                moving = slice(first_inside, max(first_rest, first_inside))
+                since[moving] = np.minimum(since[moving], stop * (1 - STOP_HOLD_RTOL))
+                since[first_rest:] = np.maximum(since[first_rest:], stop * (1 + STOP_HOLD_RTOL))
     depth, velocity, acceleration = sample_motion(mass, d1, k, gravity, speed, since, *(bulk or ()))
     if record.quantity == "depth":
         return depth + offset
@@ -125,13 +141,14 @@ def fit_with_contact(
     window = _window(record, contact)
     times, values = times_all[window], record.values[window]
     first_inside = int(np.searchsorted(times, contact.time, side="left"))
-    start = _grid_start(record, contact, mass, gravity, accelerometer, bulk, times, values, first_inside)
+    first_rest = _first_rest(record, contact, times)
+    start = _grid_start(record, contact, mass, gravity, accelerometer, bulk, times, values, first_inside, first_rest)
 
-    def solve(first):
+    def solve(first, rest):
         return _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constraint, times, values, step,
-                      start, fit_time, fit_speed, first)
+                      start, fit_time, fit_speed, first, rest) + (first, rest)
 
-    best = solve(first_inside) + (first_inside,)
+    best = solve(first_inside, first_rest)  # (chi-square, solution, jacobian, edge, first_inside, first_rest)
     moves = INTERVAL_MOVES if record.quantity == "acceleration" and fit_time else 0
     for _ in range(moves):  # the fit ends on an edge of its interval: try the neighbouring one while it does better
         neighbour = best[4] + best[3]
@@ -140,16 +157,45 @@ def fit_with_contact(
         low, high = _time_bounds(record, times, contact.time, neighbour, step)
         if not low < high:  # beyond the reach
             break
-        candidate = solve(neighbour) + (neighbour,)
+        candidate = solve(neighbour, best[5])
         if candidate[0] >= best[0]:
             break
         best = candidate
-    _, solution, jacobian, _, first_inside = best
+    for _ in range(STOP_MOVES if contact.stopped and first_rest is not None else 0):
+        rest = _rest_after_modelled_stop(best, contact, mass, gravity, bulk, times, fit_time, fit_speed, step)
+        if rest == best[5]:  # the modelled stop falls between the last moving sample and the first at rest
+            break
+        candidate = solve(best[4], rest)
+        if candidate[0] >= best[0]:
+            break
+        best = candidate
+    _, solution, jacobian, _, first_inside, first_rest = best
     return _result(record, contact, mass, gravity, accelerometer, bulk, noise, constraint, times, values, solution,
-                   jacobian, fit_time, fit_speed, first_inside, notes)
+                   jacobian, fit_time, fit_speed, first_inside, first_rest, notes)
 
 
-def _grid_start(record, contact, mass, gravity, accelerometer, bulk, times, values, first_inside) -> np.ndarray:
+def _first_rest(record, contact, times) -> int | None:
+    """For an acceleration record, the index of the first sample at rest after the stop the record shows (its
+    length when it shows none: the model is then held moving to its end); None for depth and velocity, which are
+    continuous at the stop."""
+    if record.quantity != "acceleration":
+        return None
+    return int(np.searchsorted(times, contact.stop_time, side="left")) if contact.stopped else int(times.size)
+
+
+def _rest_after_modelled_stop(best, contact, mass, gravity, bulk, times, fit_time, fit_speed, step) -> int:
+    """The index of the first sample after the stop of the fit ``best`` (kept inside the penetration's samples and
+    the record): where the samples held at rest begin if the fit's own stop is right."""
+    _, solution, _, _, first_inside, _ = best
+    d1, k, contact_time, speed = _unpack(solution, contact, fit_time, fit_speed, step)
+    stop = contact_time + float(penetration(mass, d1, k, gravity, speed, True, *(bulk or ())).t_stop)
+    if not np.isfinite(stop):
+        return best[5]
+    return int(np.clip(np.searchsorted(times, stop, side="left"), first_inside + 1, times.size - 1))
+
+
+def _grid_start(record, contact, mass, gravity, accelerometer, bulk, times, values, first_inside,
+                first_rest) -> np.ndarray:
     """(log d1, log k) to start from: the best point of a grid about the linear fit's start, the contact held."""
     linear = start_values(record, contact, mass, gravity, accelerometer, bulk)
     d1_steps = np.linspace(-np.log(START_GRID_D1), np.log(START_GRID_D1), START_GRID_POINTS)
@@ -165,7 +211,7 @@ def _grid_start(record, contact, mass, gravity, accelerometer, bulk, times, valu
     for candidate in candidates:
         d1, k = np.exp(candidate)
         predicted = _model(record, mass, gravity, accelerometer, bulk, d1, k, contact.time, contact.speed, times,
-                           contact.depth_offset, first_inside)
+                           contact.depth_offset, first_inside, first_rest)
         misfit = float(np.sum((predicted - values) ** 2))
         if misfit < best:
             best, start = misfit, candidate
@@ -213,7 +259,7 @@ def _time_bounds(record, times, contact_time, first_inside, step) -> tuple[float
 
 
 def _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constraint, times, values, step, start,
-           fit_time, fit_speed, first_inside):
+           fit_time, fit_speed, first_inside, first_rest):
     """One bounded fit; returns (chi-square, solution, jacobian, edge: -1/0/+1 where the time ended on an edge)."""
     low, high = list(start - FIT_LOG_RANGE), list(start + FIT_LOG_RANGE)
     q0 = list(start)
@@ -232,7 +278,7 @@ def _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constrain
         scan = np.linspace(low[2], high[2], TIME_SCAN_POINTS)
         costs = [
             np.sum((_model(record, mass, gravity, accelerometer, bulk, d1, k, contact.time + tau * step,
-                           contact.speed, times, contact.depth_offset, first_inside) - values) ** 2)
+                           contact.speed, times, contact.depth_offset, first_inside, first_rest) - values) ** 2)
             for tau in scan
         ]
         q0[2] = float(np.clip(scan[int(np.argmin(costs))], low[2] + 1e-6 * (high[2] - low[2]),
@@ -241,7 +287,7 @@ def _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constrain
     def residual(q):
         d1, k, contact_time, speed = _unpack(q, contact, fit_time, fit_speed, step)
         predicted = _model(record, mass, gravity, accelerometer, bulk, d1, k, contact_time, speed, times,
-                           contact.depth_offset, first_inside)
+                           contact.depth_offset, first_inside, first_rest)
         out = [(predicted - values) / noise]
         if fit_time and constraint.time is not None:
             out.append([(contact_time - constraint.time) / constraint.time_sigma])
@@ -264,14 +310,18 @@ def _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constrain
 
 
 def _result(record, contact, mass, gravity, accelerometer, bulk, noise, constraint, times, values, q, jacobian,
-            fit_time, fit_speed, first_inside, notes) -> tuple[Fit, Contact]:
+            fit_time, fit_speed, first_inside, first_rest, notes) -> tuple[Fit, Contact]:
     d1, k, contact_time, speed = _unpack(q, contact, fit_time, fit_speed, step := float(np.median(np.diff(times))))
     scale = [d1, k] + ([step] if fit_time else []) + ([contact.speed] if fit_speed else [])
     se, _, cov = covariance_of(jacobian, 1.0, np.array(scale))
     predicted = _model(record, mass, gravity, accelerometer, bulk, d1, k, contact_time, speed, times,
-                       contact.depth_offset, first_inside)
+                       contact.depth_offset, first_inside, first_rest)
     raw = values - predicted
     fitted = replace(contact, time=float(contact_time), speed=float(speed))
+    if first_rest is not None and contact.stopped:  # an acceleration record: the stop is the fit's own
+        stop = contact_time + float(penetration(mass, d1, k, gravity, speed, True, *(bulk or ())).t_stop)
+        if np.isfinite(stop):
+            fitted = replace(fitted, stop_time=float(stop), stop_how=f"{contact.stop_how}; fitted: {stop:.6g} s")
     inside = times >= fitted.time  # the penetration and the rest after it: the law predicts both
     correlation = float(cov[0, 1] / np.sqrt(cov[0, 0] * cov[1, 1])) if np.all(np.isfinite(cov[:2, :2])) else 0.0
     time_se = float(se[2]) if fit_time else float(constraint.time_sigma if constraint.time is not None else 0.0)

@@ -145,7 +145,8 @@ class Inversion:
                 f"{s.low95:.3g}-{bound(s.high95)}) [fracture]"
             )
         elif s.regime == "rigid":
-            lines.append(f"  grain strength     >= {s.lower_bound:.3g} Pa [rigid: {s.reason}]")
+            sharp = f" (84 %: >= {s.low68:.3g} Pa)" if s.low68 is not None else ""
+            lines.append(f"  grain strength     >= {s.lower_bound:.3g} Pa at 95 %{sharp} [rigid: {s.reason}]")
         else:
             lines.append(f"  grain strength     unidentifiable: {s.reason}")
         if self.d1_consistency is not None:

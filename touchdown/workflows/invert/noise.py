@@ -22,6 +22,9 @@ FREE_FALL_DEGREE = {"depth": 2, "velocity": 1, "acceleration": 0}
 NOT_QUIET_PROBABILITY = 1e-3
 #: Samples next to contact and the stop that belong to neither segment (the contact or the stop may lie between them).
 MARGIN_SAMPLES = 1
+#: A segment whose rms about its polynomial is below this share of the record's largest magnitude holds no noise,
+#: only the rounding of its printed values (a simulated record, a sensor holding a constant); it cannot measure one.
+NOISE_FREE_RTOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -78,10 +81,11 @@ def quiet_noise(time: np.ndarray, values: np.ndarray, quantity: str, contact_tim
         rest_squares, rest_dof = _segment(time[after], values[after], 0)
         rest = int(after.sum()) if rest_dof else 0
     moving = ""
-    if dof and squares == 0.0:  # a segment without noise (a sensor holding a constant) cannot measure it
-        fall, dof = 0, 0
-    if rest_dof and rest_squares == 0.0:
-        rest, rest_dof = 0, 0
+    rounding = (NOISE_FREE_RTOL * float(np.max(np.abs(values)))) ** 2 if values.size else 0.0
+    if dof and squares <= rounding * dof:  # a segment without noise cannot measure it
+        fall, squares, dof = 0, 0.0, 0
+    if rest_dof and rest_squares <= rounding * rest_dof:
+        rest, rest_squares, rest_dof = 0, 0.0, 0
     if dof and rest_dof:  # a segment whose variance stands out of the other's is not quiet (a rebound, a settling)
         fall_variance, rest_variance = squares / dof, rest_squares / rest_dof
         if rest_variance > fisher.isf(NOT_QUIET_PROBABILITY, rest_dof, dof) * fall_variance:
@@ -99,4 +103,4 @@ def residual_noise(residual: np.ndarray, parameters: int) -> Noise:
     """The noise taken from a fit's own residual, when the record has no quiet segment."""
     dof = max(residual.size - parameters, 1)
     sigma = float(np.sqrt(residual @ residual / dof))
-    return Noise(sigma, 0, "the fit's residual (the record has no free fall nor rest to measure it on)")
+    return Noise(sigma, 0, "the fit's residual (the record has no free fall nor rest that holds noise to measure it on)")

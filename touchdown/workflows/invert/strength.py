@@ -32,7 +32,8 @@ RIGID_EVIDENCE_SHARE = 0.16
 
 @dataclass(frozen=True)
 class StrengthEstimate:
-    """Y_g [Pa]: median and 68/95 % intervals (fracture), a lower bound (rigid), or a reason (unidentifiable)."""
+    """Y_g [Pa]: median and 68/95 % intervals (fracture), a lower bound (rigid: one-sided 95 %, and in ``low68`` the
+    one-sided 84 % bound), or a reason (unidentifiable)."""
 
     regime: str
     median: float | None = None
@@ -48,7 +49,8 @@ class StrengthEstimate:
         if self.regime == "unidentifiable":
             return {"regime": self.regime, "reason": self.reason}
         if self.regime == "rigid":
-            return {"regime": self.regime, "lower_bound": self.lower_bound, "unit": "Pa", "reason": self.reason}
+            return {"regime": self.regime, "lower_bound": self.lower_bound, "lower_bound_84": self.low68, "unit": "Pa",
+                    "reason": self.reason}
         return {
             "regime": self.regime,
             "median": self.median,
@@ -131,9 +133,11 @@ def invert_strength(
     if rigid_share >= RIGID_EVIDENCE_SHARE or k / nominal_ks <= model.rigid_ratio.value:
         # each draw's smallest Y_g: its crossover if rigid (Y_g >= crossover), its strength if not
         least = np.where(rigid, crossover, np.minimum(fractured, crossover))
+        bound95, bound84 = np.percentile(least, [5, 16])
         return StrengthEstimate(
             "rigid",
-            lower_bound=float(np.percentile(least, 5)),
+            lower_bound=float(bound95),
+            low68=float(bound84),  # the one-sided 84 % bound: with the 95 % one, how sharp the bound is
             rigid_share=rigid_share,
             reason=f"k/k_s = {k / nominal_ks:.3g} is not clearly above the rigid plateau R = "
             f"{model.rigid_ratio.value:g} ({rigid_share:.0%} of the draws are rigid): the record does not show "
