@@ -237,6 +237,15 @@ CASES = [
     (["trade", "--probe", "mascot", "--max-depth", "21.2 cm", "--percentile", "95"], 1, "give --samples"),
     (["catalog", "list", "probes", "--csv"], 0, "contact_speed [m / s]"),
     (["predict", "--k", "0", "--d1", "1 cm", "--trajectory", "{folder}/never.csv"], 1, "the probe never stops"),
+    # --- dem (refused before LAMMPS runs)
+    (["dem", "--probe", "mascot"], 1, "regolith ryugu has no grain size in the catalogue"),
+    (["dem", "--probe", "mascot", "--regolith", "glass_beads"], 1, "a similar, smaller scene is needed"),
+    (["dem", *LAB, "--speed", "1 m/s", "--width", "0"], 1, "--width and --depth of the box must be positive multiples"),
+    (["dem", *LAB, "--speed", "1 m/s", "--youngs-modulus", "-1"], 1, "--youngs-modulus must be > 0 Pa"),
+    (["dem", *LAB, "--speed", "1 m/s", "--budget", "0"], 1, "--budget must be a positive number of seconds"),
+    (["dem", *LAB, "--np", "0"], 2, "--np"),
+    (["dem", *LAB, "--speed", "-1 m/s"], 1, "contact_speed must be >= 0"),
+    (["dem", *LAB, "--trace", "{existing.csv}"], 1, "exists: give --force"),
 ]
 
 #: Words that a number which is not finite prints as.

@@ -1,7 +1,7 @@
 """touchdown: planetary touchdown mission support from the hierarchical granular drag model.
 
 The Python API is the commands as functions, loaded on first use: ``touchdown.predict``, ``touchdown.invert``,
-``touchdown.simulate`` and ``touchdown.trade`` (see :mod:`touchdown.api`)::
+``touchdown.simulate``, ``touchdown.trade`` and ``touchdown.dem`` (see :mod:`touchdown.api`)::
 
     import touchdown
     result = touchdown.predict(probe="mascot", speed="0.2 m/s")
@@ -19,7 +19,7 @@ try:
 except PackageNotFoundError:  # running from a source tree that was never installed
     __version__ = "0.0.0+unknown"
 
-_API = ("predict", "invert", "simulate", "trade")
+_API = ("predict", "invert", "simulate", "trade", "dem")
 __all__ = ["__version__", *_API]
 
 

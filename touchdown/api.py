@@ -2,7 +2,7 @@
 "0.2 m/s", astropy Quantities, or bare numbers in SI) and returning the result objects the commands print.
 
 ``import touchdown`` exposes them lazily (``touchdown.predict``, ``touchdown.invert``, ``touchdown.simulate``,
-``touchdown.trade``); nothing is imported or read until one is called.
+``touchdown.trade``, ``touchdown.dem``); nothing is imported or read until one is called.
 """
 
 from __future__ import annotations
@@ -17,6 +17,10 @@ from .physics import load_model
 from .physics.constants import choose_gravity_model
 from .physics.quantities import as_quantity
 from .workflows.common.scene import SceneRequest, build_scene
+from .workflows.dem import DemResult
+from .workflows.dem import dem as _dem
+from .workflows.dem.run import DEFAULT_BUDGET
+from .workflows.dem.setup import DEPTH_PENETRATIONS, WIDTH_DIAMETERS, YOUNGS_MODULUS
 from .workflows.invert import Inversion, Record, Telemetry, read_telemetry
 from .workflows.invert import invert as _invert
 from .workflows.invert import simulate as _simulate
@@ -25,7 +29,7 @@ from .workflows.predict import predict as _predict
 from .workflows.trade import TradeResult, build_grid, load_study, run_trade
 from .workflows.trade.run import MAX_EVALUATIONS, MAX_MEMORY
 
-__all__ = ["invert", "predict", "simulate", "trade"]
+__all__ = ["dem", "invert", "predict", "simulate", "trade"]
 
 
 def predict(
@@ -240,6 +244,41 @@ def trade(
     memory = MAX_MEMORY if max_memory is None else as_quantity(max_memory, u.byte, "max_memory").to_value(u.byte)
     return run_trade(grid, constants, workers=workers, out=out, fmt=fmt, force=force, meta=meta,
                      max_evaluations=max_evaluations, max_memory=memory)
+
+
+def dem(
+    probe: str | None = None,
+    *,
+    speed=None,
+    mass=None,
+    diameter=None,
+    body: str | None = None,
+    gravity=None,
+    regolith: str | None = None,
+    friction=None,
+    bulk_density=None,
+    width: float = WIDTH_DIAMETERS,
+    depth: float = DEPTH_PENETRATIONS,
+    youngs_modulus=YOUNGS_MODULUS,
+    seed: int = 0,
+    processes: int = 1,
+    budget: float = DEFAULT_BUDGET,
+    cache: str | Path | None = None,
+    refresh: bool = False,
+    model: str | Path | None = None,
+    catalogs=(),
+) -> DemResult:
+    """Run a scene grain by grain in LAMMPS beside the drag law: ``touchdown dem`` as a function (``pip install
+    'touchdown[dem]'``). The scene is given as for :func:`predict` (its regolith must be a catalogue entry with a grain
+    size); ``width`` and ``depth`` size the box in probe diameters and the law's predicted depths, ``youngs_modulus``
+    [Pa] is the grains' softened modulus, ``processes`` the MPI ranks, ``budget`` [s] the most estimated wall time,
+    ``cache`` the folder of cached runs. Returns a :class:`~touchdown.workflows.dem.DemResult` (its ``record()`` is a
+    depth record :func:`invert` reads)."""
+    catalog = load_catalog(catalogs)
+    scene = build_scene(catalog, _request(locals(), contact_speed=speed))
+    modulus = as_quantity(youngs_modulus, u.Pa, "`youngs_modulus`").to_value(u.Pa)
+    return _dem(scene, catalog, load_model(model), seed=seed, processes=processes, budget=budget, cache=cache,
+                refresh=refresh, width_diameters=width, depth_penetrations=depth, youngs_modulus=modulus)
 
 
 def _model(path, gravity_model, gravity_exponent, bulk_strength):

@@ -58,10 +58,11 @@ COMMANDS = {
     "calibrate": "Refit C, alpha, the rigid plateau R and the d1 factor; bootstrap intervals; leave-one-material-out "
     "score.",
     "reproduce": "Regenerate the seed's Figures 5, 7, 8, its Table 2 comparison, and the low-gravity validation.",
+    "dem": "Run the scene in the discrete-element engine (LAMMPS) beside the drag law: depth, stop, peak, rebound.",
     "bench": "Benchmark the forward methods (kernel, naive closed form, brentq, solve_ivp) and the inverse fits.",
 }
 #: The commands that run the compiled kernels (a first run compiles them).
-KERNEL_COMMANDS = ("predict", "simulate", "invert", "requirement", "trade", "calibrate", "reproduce", "bench")
+KERNEL_COMMANDS = ("predict", "simulate", "invert", "requirement", "trade", "calibrate", "reproduce", "bench", "dem")
 
 
 def _listed(*args, **kwargs):  # a command as the top-level help lists it; never run (a named command is imported)

@@ -23,8 +23,9 @@ NOT_QUIET_PROBABILITY = 1e-3
 #: Samples next to contact and the stop that belong to neither segment (the contact or the stop may lie between them).
 MARGIN_SAMPLES = 1
 #: A segment whose rms about its polynomial is below this share of the record's largest magnitude holds no noise,
-#: only the rounding of its printed values (a simulated record, a sensor holding a constant); it cannot measure one.
-NOISE_FREE_RTOL = 1e-12
+#: only the rounding of its printed values (a simulated or discrete-element record printed to 9 or more digits, a
+#: sensor holding a constant; a 24-bit converter's step is 6e-8 of its range); it cannot measure one.
+NOISE_FREE_RTOL = 1e-9
 
 
 @dataclass(frozen=True)

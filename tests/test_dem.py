@@ -1,0 +1,126 @@
+"""The discrete-element tier end to end on a tiny bed (issue 22; CI runs it, about a minute): input generation, the
+LAMMPS run, the trace read back, the cache, the resume after a killed impact, the command line, and the refusals
+(no LAMMPS, a run over its budget, a regolith without a grain size). The heavy runs are benchmarks, not tests."""
+
+import json
+import math
+import shutil
+import warnings
+
+import pytest
+
+import touchdown
+from touchdown.catalogue import load_catalog
+from touchdown.cli import main
+from touchdown.exceptions import InputError
+from touchdown.physics import load_model
+from touchdown.workflows import build_scene
+from touchdown.workflows.dem import dem, dem_setup
+from touchdown.workflows.dem import lammps as engine
+from touchdown.workflows.dem.setup import collision_time
+
+#: A steel ball (8 mm, 2.09 g) at 0.5 m/s into the seed's glass beads at 1 g, in a box 2.5 diameters wide and 1.5
+#: predicted depths deep: about 900 grains, a run of half a minute.
+TINY = dict(mass="2.09 g", diameter="8 mm", body="earth_lab", regolith="glass_beads", contact_speed="0.5 m/s")
+SIZES = dict(width_diameters=2.5, depth_penetrations=1.5)
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    catalog, model = load_catalog(), load_model()
+    scene = build_scene(catalog, **TINY)
+    cache = tmp_path_factory.mktemp("dem_cache")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = dem(scene, catalog, model, cache=cache, budget=600, **SIZES)
+    return scene, catalog, model, cache, result
+
+
+def test_the_tiny_bed_runs_and_gives_a_physical_trace(tiny):
+    _, _, _, _, result = tiny
+    assert 500 < result.grains < 3000 and not result.cached
+    assert 0 < result.z_max < result.setup.depth and math.isfinite(result.t_stop) and result.t_stop > 0
+    assert result.peak_deceleration > 0 and result.rebound_speed >= 0 and 0 <= result.energy_left < 1
+    # the probe falls freely before contact, at its speed, and enters the bed after
+    before = result.time < 0
+    assert before.sum() >= 5 and abs(result.velocity[0] - 0.5) < 0.01 and result.depth[-1] > 0
+    # within a factor of a few of the law (a narrow box and a shallow bed: the tiny bed checks the pipe, not the law)
+    assert 0.2 < result.z_max / result.setup.predicted_depth < 5
+    text = result.report()
+    assert "assumed: Young's modulus" in text and "the box is 2.5 probe diameters wide" in text
+    assert json.dumps(result.to_dict())
+
+
+def test_the_trace_is_a_record_the_inversion_reads(tiny):
+    scene, _, _, _, result = tiny
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        inversion = touchdown.invert(result.record(), mass="2.09 g", diameter="8 mm", body="earth_lab",
+                                     regolith="glass_beads", seed=1)
+    assert inversion.strength.regime in ("fracture", "rigid", "unidentifiable")
+    assert inversion.fit is not None and inversion.fit.k > 0
+
+
+def test_a_second_run_comes_from_the_cache_and_a_killed_impact_resumes_on_the_relaxed_bed(tiny):
+    scene, catalog, model, cache, first = tiny
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        again = dem(scene, catalog, model, cache=cache, budget=600, **SIZES)
+        assert again.cached and again.z_max == first.z_max
+        folder = next(cache.iterdir())
+        bed_log = (folder / "bed.log").stat().st_mtime_ns
+        for name in ("result.json", "trace.txt"):  # as if the impact had been killed
+            (folder / name).unlink()
+        resumed = dem(scene, catalog, model, cache=cache, budget=600, **SIZES)
+    assert not resumed.cached and (folder / "bed.log").stat().st_mtime_ns == bed_log  # the bed was not rebuilt
+    assert resumed.z_max == pytest.approx(first.z_max, rel=1e-9)
+
+
+def test_the_command_line(tiny, tmp_path, capsys):
+    *_, cache, first = tiny
+    trace = tmp_path / "trace.csv"
+    argv = ["dem", "--mass", "2.09 g", "--diameter", "8 mm", "--body", "earth_lab", "--regolith", "glass_beads",
+            "--speed", "0.5 m/s", "--width", "2.5", "--depth", "1.5", "--cache", str(cache), "--trace", str(trace),
+            "--json"]
+    assert main(argv) == 0, capsys.readouterr().err
+    out = json.loads(capsys.readouterr().out)
+    assert out["z_max"]["value"] == pytest.approx(first.z_max) and out["cached"]
+    assert trace.read_text().startswith("time [s],depth [m]\n")
+    assert main(["invert", str(trace), "--mass", "2.09 g", "--diameter", "8 mm", "--body", "earth_lab",
+                 "--regolith", "glass_beads"]) == 0, capsys.readouterr().err
+
+
+def test_the_python_api(tiny):
+    *_, cache, first = tiny
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = touchdown.dem(mass="2.09 g", diameter="8 mm", body="earth_lab", regolith="glass_beads", speed="0.5 m/s",
+                               width=2.5, depth=1.5, cache=cache)
+    assert result.cached and result.z_max == first.z_max
+
+
+def test_refusals_are_one_clear_line(tiny, monkeypatch, capsys):
+    scene, catalog, model, cache, _ = tiny
+    with pytest.raises(InputError, match="estimated at .* the budget is 1 s"):
+        dem(scene, catalog, model, cache=cache, budget=1.0, refresh=True, **SIZES)
+    lander = build_scene(catalog, probe="mascot", regolith="glass_beads")
+    with pytest.raises(InputError, match="the bed holds 6.64e\\+08 grains .* 162 grains across; a similar, smaller"):
+        dem(lander, catalog, model, cache=cache)
+    ryugu = build_scene(catalog, probe="mascot")
+    with pytest.raises(InputError, match="regolith ryugu has no grain size"):
+        dem(ryugu, catalog, model, cache=cache)
+    monkeypatch.setattr(shutil, "which", lambda *args, **kwargs: None)
+    with pytest.raises(InputError, match=r"pip install 'touchdown\[dem\]'"):
+        engine.version()
+    assert main(["dem", "--probe", "mascot", "--regolith", "glass_beads", "--cache", str(cache)]) == 1
+    assert "pip install 'touchdown[dem]'" in capsys.readouterr().err
+
+
+def test_the_time_step_follows_the_hertz_collision_time():
+    """t_c = 2.87 (m*^2 / (R* E*^2 v))^(1/5): doubling E shortens it by 2^(2/5), the speed by 2^(1/5)."""
+    base = collision_time(2e-3, 2500.0, 1e7, 0.3, 1.0)
+    assert collision_time(2e-3, 2500.0, 2e7, 0.3, 1.0) == pytest.approx(base / 2**0.4)
+    assert collision_time(2e-3, 2500.0, 1e7, 0.3, 2.0) == pytest.approx(base / 2**0.2)
+    scene = build_scene(load_catalog(), **TINY)
+    setup = dem_setup(scene, load_catalog().get("regolith", "glass_beads"), 0.005, 0.02, **SIZES)
+    assert setup.time_step < 0.1 * collision_time(setup.grain_diameter, setup.grain_density, 1e7, 0.3, 0.5)

@@ -1,0 +1,178 @@
+"""LAMMPS as a process: the input files of a :class:`~touchdown.workflows.dem.setup.DemSetup`, the executable, and a
+run. LAMMPS's Python module needs the MPI library on the loader path; the ``lmp`` executable does not, so touchdown
+writes input files and runs ``lmp`` (under ``mpirun -np N`` for N > 1).
+
+Two stages, each its own input file, so that a killed run resumes after the costly one: ``bed.in`` pours the bed on
+a lattice, relaxes it under the scene's gravity with a viscous damping until its kinetic energy per grain falls below
+RELAX_ENERGY_SHARE m_grain g d, and writes ``bed.restart``; ``impact.in`` reads it, places the probe above the highest
+grain and records the probe's height, vertical speed and vertical force (gravity included) in ``trace.txt``.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from ...exceptions import InputError, TouchdownError
+from .setup import DEFAULT_PACKING, MAX_RELAX_CHUNKS, RELAX_ENERGY_SHARE, DemSetup
+
+INSTALL_HINT = "pip install 'touchdown[dem]' (LAMMPS with its GRANULAR package, and mpich)"
+#: The grains start on a cubic lattice of this spacing (in largest diameters), each moved by up to JITTER of it.
+LATTICE_SPACING = 1.15
+JITTER = 0.05
+#: Free fall the probe records before contact, in samples of its trace (the inversion places the contact on them).
+FREE_FALL_SAMPLES = 12
+
+
+def executable(name: str = "lmp") -> str:
+    """The path of ``lmp`` (or ``mpirun``): on the PATH, or next to this Python (a virtual environment's bin).
+    :class:`InputError` saying how to install it when it is missing."""
+    found = shutil.which(name) or shutil.which(name, path=str(Path(sys.executable).parent))
+    if found is None:
+        raise InputError(f"touchdown dem needs LAMMPS's `{name}`, which is not installed: {INSTALL_HINT}")
+    return found
+
+
+def version() -> str:
+    """The LAMMPS release, e.g. '22 Jul 2025 - Update 4' (part of a run's cache key and provenance)."""
+    text = subprocess.run([executable(), "-h"], capture_output=True, text=True, check=False).stdout
+    match = re.search(r"Simulator - (.+)", text)
+    if match is None or "GRANULAR" not in text:
+        raise InputError(f"this LAMMPS has no GRANULAR package: {INSTALL_HINT}")
+    return match.group(1).strip()
+
+
+def _contact(setup: DemSetup) -> str:
+    """The Hertz-Mindlin contact of every pair (and of the floor), with rolling and twisting resistance."""
+    s = setup
+    return (f"hertz/material {s.youngs_modulus:.8g} {s.restitution:.8g} {s.poisson_ratio:.8g} tangential mindlin NULL "
+            f"1.0 {s.friction:.8g} damping tsuji rolling sds {_rolling_stiffness(s):.8g} 0.0 {s.rolling_friction:.8g} "
+            "twisting marshall")
+
+
+def _rolling_stiffness(setup: DemSetup) -> float:
+    """A rolling spring stiffness [N/m] of the order of the normal contact's at a 1 % overlap (it sets how fast the
+    rolling resistance builds, not its limit, which is the rolling friction times the normal force)."""
+    radius = setup.grain_diameter / 4  # of a pair of equal grains
+    overlap = 0.01 * setup.grain_diameter
+    return 2 * setup.youngs_modulus / (1 - setup.poisson_ratio**2) * math.sqrt(radius * overlap) / 3
+
+
+def _common(setup: DemSetup) -> list[str]:
+    s = setup
+    contact = _contact(s)
+    return [
+        "pair_style granular",
+        f"pair_coeff * * {contact}",
+        f"fix floor all wall/gran granular {contact} zplane 0.0 NULL",
+        f"neighbor {0.3 * s.grain_diameter:.8g} multi",
+        "neigh_modify delay 0 every 1 check yes",
+        "comm_modify mode multi vel yes",
+        "fix integrate all nve/sphere",
+        f"fix gravity all gravity {s.gravity:.10g} vector 0 0 -1",
+        f"timestep {s.time_step:.8g}",
+    ]
+
+
+def bed_script(setup: DemSetup) -> str:
+    """``bed.in``: the lattice of grains, their sizes and density, the relaxation, the probe at rest above the
+    highest grain (FREE_FALL_SAMPLES of its trace above it at the contact speed), ``bed.restart``."""
+    s = setup
+    smallest, largest = 2 * s.grain_diameter / (1 + s.grain_ratio), 2 * s.grain_diameter * s.grain_ratio / (1 + s.grain_ratio)
+    spacing = LATTICE_SPACING * largest
+    lattice_fraction = math.pi / 6 * s.grain_diameter**3 / spacing**3
+    fill = s.depth * DEFAULT_PACKING / lattice_fraction  # the lattice is looser than the bed; it settles to its depth
+    box_height = fill + 4 * s.probe_diameter + s.depth
+    grain_mass = s.grain_density * math.pi / 6 * s.grain_diameter**3
+    criterion = RELAX_ENERGY_SHARE * grain_mass * s.gravity * s.grain_diameter
+    gap = max(0.05 * s.grain_diameter, FREE_FALL_SAMPLES * s.record_every * s.time_step * s.contact_speed)
+    probe_density = s.probe_mass / (math.pi / 6 * s.probe_diameter**3)
+    damping = 2 * grain_mass * math.sqrt(s.gravity / s.grain_diameter)  # a grain falls at half sqrt(g d)
+    return "\n".join([
+        "# touchdown dem: the bed (generated; see touchdown/workflows/dem/lammps.py)",
+        "units si", "atom_style sphere", "dimension 3", "boundary p p fm", "newton off",
+        f"region box block 0 {s.width:.8g} 0 {s.width:.8g} 0 {box_height:.8g} units box",
+        "create_box 2 box",
+        f"lattice sc {spacing:.8g}",
+        f"region fill block 0 {s.width:.8g} 0 {s.width:.8g} {0.5 * spacing:.8g} {fill:.8g} units box",
+        "create_atoms 1 region fill",
+        "group bed type 1",
+        # a lattice stacks into standing columns: each grain is moved and set falling at random, so the bed that
+        # settles is a random packing
+        f"displace_atoms bed random {JITTER * largest:.8g} {JITTER * largest:.8g} {JITTER * largest:.8g} {s.seed + 2} "
+        "units box",
+        *(f"variable v{axis} atom {math.sqrt(s.gravity * s.grain_diameter):.8g}*(2*random(0,1,{s.seed + 3 + i})-1)"
+          for i, axis in enumerate("xyz")),
+        "velocity bed set v_vx v_vy v_vz units box",
+        f"variable diameter atom {smallest:.8g}+{largest - smallest:.8g}*random(0,1,{s.seed + 1})",
+        "set group bed diameter v_diameter",
+        f"set group bed density {s.grain_density:.8g}",
+        *_common(s),
+        "compute kinetic bed ke",
+        "variable energy_per_grain equal c_kinetic/count(bed)",
+        "thermo_style custom step atoms v_energy_per_grain",
+        f"thermo {s.relax_steps}",
+        f"fix damp bed viscous {damping:.8g}",
+        f"variable chunk loop {MAX_RELAX_CHUNKS}",
+        "label relax",
+        f"run {s.relax_steps}",
+        f'if "${{energy_per_grain}} < {criterion:.8g}" then "jump SELF relaxed"',
+        "next chunk",
+        "jump SELF relax",
+        "label relaxed",
+        "unfix damp",
+        f'print "TOUCHDOWN relaxed chunks ${{chunk}} energy_per_grain ${{energy_per_grain}} criterion {criterion:.8g}"',
+        # the probe, at rest above the highest grain (it is given its speed in impact.in)
+        "variable top equal bound(bed,zmax)",
+        'print "TOUCHDOWN surface ${top}"',
+        f"create_atoms 2 single {s.width / 2:.8g} {s.width / 2:.8g} $(v_top+{0.5 * s.probe_diameter + gap:.8g}) "
+        "units box",
+        "group probe type 2",
+        f"set group probe diameter {s.probe_diameter:.8g}",
+        f"set group probe density {probe_density:.8g}",
+        "write_restart bed.restart",
+        "",
+    ])
+
+
+def impact_script(setup: DemSetup) -> str:
+    """``impact.in``: the relaxed bed, the probe given its speed, the impact and its trace."""
+    s = setup
+    return "\n".join([
+        "# touchdown dem: the impact (generated; see touchdown/workflows/dem/lammps.py)",
+        "read_restart bed.restart",
+        *_common(s),
+        "group probe type 2",
+        f"velocity probe set 0 0 {-s.contact_speed:.10g} units box",
+        "reset_timestep 0",
+        "variable t equal step*dt",
+        "variable z equal xcm(probe,z)",
+        "variable vz equal vcm(probe,z)",
+        "variable fz equal fcm(probe,z)",
+        f'fix trace all print {s.record_every} "${{t}} ${{z}} ${{vz}} ${{fz}}" file trace.txt screen no '
+        'title "# time z vz fz"',
+        "thermo_style custom step atoms v_z v_vz",
+        f"thermo {max(s.impact_steps // 20, 1)}",
+        f"run {s.impact_steps}",
+        'print "TOUCHDOWN impact done"',
+        "",
+    ])
+
+
+def run_stage(folder: Path, script: str, name: str, processes: int = 1) -> str:
+    """Write ``name``.in into ``folder`` and run it with ``lmp`` (under ``mpirun`` for ``processes`` > 1); returns
+    its log. :class:`TouchdownError` with LAMMPS's own error line when it fails."""
+    (folder / f"{name}.in").write_text(script)
+    command = [executable(), "-in", f"{name}.in", "-log", f"{name}.log", "-screen", "none", "-nocite"]
+    if processes > 1:
+        command = [executable("mpirun"), "-np", str(processes), *command]
+    completed = subprocess.run(command, cwd=folder, capture_output=True, text=True, check=False)
+    log = (folder / f"{name}.log").read_text() if (folder / f"{name}.log").exists() else ""
+    if completed.returncode != 0:
+        errors = [line for line in (log + completed.stdout + completed.stderr).splitlines() if "ERROR" in line]
+        raise TouchdownError(f"LAMMPS failed in {folder / (name + '.in')}: {errors[-1] if errors else completed.stderr[-300:]}")
+    return log

@@ -1,0 +1,130 @@
+"""What a discrete-element impact gives: the probe's trace read back, and the numbers a prediction gives, with the
+rebound the law has not (issue 22)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ...exceptions import TouchdownError
+from ..invert.telemetry import Record
+from .setup import DemSetup
+
+#: Contact is the first sample whose force (gravity taken off) exceeds this share of the trace's largest.
+CONTACT_FORCE_SHARE = 1e-3
+
+
+@dataclass(frozen=True)
+class DemResult:
+    """A discrete-element impact: the probe's trace from its release above the bed (``time`` [s] from contact,
+    ``depth`` [m] below its height at contact, ``velocity`` [m/s] downward, ``deceleration`` [m/s2] upward:
+    the grains' force over the mass), and what it gives: ``z_max`` [m], ``t_stop`` [s] (the speed's first zero after
+    contact; NaN when the run ends first), the peak deceleration [m/s2], the ``rebound_speed`` [m/s] (the largest
+    upward speed after the stop, 0 without one), the share of the contact's kinetic energy left at the end, the bed's
+    grain count, the LAMMPS release, the wall time [s] and the setup."""
+
+    setup: DemSetup
+    time: np.ndarray
+    depth: np.ndarray
+    velocity: np.ndarray
+    deceleration: np.ndarray
+    z_max: float
+    t_stop: float
+    peak_deceleration: float
+    rebound_speed: float
+    energy_left: float
+    grains: int
+    lammps_version: str
+    wall_time: float
+    cached: bool = False
+    notes: tuple[str, ...] = ()
+
+    @property
+    def stopped(self) -> bool:
+        return math.isfinite(self.t_stop)
+
+    def record(self) -> Record:
+        """The trace as a camera record (depth against time, the free fall before contact included), which
+        :func:`touchdown.invert` reads."""
+        return Record("touchdown dem", "depth", self.time.copy(), self.depth.copy(), 0,
+                      ("a discrete-element run (touchdown dem)",))
+
+    def to_dict(self) -> dict:
+        def finite(x):
+            return x if math.isfinite(x) else None
+
+        return {
+            "z_max": {"value": self.z_max, "unit": "m"},
+            "t_stop": {"value": finite(self.t_stop), "unit": "s"},
+            "peak_deceleration": {"value": self.peak_deceleration, "unit": "m / s2"},
+            "rebound_speed": {"value": self.rebound_speed, "unit": "m / s"},
+            "energy_left": self.energy_left,
+            "law": {"z_max": {"value": self.setup.predicted_depth, "unit": "m"},
+                    "t_stop": {"value": self.setup.predicted_stop, "unit": "s"}},
+            "grains": self.grains,
+            "lammps": self.lammps_version,
+            "wall_time": {"value": self.wall_time, "unit": "s"},
+            "cached": self.cached,
+            "setup": self.setup.to_dict(),
+            "notes": list(self.notes),
+        }
+
+    def report(self) -> str:
+        s = self.setup
+        lines = [
+            f"touchdown dem: {s.probe_mass:.4g} kg, {s.probe_diameter:.4g} m probe at {s.contact_speed:.4g} m/s, "
+            f"g = {s.gravity:.4g} m/s2",
+            f"  bed                {self.grains} grains of {s.grain_diameter:.3g} m (x{s.grain_ratio:.2g} size range), "
+            f"{s.width:.3g} m wide, {s.depth:.3g} m deep, friction {s.friction:.3g}",
+            f"  z_max              {self.z_max:.4g} m (the law: {s.predicted_depth:.4g} m)",
+            "  t_stop             " + (f"{self.t_stop:.4g} s (the law: {s.predicted_stop:.4g} s)" if self.stopped
+                                       else "not reached before the run ended"),
+            f"  peak deceleration  {self.peak_deceleration:.4g} m/s2 ({self.peak_deceleration / 9.80665:.3g} g0)",
+            f"  rebound            {self.rebound_speed:.3g} m/s upward after the stop; {self.energy_left:.2%} of the "
+            "contact's kinetic energy left at the end",
+            f"  run                LAMMPS {self.lammps_version}, {s.time_step:.3g} s steps, "
+            + ("from the cache" if self.cached else f"{self.wall_time:.3g} s wall time"),
+        ]
+        lines += [f"  assumed: {a}" for a in s.assumptions]
+        lines += [f"  note: {n}" for n in (*s.notes, *self.notes)]
+        return "\n".join(lines)
+
+
+def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: float, grains: int,
+               cached: bool = False) -> DemResult:
+    """The :class:`DemResult` of a run's ``trace.txt`` (time, probe height, vertical speed, vertical force)."""
+    try:
+        data = np.loadtxt(path, comments="#", ndmin=2)
+    except (OSError, ValueError) as exc:
+        raise TouchdownError(f"{path}: the probe's trace cannot be read ({exc})") from None
+    if data.shape[0] < 3 or data.shape[1] != 4 or not np.all(np.isfinite(data)):
+        raise TouchdownError(f"{path}: the probe's trace is empty, short or not finite: the run did not complete")
+    t, z, vz, fz = data.T
+    m = setup.probe_mass
+    contact_force = fz + m * setup.gravity  # the grains' force on the probe (gravity taken off)
+    touching = np.flatnonzero(np.abs(contact_force) > CONTACT_FORCE_SHARE * np.max(np.abs(contact_force)))
+    if touching.size == 0:
+        raise TouchdownError(f"{path}: the probe never touched the bed in the run")
+    first = int(touching[0])
+    # contact between the last free sample and the first touching one: the free fall extrapolated to the surface
+    t_contact = t[first - 1] if first > 0 else t[0]
+    z_contact = z[first - 1] if first > 0 else z[0]
+    time, depth, velocity = t - t_contact, z_contact - z, -vz
+    deceleration = contact_force / m
+    after = time >= 0
+    z_max = float(np.max(depth[after]))
+    crossing = np.flatnonzero(after & (velocity <= 0))
+    notes = []
+    if crossing.size:
+        i = int(crossing[0])
+        t_stop = float(time[i - 1] + (time[i] - time[i - 1]) * velocity[i - 1] / (velocity[i - 1] - velocity[i]))
+        rebound = float(max(0.0, -np.min(velocity[i:])))
+    else:
+        t_stop, rebound = math.nan, 0.0
+        notes.append("the run ended before the probe stopped: lengthen it (the law's stopping time sets it)")
+    energy_left = float(velocity[-1] ** 2 / setup.contact_speed**2) if setup.contact_speed > 0 else 0.0
+    return DemResult(setup, time, depth, velocity, deceleration, z_max, t_stop, float(np.max(deceleration[after])),
+                     rebound, energy_left, grains, lammps_version, wall_time, cached, tuple(notes))

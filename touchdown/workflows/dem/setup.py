@@ -1,0 +1,192 @@
+"""A discrete-element scene: the bed, the probe and the numerics of one LAMMPS run, derived from a touchdown scene and
+the regolith's catalogue entry (issue 22; docs/model.md, The discrete-element tier).
+
+Everything is SI. The bed is spheres of the regolith's grain size (uniform between its smallest and largest typical
+diameter, the ratio kept between 1.2 and 2), of density rho_g / 0.6 (spheres packed at 0.6), with the regolith's friction as the sliding friction
+of every contact; the contact is Hertz-Mindlin with a softened Young's modulus, a restitution coefficient and a
+rolling resistance that stand for what spheres lack (stated in ``assumptions``). The box is periodic sideways, with a
+frictional floor.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+from ...exceptions import InputError
+
+#: Contact parameters that the catalogue does not give (docs/model.md, The discrete-element tier).
+YOUNGS_MODULUS = 1e7  # Pa: softened from a glass's 6e10, so that a time step is 1e-6-1e-5 s; overlaps stay ~3 %
+POISSON_RATIO = 0.3
+RESTITUTION = 0.5  # normal coefficient of restitution of a grain-grain contact (tsuji damping)
+ROLLING_FRICTION = 0.1  # rolling resistance coefficient (sds): stands for the grains' non-sphericity
+#: Packing fraction of the bed's spheres (random loose to close packing: 0.55-0.64), which sets a grain's density.
+DEFAULT_PACKING = 0.6
+#: The largest ratio of largest to smallest grain diameter the bed takes (a wider catalogue range is capped), and the
+#: smallest (a narrower one is widened about its mean).
+MAX_SIZE_RATIO = 2.0
+MIN_SIZE_RATIO = 1.2
+#: Time step as a share of the Hertz collision time of two grains at the contact speed.
+STEP_SHARE = 0.05
+#: Box: width in probe diameters, and the bed's depth in predicted penetration depths (plus one probe diameter).
+WIDTH_DIAMETERS = 8.0
+DEPTH_PENETRATIONS = 3.0
+#: The bed is relaxed when its kinetic energy per grain falls below this share of m_grain g d (the energy of a grain
+#: lifted by its own diameter), checked every RELAX_CHUNK_COLLISIONS collision times, at most MAX_RELAX_CHUNKS times.
+RELAX_ENERGY_SHARE = 1e-3
+RELAX_CHUNK_COLLISIONS = 100
+MAX_RELAX_CHUNKS = 200
+#: The impact runs for this many of the law's stopping times (at least MIN_IMPACT_DURATION_DIAMETERS D_p / v0), and the
+#: probe's trace is recorded this many times per law stopping time.
+IMPACT_DURATION_STOPS = 3.0
+MIN_IMPACT_DURATION_DIAMETERS = 4.0
+RECORD_POINTS_PER_STOP = 400
+#: Atom-steps a LAMMPS granular run takes per second on one core (measured on the CI machine: 1-2e6; the lower
+#: rounded down), for the cost estimate before a run.
+ATOM_STEPS_PER_SECOND = 1e6
+#: Most grains a run may hold unless a budget allows more (about an hour on two cores at 1e5 steps).
+MAX_GRAINS = 2_000_000
+
+
+@dataclass(frozen=True)
+class DemSetup:
+    """One discrete-element run: probe, bed, contact, box and numerics (SI), and what was assumed.
+
+    ``grain_diameter`` is the mean, ``grain_ratio`` the largest over the smallest diameter; ``width`` and ``depth`` the
+    box's side and the bed's settled depth; ``time_step`` [s]; ``relax_steps`` per relaxation chunk; ``impact_steps``;
+    ``record_every`` steps between two samples of the probe's trace."""
+
+    probe_mass: float
+    probe_diameter: float
+    gravity: float
+    contact_speed: float
+    grain_diameter: float
+    grain_ratio: float
+    grain_density: float
+    friction: float
+    youngs_modulus: float
+    poisson_ratio: float
+    restitution: float
+    rolling_friction: float
+    width: float
+    depth: float
+    time_step: float
+    relax_steps: int
+    impact_steps: int
+    record_every: int
+    seed: int
+    predicted_depth: float
+    predicted_stop: float
+    assumptions: tuple[str, ...] = ()
+    notes: tuple[str, ...] = field(default=(), compare=False)
+
+    @property
+    def grains(self) -> int:
+        """Grains in the bed (its volume at the packing fraction over a mean grain's volume)."""
+        volume = self.width**2 * self.depth * DEFAULT_PACKING
+        return int(volume / (math.pi / 6 * self.grain_diameter**3))
+
+    @property
+    def cost(self) -> float:
+        """Atom-steps of the run: the impact, and the relaxation at most (MAX_RELAX_CHUNKS chunks)."""
+        return self.grains * (self.impact_steps + MAX_RELAX_CHUNKS * self.relax_steps)
+
+    def estimated_seconds(self, processes: int = 1) -> float:
+        """Wall time of the impact and of a typical relaxation (a tenth of the chunks allowed) on ``processes``."""
+        typical = self.grains * (self.impact_steps + 0.1 * MAX_RELAX_CHUNKS * self.relax_steps)
+        return typical / (ATOM_STEPS_PER_SECOND * max(processes, 1))
+
+    def to_dict(self) -> dict:
+        return asdict(self) | {"grains": self.grains}
+
+
+def collision_time(diameter: float, density: float, youngs_modulus: float, poisson_ratio: float, speed: float) -> float:
+    r"""Duration of a Hertz collision of two equal spheres at relative speed ``speed``.
+
+    .. math:: t_c = 2.87 \left(\frac{m_*^2}{R_* E_*^2 v}\right)^{1/5}
+
+    with :math:`m_* = m/2`, :math:`R_* = R/2` (R = d/2) and :math:`E_* = E / (2 (1 - \nu^2))`, SI throughout.
+    Valid for elastic Hertz contact (Johnson 1985, Contact Mechanics, Sect. 11.4); the time step of a
+    discrete-element run is a small share of it.
+    """
+    mass = density * math.pi / 6 * diameter**3
+    effective_modulus = youngs_modulus / (2 * (1 - poisson_ratio**2))
+    return 2.87 * ((mass / 2) ** 2 / (diameter / 4 * effective_modulus**2 * max(speed, 1e-9))) ** 0.2
+
+
+def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *, seed: int = 0,
+              width_diameters: float = WIDTH_DIAMETERS, depth_penetrations: float = DEPTH_PENETRATIONS,
+              youngs_modulus: float = YOUNGS_MODULUS) -> DemSetup:
+    """The run of ``scene`` (a :class:`~touchdown.workflows.common.scene.Scene`) on the bed of ``regolith`` (its
+    catalogue entry), with the box sized from the law's ``predicted_depth`` [m] and ``predicted_stop`` [s].
+
+    Raises :class:`InputError` when the regolith has no grain size, or the box holds more than MAX_GRAINS grains."""
+    if regolith.grain_size_min is None or not math.isfinite(regolith.grain_size_min.si.value):
+        raise InputError(
+            f"regolith {regolith.name} has no grain size in the catalogue: the discrete-element bed needs one (give "
+            "a --catalog entry with grain_size_min and grain_size_max)"
+        )
+    if not (math.isfinite(width_diameters) and width_diameters > 0 and math.isfinite(depth_penetrations)
+            and depth_penetrations > 0):
+        raise InputError("`width` and `depth` of the box must be positive multiples")
+    if not (math.isfinite(youngs_modulus) and youngs_modulus > 0):
+        raise InputError(f"`youngs_modulus` must be > 0 Pa, got {youngs_modulus:g}")
+    notes, assumptions = [], []
+    smallest = float(regolith.grain_size_min.si.value)
+    largest = float(regolith.grain_size_max.si.value) if regolith.grain_size_max is not None else smallest
+    largest = smallest if not math.isfinite(largest) else largest
+    ratio = max(1.0, largest / smallest)
+    if ratio < MIN_SIZE_RATIO:  # equal spheres crystallize; a small spread keeps the packing random
+        assumptions.append(f"grain sizes spread by a ratio {MIN_SIZE_RATIO:g} about {smallest:.3g} m (the catalogue's "
+                           f"range is {ratio:.3g}; equal spheres would crystallize)")
+        smallest, ratio = smallest * 2 / (1 + MIN_SIZE_RATIO), MIN_SIZE_RATIO
+    if ratio > MAX_SIZE_RATIO:
+        notes.append(f"grain sizes {smallest:.3g}-{largest:.3g} m capped to a ratio {MAX_SIZE_RATIO:g} (the bed's cost "
+                     "grows with the cube of the ratio)")
+        ratio = MAX_SIZE_RATIO
+    mean = smallest * (1 + ratio) / 2
+    # a grain of the bed is the catalogue's grain (an agglomerate where the regolith is hierarchical): the spheres pack
+    # at about DEFAULT_PACKING, so each holds rho_g / DEFAULT_PACKING (the catalogue's packing fraction counts the pores
+    # inside agglomerates too)
+    density = float(scene.bulk_density) / DEFAULT_PACKING
+    assumptions.append(f"grain density rho_g / {DEFAULT_PACKING} = {density:.4g} kg/m3 (spheres packed at "
+                       f"{DEFAULT_PACKING})")
+    assumptions += [
+        f"Young's modulus {youngs_modulus:.3g} Pa (softened; the run's time step follows it)",
+        f"Poisson ratio {POISSON_RATIO}", f"restitution {RESTITUTION}", f"rolling friction {ROLLING_FRICTION}",
+        f"sliding friction = the regolith's bulk friction {scene.friction:.3g}",
+        "no cohesion, no grain fracture (the grain strength does not enter)",
+    ]
+    ratio_probe = scene.diameter / mean
+    if ratio_probe < 5:
+        notes.append(f"the probe is {ratio_probe:.3g} grains across (fewer than 5): grain-scale, not a continuum drag")
+    width = width_diameters * scene.diameter
+    depth = max(depth_penetrations * predicted_depth + scene.diameter, 6 * mean)
+    if width_diameters < WIDTH_DIAMETERS:
+        notes.append(f"the box is {width_diameters:g} probe diameters wide (fewer than {WIDTH_DIAMETERS:g}): its "
+                     "periodic sides may be felt")
+    if depth_penetrations < DEPTH_PENETRATIONS:
+        notes.append(f"the bed is {depth_penetrations:g} predicted depths deep (fewer than {DEPTH_PENETRATIONS:g}): "
+                     "its floor may be felt")
+    step = STEP_SHARE * collision_time(smallest, density, youngs_modulus, POISSON_RATIO,
+                                       max(scene.contact_speed, math.sqrt(scene.gravity * mean)))
+    collision = step / STEP_SHARE
+    duration = max(IMPACT_DURATION_STOPS * predicted_stop, MIN_IMPACT_DURATION_DIAMETERS * scene.diameter
+                   / max(scene.contact_speed, 1e-9))
+    impact_steps = int(math.ceil(duration / step))
+    record_every = max(1, int(predicted_stop / RECORD_POINTS_PER_STOP / step))
+    setup = DemSetup(
+        probe_mass=float(scene.mass), probe_diameter=float(scene.diameter), gravity=float(scene.gravity),
+        contact_speed=float(scene.contact_speed), grain_diameter=mean, grain_ratio=ratio, grain_density=density,
+        friction=float(scene.friction), youngs_modulus=float(youngs_modulus), poisson_ratio=POISSON_RATIO,
+        restitution=RESTITUTION, rolling_friction=ROLLING_FRICTION, width=width, depth=depth, time_step=step,
+        relax_steps=int(math.ceil(RELAX_CHUNK_COLLISIONS * collision / step)), impact_steps=impact_steps,
+        record_every=record_every, seed=int(seed), predicted_depth=float(predicted_depth),
+        predicted_stop=float(predicted_stop), assumptions=tuple(assumptions), notes=tuple(notes),
+    )
+    if setup.grains > MAX_GRAINS:
+        raise InputError(
+            f"the bed holds {setup.grains:.3g} grains (more than {MAX_GRAINS:.0e}): the probe is "
+            f"{ratio_probe:.3g} grains across; a similar, smaller scene is needed (same Froude number and density ratio)"
+        )
+    return setup
