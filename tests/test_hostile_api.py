@@ -171,3 +171,21 @@ def test_a_noise_free_acceleration_record_is_written_and_read_back(tmp_path, cap
         result = touchdown.invert(out, **LAB, impact_speed="1.77 m/s")
     assert not any("clipped" in w for w in result.warnings)
     assert result.strength.low95 < 5.5e3 < result.strength.high95
+
+
+def test_the_api_is_discoverable_and_typed():
+    """Completion finds the API (``dir(touchdown)``) and the package says it is typed (PEP 561)."""
+    from pathlib import Path
+
+    assert {"predict", "invert", "simulate", "trade", "dem"} <= set(dir(touchdown))
+    assert (Path(touchdown.__file__).parent / "py.typed").exists()
+    with pytest.raises(AttributeError, match="no attribute 'predikt'"):
+        touchdown.predikt  # noqa: B018
+
+
+def test_api_warnings_point_at_the_callers_line():
+    from touchdown.exceptions import AssumedValueWarning
+
+    with pytest.warns(AssumedValueWarning) as caught:
+        touchdown.predict(probe="mascot", speed="0.2 m/s")
+    assert caught[0].filename == __file__

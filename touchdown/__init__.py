@@ -23,6 +23,11 @@ _API = ("predict", "invert", "simulate", "trade", "dem")
 __all__ = ["__version__", *_API]
 
 
+def __dir__() -> list[str]:
+    """The public names, so that completion (``touchdown.<Tab>``) offers the API without importing it."""
+    return sorted(__all__)
+
+
 def __getattr__(name: str):
     """The API functions, imported when first asked for (``import touchdown`` itself loads nothing)."""
     if name in _API:

@@ -7,6 +7,8 @@
 
 from __future__ import annotations
 
+import functools
+import warnings
 from dataclasses import fields
 from pathlib import Path
 
@@ -32,6 +34,23 @@ from .workflows.trade.run import MAX_EVALUATIONS, MAX_MEMORY
 __all__ = ["dem", "invert", "predict", "simulate", "trade"]
 
 
+def _warns_at_caller(function):
+    """Issue the warnings a job raises (domain, assumed values) at the line of the caller's code that called the API
+    function, not deep inside the library, so that a notebook shows the user's own line."""
+
+    @functools.wraps(function)
+    def wrapper(*args, **kwargs):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            result = function(*args, **kwargs)
+        for warning in caught:
+            warnings.warn(warning.message, warning.category, stacklevel=2)
+        return result
+
+    return wrapper
+
+
+@_warns_at_caller
 def predict(
     probe: str | None = None,
     *,
@@ -78,6 +97,7 @@ def predict(
     return _predict(scene, constants, samples=samples, seed=seed)
 
 
+@_warns_at_caller
 def invert(
     record: str | Path | Record,
     *,
@@ -144,6 +164,7 @@ def invert(
     )
 
 
+@_warns_at_caller
 def simulate(
     prediction: Prediction,
     quantity: str = "depth",
@@ -181,6 +202,7 @@ def simulate(
     )
 
 
+@_warns_at_caller
 def trade(
     probe="all",
     body="home",
@@ -246,6 +268,7 @@ def trade(
                      max_evaluations=max_evaluations, max_memory=memory)
 
 
+@_warns_at_caller
 def dem(
     probe: str | None = None,
     *,
