@@ -142,23 +142,14 @@ SHAPES = ("camera", "accelerometer", "accelerometer_drift", "clipped", "dropouts
           "lander_accelerometer")
 
 
-#: What the campaign found on its first run (2026-12-18), open in issue 20 then: the acceleration shapes were refused
-#: where the deceleration's tail sinks into the noise before the stop, and the accelerometer's contact time stalled
-#: where a sample crossed the modelled stop (the cost jumps there). Mended since (the stop placed by the fit, each
-#: sample held on its side of both jumps, the free-fall level of a biased sensor): every shape passes but the drifting
-#: accelerometer, which leaves a rigid bound a factor 4.5 above the truth where its drifting rest is not found.
-PASSING_SHAPES = ("camera", "accelerometer", "clipped", "dropouts", "cut", "lander_camera", "lander_accelerometer")
+# What the campaign found on its first run (2026-12-18, issue 20): the acceleration shapes were refused where the
+# deceleration's tail sinks into the noise before the stop, the accelerometer's contact time stalled where a sample
+# crossed the modelled stop (the cost jumps there), a biased accelerometer's contact was put on its first sample, and
+# the dropouts shape gave an interval 14x below the truth. Mended since (docs/model.md); every shape passes.
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "shape",
-    [
-        shape if shape in PASSING_SHAPES else pytest.param(
-            shape, marks=pytest.mark.xfail(reason="issue 20, open: see PASSING_SHAPES", strict=False))
-        for shape in SHAPES
-    ],
-)
+@pytest.mark.parametrize("shape", SHAPES)
 def test_campaign_coverage_per_shape(shape):
     catalog, model = load_catalog(), load_model()
     rng = np.random.default_rng(2000 + SHAPES.index(shape))

@@ -152,7 +152,8 @@ def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *,
     assumptions.append(f"grain density rho_g / {DEFAULT_PACKING} = {density:.4g} kg/m3 (spheres packed at "
                        f"{DEFAULT_PACKING})")
     assumptions += [
-        f"Young's modulus {youngs_modulus:.3g} Pa (softened; the run's time step follows it)",
+        f"Young's modulus {youngs_modulus:.3g} Pa (softened; the run's time step follows it; at 1e7 Pa z_max is within "
+        "4 % of a 3e7 Pa run, t_stop and the peak deceleration are not settled: docs/model.md)",
         f"Poisson ratio {POISSON_RATIO}", f"restitution {RESTITUTION}", f"rolling friction {ROLLING_FRICTION}",
         f"sliding friction = the regolith's bulk friction {scene.friction:.3g}",
         "no cohesion, no grain fracture (the grain strength does not enter)",

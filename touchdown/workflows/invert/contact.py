@@ -253,11 +253,15 @@ def _rest_zero(ts, a, sigma) -> tuple[float, float] | None:
     return bias, drift
 
 
+#: Leading samples whose median is a biased sensor's free-fall level.
+LEVEL_SAMPLES = 8
+
+
 def _free_fall_level(kinematic, g, sigma) -> float:
     """The level the record holds in free fall, from which contact departs: g, or the median of the record's first
     samples where they are flat (within 2 noise sigmas) and off g by more than their standard error allows (a
     sensor's bias, which the rest after the stop corrects; departing from g would put contact on the first sample)."""
-    head = kinematic[: _head(kinematic.size)]
+    head = kinematic[:LEVEL_SAMPLES]  # few: a record may hold only a short free fall before contact
     level = float(np.median(head))
     flat = float(np.std(head)) <= 2.0 * max(sigma, 1e-300)
     offset = abs(level - g) > DEPARTURE_SIGMAS * sigma / math.sqrt(head.size)
@@ -333,16 +337,17 @@ def _acceleration_contact(record: Record, g, accelerometer, impact_time, impact_
                 f"is within the {tolerance:.2g} m/s that sampling and noise allow){zero_text}"
             )
             return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias=zero_at_stop, drift=drift)
-        if bias == drift == 0.0 and left > tolerance:  # still moving where the deceleration sinks into the noise
+        if left > tolerance:  # still moving where the deceleration sinks into the noise
             later = np.flatnonzero(v[last + 1 :] <= tolerance)
             if later.size:  # the tail below the noise stops it later: the fit places that stop (contact_fit)
                 stop = float(ts[last + 1 + int(later[0])])
                 stop_how = (
                     f"the deceleration sinks into the noise at t = {ts[last]:.6g} s with the integrated speed still "
                     f"{left:.2g} m/s, which falls within the {tolerance:.2g} m/s of rest that sampling and noise "
-                    f"allow at t = {stop:.6g} s: the stop, placed by the fit"
+                    f"allow at t = {stop:.6g} s: the stop, placed by the fit{zero_text}"
                 )
-                return Contact(float(tc), float(impact_speed), how, stop, stop_how, True)
+                zero_at_stop = bias + drift * (stop - ts[-1])
+                return Contact(float(tc), float(impact_speed), how, stop, stop_how, True, bias=zero_at_stop, drift=drift)
         if bias == drift == 0.0:  # a rest at the true zero that the speed disagrees with: a wrong input
             refused = (ts[last], left, tolerance)
         # a flat tail that is not a rest at its own level either: the record may end in motion
