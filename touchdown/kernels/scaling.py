@@ -245,3 +245,20 @@ def bulk_resistance(bulk_strength, diameter, depth):
     """
     z = np.minimum(np.asarray(depth, float), 0.5 * np.asarray(diameter, float))
     return np.asarray(bulk_strength, float) * np.pi * (diameter * z - z * z)
+
+
+def acceleration(mass, d1, k, gravity, depth, velocity, bulk_strength=None, diameter=None):
+    r"""Kinematic acceleration of the probe in the bed, down positive: the equation of motion of the seed's law,
+
+    .. math:: \ddot z = g - \frac{\dot z^2}{d_1} - \frac{k}{m} z \; \left[ - \frac{F_b(z)}{m} \right]
+
+    with the bulk resistance :math:`F_b` of :func:`bulk_resistance` when ``bulk_strength`` [Pa] and ``diameter`` [m]
+    are given. ``mass`` [kg], ``d1`` [m] (inf: no inertial drag), ``k`` [kg/s2], ``gravity`` [m/s2], ``depth`` [m]
+    and ``velocity`` [m/s] (arrays broadcast). Valid while the probe moves down (v >= 0); Okubo & Katsuragi (2022),
+    Eq. 1. The one deceleration every trajectory, simulated record and fit evaluates.
+    """
+    kappa = k / mass
+    out = gravity - velocity**2 / d1 - kappa * depth
+    if bulk_strength is not None:
+        out = out - bulk_resistance(bulk_strength, diameter, depth) / mass
+    return out

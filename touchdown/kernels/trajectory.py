@@ -15,7 +15,7 @@ import numpy as np
 from . import _bulk
 from ._compiled import ufunc
 from ._stop_time import GK_NODES, GK_WEIGHTS, feature_edges, start_shift
-from .scaling import bulk_resistance
+from .scaling import acceleration
 from .stopping import penetration, stop_depth_dimensionless
 
 
@@ -40,15 +40,14 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400, bulk_strength=N
     kappa = k / m
     if bulk_strength is not None and float(bulk_strength) > 0.0:
         t, z, v = _bulk.bulk_path(m, d1, k, g, v0, float(bulk_strength), float(diameter), max(int(samples), 4))
-        inertial = 0.0 if np.isinf(d1) else v**2 / d1
-        return Trajectory(t, z, v, g - inertial - kappa * z - bulk_resistance(bulk_strength, diameter, z) / m)
+        return Trajectory(t, z, v, acceleration(m, d1, k, g, z, v, bulk_strength, diameter))
     if np.isinf(d1):
         omega = np.sqrt(kappa)
         t_stop = penetration(m, d1, k, g, v0).t_stop
         t = np.linspace(0.0, float(t_stop), samples)
         z = g / kappa * (1 - np.cos(omega * t)) + v0 / omega * np.sin(omega * t)
         v = g / omega * np.sin(omega * t) + v0 * np.cos(omega * t)
-        return Trajectory(t, z, v, g - kappa * z)
+        return Trajectory(t, z, v, acceleration(m, d1, k, g, z, v))
     b = k * d1**2 / (2 * m)
     beta, gamma = v0**2 / b, g * d1 / b
     x_star = float(stop_depth_dimensionless(beta, gamma))
@@ -71,7 +70,7 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400, bulk_strength=N
     v = np.sqrt(b * np.maximum(h, 0.0))
     v[-1] = 0.0
     t = tau / np.sqrt(2.0 * kappa)
-    return Trajectory(t, z, v, g - v**2 / d1 - kappa * z)
+    return Trajectory(t, z, v, acceleration(m, d1, k, g, z, v))
 
 
 def sample_motion(mass, d1, k, gravity, contact_speed, times, bulk_strength=None, diameter=None):
@@ -89,17 +88,15 @@ def sample_motion(mass, d1, k, gravity, contact_speed, times, bulk_strength=None
     path = trajectory(m, d1, k, g, v0, 2000, bulk_strength, diameter)
     t_stop, z_stop = float(path.time[-1]), float(path.depth[-1])
     times = np.asarray(times, float)
-    depth, velocity, acceleration = (np.empty_like(times) for _ in range(3))
+    depth, velocity, accel = (np.empty_like(times) for _ in range(3))
     before, during, after = times < 0, (times >= 0) & (times <= t_stop), times > t_stop
     tb = times[before]
-    depth[before], velocity[before], acceleration[before] = v0 * tb + 0.5 * g * tb**2, v0 + g * tb, g
+    depth[before], velocity[before], accel[before] = v0 * tb + 0.5 * g * tb**2, v0 + g * tb, g
     unique = np.concatenate([[True], np.diff(path.time) > 0])
     z_of_t = CubicHermiteSpline(path.time[unique], path.depth[unique], path.velocity[unique])
     v_of_t = CubicHermiteSpline(path.time[unique], path.velocity[unique], path.acceleration[unique])
     td = times[during]
     depth[during], velocity[during] = z_of_t(td), v_of_t(td)
-    acceleration[during] = g - velocity[during] ** 2 / d1 - k / m * depth[during]
-    if bulk_strength is not None:
-        acceleration[during] -= bulk_resistance(bulk_strength, diameter, depth[during]) / m
-    depth[after], velocity[after], acceleration[after] = z_stop, 0.0, 0.0
-    return depth, velocity, acceleration
+    accel[during] = acceleration(m, d1, k, g, depth[during], velocity[during], bulk_strength, diameter)
+    depth[after], velocity[after], accel[after] = z_stop, 0.0, 0.0
+    return depth, velocity, accel
