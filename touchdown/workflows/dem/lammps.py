@@ -18,7 +18,15 @@ import sys
 from pathlib import Path
 
 from ...exceptions import InputError, TouchdownError
-from .setup import DEFAULT_PACKING, MAX_RELAX_CHUNKS, RELAX_ENERGY_SHARE, DemSetup
+from .setup import (
+    DEFAULT_PACKING,
+    MAX_IMPACT_EXTENSIONS,
+    MAX_RELAX_CHUNKS,
+    RELAX_ENERGY_SHARE,
+    STOP_HELD_CHECKS,
+    STOP_SPEED_SHARE,
+    DemSetup,
+)
 
 INSTALL_HINT = "pip install 'touchdown[dem]' (LAMMPS with its GRANULAR package, and mpich)"
 #: The grains start on a cubic lattice of this spacing (in largest diameters), each moved by up to JITTER of it.
@@ -158,7 +166,18 @@ def impact_script(setup: DemSetup) -> str:
         "thermo_style custom step atoms v_z v_vz",
         f"thermo {max(s.impact_steps // 20, 1)}",
         f"run {s.impact_steps}",
-        'print "TOUCHDOWN impact done"',
+        # then on until the probe's speed has stayed low at STOP_HELD_CHECKS checks in a row
+        "variable held equal 0",
+        f"variable extension loop {MAX_IMPACT_EXTENSIONS}",
+        "label extend",
+        f'if "$(abs(v_vz)) < {STOP_SPEED_SHARE * s.contact_speed:.8g}" then "variable held equal $(v_held+1)" '
+        'else "variable held equal 0"',
+        f'if "${{held}} >= {STOP_HELD_CHECKS}" then "jump SELF settled"',
+        f"run {s.extension_steps}",
+        "next extension",
+        "jump SELF extend",
+        "label settled",
+        'print "TOUCHDOWN impact done held ${held}"',
         "",
     ])
 

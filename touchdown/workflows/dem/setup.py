@@ -36,10 +36,16 @@ DEPTH_PENETRATIONS = 3.0
 RELAX_ENERGY_SHARE = 1e-3
 RELAX_CHUNK_COLLISIONS = 100
 MAX_RELAX_CHUNKS = 200
-#: The impact runs for this many of the law's stopping times (at least MIN_IMPACT_DURATION_DIAMETERS D_p / v0), and the
-#: probe's trace is recorded this many times per law stopping time.
+#: The impact runs for at least this many of the law's stopping times (and MIN_IMPACT_DURATION_DIAMETERS D_p / v0),
+#: then on in quarters of that until the probe's speed has stayed below STOP_SPEED_SHARE of the contact speed at
+#: STOP_HELD_CHECKS checks in a row, or for MAX_IMPACT_EXTENSIONS quarters more (the law's stopping time can be far
+#: off where the law is: a rebound is recorded, not cut); the probe's trace is recorded this many times per law
+#: stopping time.
 IMPACT_DURATION_STOPS = 3.0
 MIN_IMPACT_DURATION_DIAMETERS = 4.0
+STOP_SPEED_SHARE = 1e-3
+STOP_HELD_CHECKS = 2
+MAX_IMPACT_EXTENSIONS = 68
 RECORD_POINTS_PER_STOP = 400
 #: Atom-steps a LAMMPS granular run takes per second on one core (measured on the CI machine: 1-2e6; the lower
 #: rounded down), for the cost estimate before a run.
@@ -88,8 +94,14 @@ class DemSetup:
 
     @property
     def cost(self) -> float:
-        """Atom-steps of the run: the impact, and the relaxation at most (MAX_RELAX_CHUNKS chunks)."""
-        return self.grains * (self.impact_steps + MAX_RELAX_CHUNKS * self.relax_steps)
+        """Atom-steps of the run at most: the impact with all its extensions, and MAX_RELAX_CHUNKS relaxation chunks."""
+        impact = self.impact_steps + MAX_IMPACT_EXTENSIONS * self.extension_steps
+        return self.grains * (impact + MAX_RELAX_CHUNKS * self.relax_steps)
+
+    @property
+    def extension_steps(self) -> int:
+        """Steps of one extension of the impact (a quarter of its shortest duration)."""
+        return max(1, self.impact_steps // 4)
 
     def estimated_seconds(self, processes: int = 1) -> float:
         """Wall time of the impact and of a typical relaxation (a tenth of the chunks allowed) on ``processes``."""
