@@ -68,12 +68,17 @@ def test_a_second_run_comes_from_the_cache_and_a_killed_impact_resumes_on_the_re
         again = dem(scene, catalog, model, cache=cache, budget=600, **SIZES)
         assert again.cached and again.z_max == first.z_max
         folder = next(cache.iterdir())
+        impact = next(folder.glob("impact-*"))
         bed_log = (folder / "bed.log").stat().st_mtime_ns
         for name in ("result.json", "trace.txt"):  # as if the impact had been killed
-            (folder / name).unlink()
+            (impact / name).unlink()
         resumed = dem(scene, catalog, model, cache=cache, budget=600, **SIZES)
-    assert not resumed.cached and (folder / "bed.log").stat().st_mtime_ns == bed_log  # the bed was not rebuilt
-    assert resumed.z_max == pytest.approx(first.z_max, rel=1e-9)
+        assert not resumed.cached and (folder / "bed.log").stat().st_mtime_ns == bed_log  # the bed was not rebuilt
+        assert resumed.z_max == pytest.approx(first.z_max, rel=1e-9)
+        # two impact points (off the centre) on the same bed, which comes from the cache
+        two = dem(scene, catalog, model, cache=cache, budget=600, impacts=2, **SIZES)
+    assert (folder / "bed.log").stat().st_mtime_ns == bed_log and len(list(folder.glob("impact-*"))) == 3
+    assert len(two.points) == 2 and all(p[2] > 0 for p in two.points) and "impact points      2 on one bed" in two.report()
 
 
 def test_the_command_line(tiny, tmp_path, capsys):

@@ -284,6 +284,7 @@ def dem(
     depth: float = DEPTH_PENETRATIONS,
     youngs_modulus=YOUNGS_MODULUS,
     seed: int = 0,
+    impacts: int = 1,
     processes: int = 1,
     budget: float = DEFAULT_BUDGET,
     cache: str | Path | None = None,
@@ -294,13 +295,14 @@ def dem(
     """Run a scene grain by grain in LAMMPS beside the drag law: ``touchdown dem`` as a function (``pip install
     'touchdown[dem]'``). The scene is given as for :func:`predict` (its regolith must be a catalogue entry with a grain
     size); ``width`` and ``depth`` size the box in probe diameters and the law's predicted depths, ``youngs_modulus``
-    [Pa] is the grains' softened modulus, ``processes`` the MPI ranks, ``budget`` [s] the most estimated wall time,
+    [Pa] is the grains' softened modulus, ``impacts`` the impact points on one bed, ``processes`` the MPI ranks, ``budget`` [s] the most estimated wall time,
     ``cache`` the folder of cached runs. Returns a :class:`~touchdown.workflows.dem.DemResult` (its ``record()`` is a
     depth record :func:`invert` reads)."""
     catalog = load_catalog(catalogs)
     scene = build_scene(catalog, _request(locals(), contact_speed=speed))
     modulus = as_quantity(youngs_modulus, u.Pa, "`youngs_modulus`").to_value(u.Pa)
-    return _dem(scene, catalog, load_model(model), seed=seed, processes=processes, budget=budget, cache=cache,
+    return _dem(scene, catalog, load_model(model), seed=seed, impacts=impacts, processes=processes, budget=budget,
+                cache=cache,
                 refresh=refresh, width_diameters=width, depth_penetrations=depth, youngs_modulus=modulus)
 
 

@@ -27,6 +27,7 @@ def dem_command(
     depth: Annotated[float, typer.Option(help="Bed depth in the law's predicted depths (plus one diameter).")] = DEPTH_PENETRATIONS,
     youngs_modulus: Annotated[float, typer.Option(help="Softened Young's modulus of the grains [Pa].")] = YOUNGS_MODULUS,
     seed: Annotated[int, typer.Option(min=0, help="Seed of the bed's grains.")] = 0,
+    impacts: Annotated[int, typer.Option(min=1, help="Impact points on one bed (their scatter is reported).")] = 1,
     np_: Annotated[int, typer.Option("--np", min=1, help="MPI processes (mpirun -np N).")] = 1,
     budget: Annotated[float, typer.Option(help="Refuse a run estimated above this wall time [s].")] = DEFAULT_BUDGET,
     cache: Annotated[Path | None, typer.Option(help="Folder of cached runs (default: ~/.cache/touchdown/dem).")] = None,
@@ -43,7 +44,7 @@ def dem_command(
         check_target(trace, force)
     constants = so.load_model_with(model, None, None)
     result = dem(build_scene(load_catalog(catalog or []), scene), load_catalog(catalog or []), constants, seed=seed,
-                 processes=np_, budget=budget, cache=cache, refresh=refresh, width_diameters=width,
+                 impacts=impacts, processes=np_, budget=budget, cache=cache, refresh=refresh, width_diameters=width,
                  depth_penetrations=depth, youngs_modulus=youngs_modulus)
     if trace is not None:
         record = result.record()

@@ -147,14 +147,27 @@ def bed_script(setup: DemSetup) -> str:
     ])
 
 
-def impact_script(setup: DemSetup) -> str:
-    """``impact.in``: the relaxed bed, the probe given its speed, the impact and its trace."""
+def impact_points(setup: DemSetup, impacts: int) -> list[tuple[float, float]]:
+    """Where the probe strikes one bed, (x, y) [m]: the box's centre for one impact; for several, points along its
+    diagonal a box width over ``impacts`` apart, each on a fresh copy of the relaxed bed (so the runs are
+    independent, and sample different grains under the probe)."""
+    w = setup.width
+    if impacts == 1:
+        return [(w / 2, w / 2)]
+    return [(w * (i + 0.5) / impacts, w * (i + 0.5) / impacts) for i in range(impacts)]
+
+
+def impact_script(setup: DemSetup, point: tuple[float, float] | None = None) -> str:
+    """``impact.in``, run in a folder beside ``bed.restart``: the relaxed bed, the probe moved above ``point``
+    (default: the centre) and given its speed, the impact and its trace."""
     s = setup
+    x, y = point if point is not None else (s.width / 2, s.width / 2)
     return "\n".join([
         "# touchdown dem: the impact (generated; see touchdown/workflows/dem/lammps.py)",
-        "read_restart bed.restart",
+        "read_restart ../bed.restart",
         *_common(s),
         "group probe type 2",
+        f"set group probe x {x:.8g} y {y:.8g}",
         f"velocity probe set 0 0 {-s.contact_speed:.10g} units box",
         "reset_timestep 0",
         "variable t equal step*dt",

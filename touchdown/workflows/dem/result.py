@@ -41,6 +41,8 @@ class DemResult:
     wall_time: float
     cached: bool = False
     notes: tuple[str, ...] = ()
+    #: Every impact point on the bed: (x [m], y [m], z_max [m], t_stop [s], peak deceleration [m/s2], rebound [m/s]).
+    points: tuple[tuple[float, ...], ...] = ()
 
     @property
     def stopped(self) -> bool:
@@ -68,6 +70,8 @@ class DemResult:
             "lammps": self.lammps_version,
             "wall_time": {"value": self.wall_time, "unit": "s"},
             "cached": self.cached,
+            "impact_points": [dict(zip(("x", "y", "z_max", "t_stop", "peak_deceleration", "rebound_speed"),
+                                       (v if math.isfinite(v) else None for v in p), strict=True)) for p in self.points],
             "setup": self.setup.to_dict(),
             "notes": list(self.notes),
         }
@@ -88,6 +92,14 @@ class DemResult:
             f"  run                LAMMPS {self.lammps_version}, {s.time_step:.3g} s steps, "
             + ("from the cache" if self.cached else f"{self.wall_time:.3g} s wall time"),
         ]
+        if len(self.points) > 1:
+            depths, stops = np.array([p[2] for p in self.points]), np.array([p[3] for p in self.points])
+            lines.append(
+                f"  impact points      {len(self.points)} on one bed: z_max {depths.mean():.4g} +- "
+                f"{depths.std(ddof=1):.2g} m ({depths.min():.4g}-{depths.max():.4g}), t_stop "
+                + (f"{np.nanmean(stops):.4g} s" if np.isfinite(stops).any() else "not reached")
+                + " (the lines above are the first point's)"
+            )
         lines += [f"  assumed: {a}" for a in s.assumptions]
         lines += [f"  note: {n}" for n in (*s.notes, *self.notes)]
         return "\n".join(lines)

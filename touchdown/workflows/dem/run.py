@@ -8,10 +8,11 @@ import json
 import os
 import re
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from ...exceptions import InputError, TouchdownError
-from .lammps import bed_script, impact_script, run_stage, version
+from .lammps import bed_script, impact_points, impact_script, run_stage, version
 from .result import DemResult, read_trace
 from .setup import RELAX_ENERGY_SHARE, DemSetup, dem_setup
 
@@ -25,46 +26,64 @@ def cache_root() -> Path:
     return Path(base) / "dem"
 
 
-def run_key(setup: DemSetup, lammps_version: str) -> str:
-    """The cache key of a run: a hash of its two input files and the LAMMPS release."""
-    text = bed_script(setup) + impact_script(setup) + lammps_version
-    return hashlib.sha256(text.encode()).hexdigest()[:20]
+def stage_key(script: str, lammps_version: str) -> str:
+    """The cache key of a stage: a hash of its input file and the LAMMPS release."""
+    return hashlib.sha256((script + lammps_version).encode()).hexdigest()[:20]
 
 
-def run_dem(setup: DemSetup, *, processes: int = 1, budget: float = DEFAULT_BUDGET, cache: str | Path | None = None,
-            refresh: bool = False) -> DemResult:
-    """Run ``setup`` in LAMMPS on ``processes`` MPI ranks, or take its result from the cache (``cache``: a folder,
-    default :func:`cache_root`; ``refresh`` runs again). A run estimated above ``budget`` seconds of wall time is
-    refused before it starts; the relaxed bed is kept, so a killed run resumes with the impact."""
-    if not (isinstance(processes, int) and processes >= 1):
-        raise InputError(f"`processes` must be a whole number >= 1, got {processes!r}")
+def run_dem(setup: DemSetup, *, impacts: int = 1, processes: int = 1, budget: float = DEFAULT_BUDGET,
+            cache: str | Path | None = None, refresh: bool = False) -> DemResult:
+    """Run ``setup`` in LAMMPS on ``processes`` MPI ranks: one relaxed bed, and ``impacts`` impacts on it at points
+    along its diagonal (:func:`~touchdown.workflows.dem.lammps.impact_points`), each from a fresh copy of the bed.
+    Stages are cached (``cache``: a folder, default :func:`cache_root`; ``refresh`` runs again): the bed by a hash of
+    its input file and the LAMMPS release, each impact in the bed's folder by its own; a killed run resumes at the
+    first impact without a result. A run estimated above ``budget`` seconds of wall time is refused before it
+    starts. The result is the first impact's, with every point's summary in ``points``."""
+    for name, value in (("impacts", impacts), ("processes", processes)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise InputError(f"`{name}` must be a whole number >= 1, got {value!r}")
     if not budget > 0:
         raise InputError(f"`budget` must be a positive number of seconds, got {budget}")
     release = version()
-    folder = Path(cache) if cache is not None else cache_root()
-    folder = folder / run_key(setup, release)
-    estimate = setup.estimated_seconds(processes)
-    done = folder / "result.json"
-    if done.exists() and not refresh:
-        meta = json.loads(done.read_text())
-        return read_trace(folder / "trace.txt", setup, release, meta["wall_time"], meta["grains"], cached=True)
+    bed = bed_script(setup)
+    folder = (Path(cache) if cache is not None else cache_root()) / stage_key(bed, release)
+    scripts = [impact_script(setup, point) for point in impact_points(setup, impacts)]
+    stages = [folder / f"impact-{stage_key(script, release)}" for script in scripts]
+    missing = [stage for stage in stages if refresh or not (stage / "result.json").exists()]
+    fresh_bed = refresh or not (folder / "bed.restart").exists()
+    estimate = setup.estimated_seconds(processes, bed=fresh_bed, impacts=len(missing))
     if estimate > budget:
         raise InputError(
             f"this run is estimated at {estimate:.3g} s of wall time on {processes} process(es) ({setup.grains:.3g} "
-            f"grains x {setup.impact_steps:.3g} impact steps, and the relaxation); the budget is {budget:.3g} s: "
-            "raise `budget`, give more `processes`, or a smaller scene"
+            f"grains x {setup.impact_steps:.3g} impact steps x {len(missing)} impact(s)"
+            + (", and the relaxation" if fresh_bed else "") + f"); the budget is {budget:.3g} s: raise `budget`, "
+            "give more `processes`, or a smaller scene"
         )
     folder.mkdir(parents=True, exist_ok=True)
-    started = time.monotonic()
-    if refresh or not (folder / "bed.restart").exists():
-        log = run_stage(folder, bed_script(setup), "bed", processes)
-        _check_relaxed(log, folder)
-    run_stage(folder, impact_script(setup), "impact", processes)
+    if fresh_bed:
+        started = time.monotonic()
+        _check_relaxed(run_stage(folder, bed, "bed", processes), folder)
+        (folder / "bed.json").write_text(json.dumps({"wall_time": time.monotonic() - started}))
     grains = _grains(folder / "bed.log")
-    wall = time.monotonic() - started
-    result = read_trace(folder / "trace.txt", setup, release, wall, grains)
-    done.write_text(json.dumps({"wall_time": wall, "grains": grains, "lammps": release, "setup": setup.to_dict()}))
-    return result
+    results = []
+    for script, stage in zip(scripts, stages, strict=True):
+        done = stage / "result.json"
+        if stage in missing:
+            stage.mkdir(exist_ok=True)
+            started = time.monotonic()
+            run_stage(stage, script, "impact", processes)
+            done.write_text(json.dumps({"wall_time": time.monotonic() - started, "lammps": release,
+                                        "setup": setup.to_dict()}))
+        wall = json.loads(done.read_text())["wall_time"]
+        results.append(read_trace(stage / "trace.txt", setup, release, wall, grains, cached=stage not in missing))
+    first = results[0]
+    points = tuple(
+        (x, y, r.z_max, r.t_stop, r.peak_deceleration, r.rebound_speed)
+        for (x, y), r in zip(impact_points(setup, impacts), results, strict=True)
+    )
+    bed_wall = json.loads((folder / "bed.json").read_text())["wall_time"] if (folder / "bed.json").exists() else 0.0
+    wall = bed_wall * fresh_bed + sum(r.wall_time for r in results if not r.cached)
+    return replace(first, points=points, wall_time=wall, cached=not fresh_bed and not missing)
 
 
 def _check_relaxed(log: str, folder: Path) -> None:
@@ -88,11 +107,11 @@ def _grains(log_path: Path) -> int:
     return int(match.group(1)) if match else 0
 
 
-def dem(scene, catalog, model, *, seed: int = 0, processes: int = 1, budget: float = DEFAULT_BUDGET,
+def dem(scene, catalog, model, *, seed: int = 0, impacts: int = 1, processes: int = 1, budget: float = DEFAULT_BUDGET,
         cache: str | Path | None = None, refresh: bool = False, **sizes) -> DemResult:
     """The discrete-element run of ``scene`` (a :class:`~touchdown.workflows.common.scene.Scene` with a catalogue
     regolith) on its regolith's bed: the law's prediction (``model``) sizes the box and the run, then
-    :func:`run_dem`. ``sizes``: ``width_diameters``, ``depth_penetrations`` and ``youngs_modulus`` of
+    :func:`run_dem` (``impacts`` points on one bed). ``sizes``: ``width_diameters``, ``depth_penetrations`` and ``youngs_modulus`` of
     :func:`~touchdown.workflows.dem.setup.dem_setup`."""
     from ..predict import predict
 
@@ -103,4 +122,4 @@ def dem(scene, catalog, model, *, seed: int = 0, processes: int = 1, budget: flo
     law = predict(scene, model)
     setup = dem_setup(scene, catalog.get("regolith", name), float(law.z_max.to_value("m")),
                       float(law.t_stop.to_value("s")), seed=seed, **sizes)
-    return run_dem(setup, processes=processes, budget=budget, cache=cache, refresh=refresh)
+    return run_dem(setup, impacts=impacts, processes=processes, budget=budget, cache=cache, refresh=refresh)

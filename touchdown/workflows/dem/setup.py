@@ -103,9 +103,10 @@ class DemSetup:
         """Steps of one extension of the impact (a quarter of its shortest duration)."""
         return max(1, self.impact_steps // 4)
 
-    def estimated_seconds(self, processes: int = 1) -> float:
-        """Wall time of the impact and of a typical relaxation (a tenth of the chunks allowed) on ``processes``."""
-        typical = self.grains * (self.impact_steps + 0.1 * MAX_RELAX_CHUNKS * self.relax_steps)
+    def estimated_seconds(self, processes: int = 1, *, bed: bool = True, impacts: int = 1) -> float:
+        """Wall time on ``processes`` of a typical relaxation (a tenth of the chunks allowed; with ``bed``) and of
+        ``impacts`` impacts of their shortest duration."""
+        typical = self.grains * (impacts * self.impact_steps + bed * 0.1 * MAX_RELAX_CHUNKS * self.relax_steps)
         return typical / (ATOM_STEPS_PER_SECOND * max(processes, 1))
 
     def to_dict(self) -> dict:
