@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from ..catalogue import load_catalog
-from ..workflows.common.files import check_distinct, check_target, write_text_atomically
+from ..workflows.common.files import check_target, write_text_atomically
 from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.dem import dem
 from ..workflows.dem.run import DEFAULT_BUDGET
@@ -39,11 +39,11 @@ def dem_command(
     catalog: so.Catalogs = None,
 ):
     """Run the scene in the discrete-element engine (LAMMPS) beside the drag law: depth, stop, peak, rebound."""
-    check_distinct(trace=trace)
     if trace is not None:
         check_target(trace, force)
     constants = so.load_model_with(model, None, None)
-    result = dem(build_scene(load_catalog(catalog or []), scene), load_catalog(catalog or []), constants, seed=seed,
+    catalogue = load_catalog(catalog or [])
+    result = dem(build_scene(catalogue, scene), catalogue, constants, seed=seed,
                  impacts=impacts, processes=np_, budget=budget, cache=cache, refresh=refresh, width_diameters=width,
                  depth_penetrations=depth, youngs_modulus=youngs_modulus)
     if trace is not None:
