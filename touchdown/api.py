@@ -16,7 +16,7 @@ import astropy.units as u
 
 from .catalogue import load_catalog
 from .physics import load_model
-from .physics.constants import choose_gravity_model
+from .physics.constants import load_model_with
 from .physics.quantities import as_quantity
 from .workflows.common.scene import SceneRequest, build_scene
 from .workflows.dem import DemResult
@@ -93,7 +93,7 @@ def predict(
     's'
     """
     scene = build_scene(load_catalog(catalogs), _request(locals(), contact_speed=speed))
-    constants = _model(model, gravity_model, gravity_exponent, bulk_strength)
+    constants = load_model_with(model, gravity_model, gravity_exponent, bulk_strength)
     return _predict(scene, constants, samples=samples, seed=seed)
 
 
@@ -151,7 +151,7 @@ def invert(
     return _invert(
         record,
         scene,
-        _model(model, gravity_model, gravity_exponent, bulk_strength),
+        load_model_with(model, gravity_model, gravity_exponent, bulk_strength),
         method=method,
         accelerometer=accelerometer,
         impact_time=None if time is None else float(time.to_value(u.s)),
@@ -262,7 +262,7 @@ def trade(
     study = load_study(catalog, file, **options)
     meta = {"touchdown": "trade", "samples": study.samples, "seed": study.seed}
     grid = build_grid(catalog, study)
-    constants = _model(model, gravity_model, gravity_exponent, None)
+    constants = load_model_with(model, gravity_model, gravity_exponent)
     memory = MAX_MEMORY if max_memory is None else as_quantity(max_memory, u.byte, "max_memory").to_value(u.byte)
     return run_trade(grid, constants, workers=workers, out=out, fmt=fmt, force=force, meta=meta,
                      max_evaluations=max_evaluations, max_memory=memory)
@@ -304,11 +304,6 @@ def dem(
     return _dem(scene, catalog, load_model(model), seed=seed, impacts=impacts, processes=processes, budget=budget,
                 cache=cache,
                 refresh=refresh, width_diameters=width, depth_penetrations=depth, youngs_modulus=modulus)
-
-
-def _model(path, gravity_model, gravity_exponent, bulk_strength):
-    """The model file's constants with the gravity scaling chosen (:func:`~touchdown.physics.choose_gravity_model`)."""
-    return choose_gravity_model(load_model(path), gravity_model, gravity_exponent, bulk_strength is not None)
 
 
 def _request(arguments: dict, **renamed) -> SceneRequest:

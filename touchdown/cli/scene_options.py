@@ -48,12 +48,11 @@ GravityExponent = Annotated[
 
 
 def load_model_with(path, gravity_model: str | None, gravity_exponent: float | None, bulk_strength=None):
-    """The model file's constants, with the gravity scaling the options choose (see docs/model.md);
-    ``bulk_strength`` is the --bulk-strength given, if any."""
-    from ..physics import load_model
-    from ..physics.constants import choose_gravity_model
+    """:func:`touchdown.physics.constants.load_model_with`, imported when a command runs (the CLI starts up without
+    astropy)."""
+    from ..physics.constants import load_model_with as load
 
-    return choose_gravity_model(load_model(path), gravity_model, gravity_exponent, bulk_strength is not None)
+    return load(path, gravity_model, gravity_exponent, bulk_strength)
 
 
 Catalogs = Annotated[list[Path] | None, typer.Option("--catalog", help="Extra ECSV catalogue (repeatable).")]

@@ -117,6 +117,14 @@ def choose_gravity_model(
     return constants
 
 
+def load_model_with(path: str | Path | None = None, gravity_model: str | None = None, gravity_exponent=None,
+                    bulk_strength=None) -> ModelConstants:
+    """The model file's constants (:func:`load_model`; None: the shipped one) with the gravity scaling chosen
+    (:func:`choose_gravity_model`); ``bulk_strength`` is the scene's explicit p_b if one was given (any value: only
+    whether it was given matters here). The one loader of the command line and the Python API."""
+    return choose_gravity_model(load_model(path), gravity_model, gravity_exponent, bulk_strength is not None)
+
+
 def check_gravity_exponent(exponent: float, sigma: float, where: str) -> None:
     """:class:`InputError` unless 0 <= exponent <= 1 and sigma >= 0 (both finite)."""
     if not (0.0 <= exponent <= 1.0) or not (0.0 <= sigma < float("inf")):
