@@ -118,8 +118,8 @@ def _terminate(signum, frame):
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the CLI; return the exit code (0 success, 2 usage error, 1 data or physics error, 130 interrupted,
-    143 terminated)."""
+    """Run the CLI; return the exit code (0 success, 2 usage error, 1 data or physics error or Ctrl-C, 143
+    terminated by SIGTERM)."""
     if threading.current_thread() is not threading.main_thread():  # a signal handler is the main thread's only
         return _main(argv)
     previous = signal.signal(signal.SIGTERM, _terminate)
