@@ -108,6 +108,8 @@ def test_refusals_are_one_clear_line(tiny, monkeypatch, capsys):
     scene, catalog, model, cache, _ = tiny
     with pytest.raises(InputError, match="estimated at .* the budget is 1 s"):
         dem(scene, catalog, model, cache=cache, budget=1.0, refresh=True, **SIZES)
+    with pytest.raises(InputError, match="`seed` must be >= 0"):
+        dem(scene, catalog, model, cache=cache, seed=-1, **SIZES)
     lander = build_scene(catalog, probe="mascot", regolith="glass_beads")
     with pytest.raises(InputError, match="the bed holds 6.64e\\+08 grains .* 162 grains across; a similar, smaller"):
         dem(lander, catalog, model, cache=cache)

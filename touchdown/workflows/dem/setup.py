@@ -14,6 +14,7 @@ import math
 from dataclasses import asdict, dataclass, field
 
 from ...exceptions import InputError
+from ...physics.validation import check_count
 
 #: Contact parameters that the catalogue does not give (docs/model.md, The discrete-element tier).
 YOUNGS_MODULUS = 1e7  # Pa: softened from a glass's 6e10, so that a time step is 1e-6-1e-5 s; overlaps stay ~3 %
@@ -142,6 +143,7 @@ def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *,
     if not (math.isfinite(width_diameters) and width_diameters > 0 and math.isfinite(depth_penetrations)
             and depth_penetrations > 0):
         raise InputError("`width` and `depth` of the box must be positive multiples")
+    check_count("seed", seed)  # LAMMPS's random() needs a positive seed (seed + 1 and up)
     if not (math.isfinite(youngs_modulus) and youngs_modulus > 0):
         raise InputError(f"`youngs_modulus` must be > 0 Pa, got {youngs_modulus:g}")
     notes, assumptions = [], []
