@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 import touchdown
 from touchdown.catalogue import load_catalog
-from touchdown.kernels import penetration
+from touchdown.kernels import Bulk, penetration
 from touchdown.kernels.energy import energy_budget
 from touchdown.kernels.scaling import bulk_resistance
 from touchdown.kernels.stopping import ROOT_RTOL, speed_at_depth
@@ -48,7 +48,7 @@ SPECIAL = {
 
 def _errors(scene):
     mass, d1, k, g, v0, p_b, diameter = scene
-    result = penetration(mass, d1, k, g, v0, bulk_strength=p_b, diameter=diameter)
+    result = penetration(mass, d1, k, g, v0, bulk=Bulk(p_b, diameter))
     z_ref, t_ref = bulk_reference(*scene)
     if math.isinf(z_ref):
         return (0.0 if np.isinf(result.z_max) else 1.0), (0.0 if np.isinf(result.t_stop) else 1.0)
@@ -64,7 +64,7 @@ def test_special_scenes_match_mpmath(name):
 def test_never_stops_when_nothing_holds_the_probe_beyond_the_equator():
     """k = 0 and a bulk force below the weight: the probe passes D/2 and sinks for ever (the oracle agrees)."""
     scene = (10.0, 0.1, 0.0, 1e-4, 0.1, 1e-6, 0.3)
-    result = penetration(*scene[:5], bulk_strength=scene[5], diameter=scene[6])
+    result = penetration(*scene[:5], bulk=Bulk(scene[5], scene[6]))
     assert not result.stops and np.isinf(result.z_max) and np.isinf(result.t_stop)
     assert math.isinf(bulk_reference(*scene)[0])
 
@@ -106,7 +106,7 @@ def test_zero_bulk_strength_is_the_seed_law_to_the_last_bit():
     rng = np.random.default_rng(5)
     mass, d1, k, g, v0 = (np.exp(rng.uniform(-5, 3, 200)) for _ in range(5))
     seed = penetration(mass, d1, k, g, v0)
-    bulk = penetration(mass, d1, k, g, v0, bulk_strength=0.0, diameter=0.1)
+    bulk = penetration(mass, d1, k, g, v0, bulk=Bulk(0.0, 0.1))
     for name in seed._fields:
         np.testing.assert_array_equal(getattr(seed, name), getattr(bulk, name))
 
@@ -117,7 +117,7 @@ def test_a_vanishing_bulk_strength_tends_to_the_seed_law():
     seed = float(penetration(*LAB).z_max)
     slopes = []
     for p_b in (1e-9, 1e-7, 1e-5):
-        bulk = float(penetration(*LAB, bulk_strength=p_b, diameter=LAB_DIAMETER).z_max)
+        bulk = float(penetration(*LAB, bulk=Bulk(p_b, LAB_DIAMETER)).z_max)
         slopes.append((1 - bulk / seed) / p_b)
     assert slopes[0] > 0
     np.testing.assert_allclose(slopes, slopes[-1], rtol=1e-3)
@@ -132,8 +132,8 @@ def test_a_vanishing_bulk_strength_tends_to_the_seed_law():
 def test_depth_and_time_fall_as_the_bulk_strength_rises(log_pressure, factor, speed):
     """More resistance stops the probe sooner and shallower: a physical invariant of the law."""
     p_b = 10.0**log_pressure
-    weaker = penetration(*LAB[:4], speed, bulk_strength=p_b, diameter=LAB_DIAMETER)
-    stronger = penetration(*LAB[:4], speed, bulk_strength=factor * p_b, diameter=LAB_DIAMETER)
+    weaker = penetration(*LAB[:4], speed, bulk=Bulk(p_b, LAB_DIAMETER))
+    stronger = penetration(*LAB[:4], speed, bulk=Bulk(factor * p_b, LAB_DIAMETER))
     assert stronger.z_max <= weaker.z_max * (1 + 4 * ROOT_RTOL)
     assert stronger.t_stop <= weaker.t_stop * (1 + 1e-9)
 
@@ -145,7 +145,7 @@ def test_a_supported_probe_stops_where_the_resistance_exceeds_its_weight():
     p_b, diameter = 0.1, LANDER_DIAMETER
     shifted = g - k / mass * diameter / 2 - math.pi * p_b * diameter**2 / (4 * mass)
     assert shifted < 0
-    result = penetration(*LANDER, bulk_strength=p_b, diameter=diameter)
+    result = penetration(*LANDER, bulk=Bulk(p_b, diameter))
     assert diameter / 2 < result.z_max < diameter
     resistance = k * result.z_max + float(bulk_resistance(p_b, diameter, result.z_max))
     assert resistance > mass * g
@@ -155,22 +155,22 @@ def test_a_supported_probe_stops_where_the_resistance_exceeds_its_weight():
 def test_trajectory_ends_on_the_kernel_stop_and_its_speed_is_the_closed_form():
     for scene in SPECIAL.values():
         mass, d1, k, g, v0, p_b, diameter = scene
-        result = penetration(mass, d1, k, g, v0, bulk_strength=p_b, diameter=diameter)
+        result = penetration(mass, d1, k, g, v0, bulk=Bulk(p_b, diameter))
         if not result.stops:
             continue
-        path = trajectory(mass, d1, k, g, v0, 400, p_b, diameter)
+        path = trajectory(mass, d1, k, g, v0, 400, bulk=Bulk(p_b, diameter))
         assert path.time[-1] == pytest.approx(float(result.t_stop), rel=1e-9)
         assert path.depth[-1] == pytest.approx(float(result.z_max), rel=1e-12)
         assert np.all(np.diff(path.time) >= 0) and np.all(np.diff(path.depth) >= 0)
-        closed_form = speed_at_depth(mass, d1, k, g, v0, path.depth, p_b, diameter)
+        closed_form = speed_at_depth(mass, d1, k, g, v0, path.depth, bulk=Bulk(p_b, diameter))
         assert np.max(np.abs(closed_form - path.velocity)) <= 1e-6 * max(v0, np.max(path.velocity))
 
 
 def test_energy_balance_with_the_bulk_work():
     """The bulk work in closed form against a quadrature of F_b over the trajectory."""
     mass, d1, k, g, v0, p_b, diameter = SPECIAL["passes D/2, supported (shifted gravity < 0)"]
-    result = penetration(mass, d1, k, g, v0, bulk_strength=p_b, diameter=diameter)
-    budget = energy_budget(mass, d1, k, g, v0, result.z_max, p_b, diameter)
+    result = penetration(mass, d1, k, g, v0, bulk=Bulk(p_b, diameter))
+    budget = energy_budget(mass, d1, k, g, v0, result.z_max, bulk=Bulk(p_b, diameter))
     depth = np.linspace(0.0, float(result.z_max), 20001)
     force = bulk_resistance(p_b, diameter, depth)
     quadrature = float(np.sum(0.5 * (force[1:] + force[:-1]) * np.diff(depth)))

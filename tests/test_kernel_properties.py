@@ -66,15 +66,15 @@ def test_vectorized_equals_scalar():
 def test_one_deceleration_serves_every_trajectory():
     """The kernels' one equation of motion (scaling.acceleration) is what the trajectory reports at its samples, with
     and without the bulk resistance, and without inertial drag (d1 = inf)."""
-    from touchdown.kernels.scaling import acceleration, bulk_resistance
+    from touchdown.kernels.scaling import Bulk, acceleration, bulk_resistance
     from touchdown.kernels.trajectory import trajectory
 
-    for args, bulk in (((0.001126, 0.0046, 87.9, 9.8, 1.77), ()), ((1.0, np.inf, 10.0, 1e-4, 0.1), ()),
-                       ((10.0, 0.05, 3.0, 1.5e-4, 0.11), (1000.0, 0.3))):
+    for args, bulk in (((0.001126, 0.0046, 87.9, 9.8, 1.77), None), ((1.0, np.inf, 10.0, 1e-4, 0.1), None),
+                       ((10.0, 0.05, 3.0, 1.5e-4, 0.11), Bulk(1000.0, 0.3))):
         m, d1, k, g, _ = args
-        path = trajectory(*args, 400, *bulk)
+        path = trajectory(*args, 400, bulk=bulk)
         expected = g - path.velocity**2 / d1 - k / m * path.depth
         if bulk:
             expected = expected - bulk_resistance(*bulk, path.depth) / m
         assert np.array_equal(path.acceleration, expected)
-        assert np.array_equal(acceleration(m, d1, k, g, path.depth, path.velocity, *bulk), path.acceleration)
+        assert np.array_equal(acceleration(m, d1, k, g, path.depth, path.velocity, bulk=bulk), path.acceleration)

@@ -15,7 +15,7 @@ from pathlib import Path
 import astropy.units as u
 
 from .catalogue import load_catalog
-from .physics import load_model
+from .physics import ModelConstants
 from .physics.constants import load_model_with
 from .physics.quantities import as_quantity
 from .workflows.common.scene import SceneRequest, build_scene
@@ -68,7 +68,7 @@ def predict(
     k=None,
     samples: int = 0,
     seed: int | None = None,
-    model: str | Path | None = None,
+    model: str | Path | ModelConstants | None = None,
     gravity_model: str | None = None,
     gravity_exponent: float | None = None,
     catalogs=(),
@@ -77,7 +77,8 @@ def predict(
 
     Every option of the command is a keyword (``speed`` is the contact speed); unset ones take the same defaults
     (MASCOT, its home body, the body's regolith analogue, the probe's nominal speed). ``catalogs`` are extra ECSV
-    catalogues, ``model`` a model-constants TOML file, ``gravity_model`` and ``gravity_exponent`` its gravity scaling
+    catalogues, ``model`` a model-constants TOML file (or a :class:`~touchdown.physics.ModelConstants`, e.g. under a
+    drag law of your own: ``load_model().with_law(law)``), ``gravity_model`` and ``gravity_exponent`` its gravity scaling
     (``bulk_strength`` alone implies the bulk-strength model). Domain and assumed-value warnings are issued as
     :class:`~touchdown.exceptions.DomainWarning` and :class:`~touchdown.exceptions.AssumedValueWarning` and kept in
     the result's ``warnings``.
@@ -119,7 +120,7 @@ def invert(
     samples: int = 4000,
     seed: int | None = None,
     bootstrap: int = 0,
-    model: str | Path | None = None,
+    model: str | Path | ModelConstants | None = None,
     gravity_model: str | None = None,
     gravity_exponent: float | None = None,
     catalogs=(),
@@ -225,7 +226,7 @@ def trade(
     workers: int = 1,
     max_evaluations: float = MAX_EVALUATIONS,
     max_memory=None,
-    model: str | Path | None = None,
+    model: str | Path | ModelConstants | None = None,
     gravity_model: str | None = None,
     gravity_exponent: float | None = None,
     catalogs=(),
@@ -289,7 +290,7 @@ def dem(
     budget: float = DEFAULT_BUDGET,
     cache: str | Path | None = None,
     refresh: bool = False,
-    model: str | Path | None = None,
+    model: str | Path | ModelConstants | None = None,
     catalogs=(),
 ) -> DemResult:
     """Run a scene grain by grain in LAMMPS beside the drag law: ``touchdown dem`` as a function (``pip install
@@ -301,7 +302,7 @@ def dem(
     catalog = load_catalog(catalogs)
     scene = build_scene(catalog, _request(locals(), contact_speed=speed))
     modulus = as_quantity(youngs_modulus, u.Pa, "`youngs_modulus`").to_value(u.Pa)
-    return _dem(scene, catalog, load_model(model), seed=seed, impacts=impacts, processes=processes, budget=budget,
+    return _dem(scene, catalog, load_model_with(model), seed=seed, impacts=impacts, processes=processes, budget=budget,
                 cache=cache,
                 refresh=refresh, width_diameters=width, depth_penetrations=depth, youngs_modulus=modulus)
 

@@ -1,5 +1,6 @@
 """Numerical kernels on plain floats and numpy arrays in SI. Nothing here imports astropy."""
 
+from .scaling import Bulk
 from .stopping import (
     Penetration,
     compiled,
@@ -10,6 +11,7 @@ from .stopping import (
 )
 
 __all__ = [
+    "Bulk",
     "Penetration",
     "compiled",
     "penetration",

@@ -16,6 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .scaling import Bulk
 from .stopping import _phi
 
 _TAIL_COEFFS = tuple((-1.0) ** n / np.prod(np.arange(1.0, n + 1.0)) for n in range(3, 20))
@@ -52,9 +53,9 @@ class EnergyBudget(NamedTuple):
             }
 
 
-def energy_budget(mass, d1, k, gravity, contact_speed, z_max, bulk_strength=None, diameter=None) -> EnergyBudget:
+def energy_budget(mass, d1, k, gravity, contact_speed, z_max, *, bulk: Bulk | None = None) -> EnergyBudget:
     """Kinetic energy at contact, gravity work, and the work of the inertial and depth drags up to ``z_max`` (and of
-    the bulk resistance, given ``bulk_strength`` [Pa] and the probe's ``diameter`` [m]).
+    the bulk resistance, given ``bulk``, a :class:`~touchdown.kernels.scaling.Bulk` of p_b [Pa] and D [m]).
 
     Inputs as in :func:`touchdown.kernels.penetration` (k > 0) plus ``z_max`` [m] from it; energies in J.
     """
@@ -72,9 +73,9 @@ def energy_budget(mass, d1, k, gravity, contact_speed, z_max, bulk_strength=None
         inertial = 0.5 * m * b * integral
     # no inertial drag at d1 = inf, no work without motion; k = 0 never stops and has no finite budget
     inertial = np.where(np.isinf(d1) | (z == 0), 0.0, inertial)
-    if bulk_strength is None:
+    if bulk is None:
         return EnergyBudget(kinetic, gravity_work, inertial, depth, np.zeros_like(depth))
-    p_b, diameter = np.broadcast_arrays(np.asarray(bulk_strength, float), np.asarray(diameter, float))
+    p_b, diameter = np.broadcast_arrays(np.asarray(bulk.strength, float), np.asarray(bulk.diameter, float))
     half = 0.5 * diameter
     within = np.minimum(z, half)
     bulk = np.pi * p_b * (within**2 * (0.5 * diameter - within / 3.0) + np.maximum(z - half, 0.0) * half**2)

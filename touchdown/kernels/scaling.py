@@ -13,7 +13,19 @@ Sunday, C. et al. 2022, A&A 658, A118 (low-gravity DEM penetration and the Froud
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
+
+
+class Bulk(NamedTuple):
+    r"""The bulk resistance as a term of the equation of motion: the pressure :math:`p_b` [Pa] acting on the contact
+    section of a sphere of diameter :math:`D` [m] (:func:`bulk_resistance`; docs/model.md, Bulk strength). Floats or
+    arrays that broadcast with the scene's. The kernels take it by keyword (``bulk=Bulk(p_b, D)``); None is the
+    seed's law."""
+
+    strength: object
+    diameter: object
 
 
 def equivalent_density(mass, diameter):
@@ -247,18 +259,18 @@ def bulk_resistance(bulk_strength, diameter, depth):
     return np.asarray(bulk_strength, float) * np.pi * (diameter * z - z * z)
 
 
-def acceleration(mass, d1, k, gravity, depth, velocity, bulk_strength=None, diameter=None):
+def acceleration(mass, d1, k, gravity, depth, velocity, *, bulk: Bulk | None = None):
     r"""Kinematic acceleration of the probe in the bed, down positive: the equation of motion of the seed's law,
 
     .. math:: \ddot z = g - \frac{\dot z^2}{d_1} - \frac{k}{m} z \; \left[ - \frac{F_b(z)}{m} \right]
 
-    with the bulk resistance :math:`F_b` of :func:`bulk_resistance` when ``bulk_strength`` [Pa] and ``diameter`` [m]
-    are given. ``mass`` [kg], ``d1`` [m] (inf: no inertial drag), ``k`` [kg/s2], ``gravity`` [m/s2], ``depth`` [m]
+    with the bulk resistance :math:`F_b` of :func:`bulk_resistance` when ``bulk`` (a :class:`Bulk`) is given.
+    ``mass`` [kg], ``d1`` [m] (inf: no inertial drag), ``k`` [kg/s2], ``gravity`` [m/s2], ``depth`` [m]
     and ``velocity`` [m/s] (arrays broadcast). Valid while the probe moves down (v >= 0); Okubo & Katsuragi (2022),
     Eq. 1. The one deceleration every trajectory, simulated record and fit evaluates.
     """
     kappa = k / mass
     out = gravity - velocity**2 / d1 - kappa * depth
-    if bulk_strength is not None:
-        out = out - bulk_resistance(bulk_strength, diameter, depth) / mass
+    if bulk is not None:
+        out = out - bulk_resistance(bulk.strength, bulk.diameter, depth) / mass
     return out

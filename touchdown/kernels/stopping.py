@@ -34,6 +34,7 @@ import numpy as np
 
 from ..exceptions import ConvergenceError
 from . import _bulk, _compiled, _depth, _stop_time
+from .scaling import Bulk
 
 #: Relative tolerance of the Newton polish of the stopping depth, and most Newton (and Halley) steps allowed.
 ROOT_RTOL = _depth.ROOT_RTOL
@@ -180,7 +181,7 @@ def stop_time_dimensionless(beta, gamma, x_star):
     return tau.reshape(shape)
 
 
-def speed_at_depth(mass, d1, k, gravity, contact_speed, depth, bulk_strength=None, diameter=None):
+def speed_at_depth(mass, d1, k, gravity, contact_speed, depth, *, bulk: Bulk | None = None):
     r"""Speed at a depth below the contact point, from the closed form of the drag law (the seed's Eq. 2).
 
     .. math:: v^2 = v_0^2 e^{-x} + (g d_1 + b)(1 - e^{-x}) - b x, \qquad x = 2z/d_1, \quad b = k d_1^2/(2m),
@@ -202,8 +203,9 @@ def speed_at_depth(mass, d1, k, gravity, contact_speed, depth, bulk_strength=Non
         Speed at contact :math:`v_0` [m/s], >= 0.
     depth : array_like
         Depth :math:`z` [m], >= 0.
-    bulk_strength, diameter : array_like, optional
-        Bulk pressure :math:`p_b` [Pa] and probe diameter :math:`D` [m], as in :func:`penetration`.
+    bulk : Bulk, optional
+        The bulk resistance (bulk pressure :math:`p_b` [Pa] and probe diameter :math:`D` [m]), as in
+        :func:`penetration`.
 
     Returns
     -------
@@ -215,10 +217,9 @@ def speed_at_depth(mass, d1, k, gravity, contact_speed, depth, bulk_strength=Non
     Valid from contact to the stop, while the probe moves down (Okubo & Katsuragi 2022, Eq. 2; Katsuragi & Durian
     2013). ``expm1`` keeps :math:`1 - e^{-x}` exact at shallow depths.
     """
-    if bulk_strength is not None:
-        arrays = np.broadcast_arrays(
-            *(np.asarray(a, float) for a in (depth, mass, d1, k, gravity, contact_speed, bulk_strength, diameter))
-        )
+    if bulk is not None:
+        inputs = (depth, mass, d1, k, gravity, contact_speed, bulk.strength, bulk.diameter)
+        arrays = np.broadcast_arrays(*(np.asarray(a, float) for a in inputs))
         return np.sqrt(_bulk.speed_squared_ufunc()(*arrays))
     x = 2.0 * np.asarray(depth, float) / d1
     b = k * np.asarray(d1, float) ** 2 / (2.0 * mass)
@@ -239,7 +240,7 @@ def compiled() -> bool:
 
 
 def penetration(
-    mass, d1, k, gravity, contact_speed, stopping_time: bool = True, bulk_strength=None, diameter=None
+    mass, d1, k, gravity, contact_speed, *, bulk: Bulk | None = None, stopping_time: bool = True
 ) -> Penetration:
     r"""Stopping depth, stopping time and peak deceleration of :math:`m\ddot z = mg - m\dot z^2/d_1 - kz`
     (the seed's law), or of that law plus a bulk resistance :math:`p_b A(z)` independent of gravity.
@@ -258,15 +259,14 @@ def penetration(
         Surface gravity :math:`g` [m/s2], >= 0.
     contact_speed : array_like
         Speed at contact :math:`v_0` [m/s], >= 0, downward.
-    stopping_time : bool
-        False skips the stopping-time quadrature (most of the cost) where it is needed: ``t_stop`` is then NaN
-        in the general case, for callers that read only the depth and the deceleration.
-    bulk_strength : array_like, optional
-        Bulk (bearing) pressure :math:`p_b` [Pa], >= 0, acting on the contact cross-section of a sphere,
+    bulk : Bulk, optional
+        Keyword only. The bulk resistance: the bulk (bearing) pressure ``bulk.strength`` :math:`p_b` [Pa], >= 0,
+        acting on the contact cross-section of a sphere of diameter ``bulk.diameter`` :math:`D` [m], > 0,
         :math:`A(z) = \pi(D z - z^2)` up to :math:`z = D/2` and :math:`\pi D^2/4` beyond (docs/model.md, Bulk
-        strength). None (or 0) is the seed's law, to the last bit.
-    diameter : array_like, optional
-        Probe diameter :math:`D` [m], > 0; required with ``bulk_strength``.
+        strength). None is the seed's law, to the last bit (p_b = 0 gives it to rounding).
+    stopping_time : bool
+        Keyword only. False skips the stopping-time quadrature (most of the cost) where it is needed: ``t_stop`` is
+        then NaN in the general case, for callers that read only the depth and the deceleration.
 
     Returns
     -------
@@ -286,14 +286,12 @@ def penetration(
     :math:`g - kD/(2m) - \pi p_b D^2/(4m)`, which may be negative. Inputs are not validated here; :mod:`touchdown.physics` does that.
     """
     inputs = [mass, d1, k, gravity, contact_speed]
-    if bulk_strength is not None:
-        if diameter is None:
-            raise TypeError("penetration() with bulk_strength needs the probe diameter")
-        inputs += [bulk_strength, diameter]
+    if bulk is not None:
+        inputs += [bulk.strength, bulk.diameter]
     arrays = np.broadcast_arrays(*(np.asarray(a, float) for a in inputs))
     shape = arrays[0].shape
     flat = [np.ascontiguousarray(a).ravel() for a in arrays]
-    if bulk_strength is None:
+    if bulk is None:
         results = _compiled.penetrations(*flat, TIME_RTOL, stopping_time)
     else:
         results = _bulk.bulk_penetrations(*flat, TIME_RTOL, stopping_time)

@@ -15,7 +15,7 @@ import numpy as np
 from . import _bulk
 from ._compiled import ufunc
 from ._stop_time import GK_NODES, GK_WEIGHTS, feature_edges, start_shift
-from .scaling import acceleration
+from .scaling import Bulk, acceleration
 from .stopping import penetration, stop_depth_dimensionless
 
 
@@ -28,19 +28,20 @@ class Trajectory(NamedTuple):
     acceleration: np.ndarray  #: [m/s2], down positive (negative while decelerating)
 
 
-def trajectory(mass, d1, k, gravity, contact_speed, samples=400, bulk_strength=None, diameter=None) -> Trajectory:
+def trajectory(mass, d1, k, gravity, contact_speed, samples=400, *, bulk: Bulk | None = None) -> Trajectory:
     """Trajectory of one scene (scalars, SI) at ``samples`` points, denser where the motion changes fastest.
 
     Requires a stop (k > 0, or a bulk strength that stops the probe). ``d1 = inf`` gives the harmonic oscillator in
-    closed form. With ``bulk_strength`` [Pa] and ``diameter`` [m], the law with the bulk resistance
+    closed form. With ``bulk`` (a :class:`~touchdown.kernels.scaling.Bulk` of p_b [Pa] > 0 and D [m]), the law with
+    the bulk resistance
     (:func:`touchdown.kernels._bulk.bulk_path`): the time is the running quadrature of each phase's closed-form
     speed, and the deceleration includes :func:`~touchdown.kernels.scaling.bulk_resistance` / m.
     """
     m, d1, k, g, v0 = (float(a) for a in (mass, d1, k, gravity, contact_speed))
     kappa = k / m
-    if bulk_strength is not None and float(bulk_strength) > 0.0:
-        t, z, v = _bulk.bulk_path(m, d1, k, g, v0, float(bulk_strength), float(diameter), max(int(samples), 4))
-        return Trajectory(t, z, v, acceleration(m, d1, k, g, z, v, bulk_strength, diameter))
+    if bulk is not None and float(bulk.strength) > 0.0:
+        t, z, v = _bulk.bulk_path(m, d1, k, g, v0, float(bulk.strength), float(bulk.diameter), max(int(samples), 4))
+        return Trajectory(t, z, v, acceleration(m, d1, k, g, z, v, bulk=bulk))
     if np.isinf(d1):
         omega = np.sqrt(kappa)
         t_stop = penetration(m, d1, k, g, v0).t_stop
@@ -73,10 +74,10 @@ def trajectory(mass, d1, k, gravity, contact_speed, samples=400, bulk_strength=N
     return Trajectory(t, z, v, acceleration(m, d1, k, g, z, v))
 
 
-def sample_motion(mass, d1, k, gravity, contact_speed, times, bulk_strength=None, diameter=None):
+def sample_motion(mass, d1, k, gravity, contact_speed, times, *, bulk: Bulk | None = None):
     """Depth [m], velocity [m/s] and kinematic acceleration [m/s2] at ``times`` [s], contact at t = 0: free fall
     under gravity before it, the penetration, and rest at the stop after it (the model has no rebound); with
-    ``bulk_strength`` and ``diameter``, the law with the bulk resistance.
+    ``bulk`` (a :class:`~touchdown.kernels.scaling.Bulk`), the law with the bulk resistance.
 
     Inside the penetration the closed-form trajectory (:func:`trajectory`, 2000 samples) is interpolated by cubic
     Hermite splines through its exact (time, depth, velocity) and (time, velocity, acceleration) samples; the
@@ -85,7 +86,7 @@ def sample_motion(mass, d1, k, gravity, contact_speed, times, bulk_strength=None
     from scipy.interpolate import CubicHermiteSpline
 
     m, g, v0 = float(mass), float(gravity), float(contact_speed)
-    path = trajectory(m, d1, k, g, v0, 2000, bulk_strength, diameter)
+    path = trajectory(m, d1, k, g, v0, 2000, bulk=bulk)
     t_stop, z_stop = float(path.time[-1]), float(path.depth[-1])
     times = np.asarray(times, float)
     depth, velocity, accel = (np.empty_like(times) for _ in range(3))
@@ -97,6 +98,6 @@ def sample_motion(mass, d1, k, gravity, contact_speed, times, bulk_strength=None
     v_of_t = CubicHermiteSpline(path.time[unique], path.velocity[unique], path.acceleration[unique])
     td = times[during]
     depth[during], velocity[during] = z_of_t(td), v_of_t(td)
-    accel[during] = acceleration(m, d1, k, g, depth[during], velocity[during], bulk_strength, diameter)
+    accel[during] = acceleration(m, d1, k, g, depth[during], velocity[during], bulk=bulk)
     depth[after], velocity[after], accel[after] = z_stop, 0.0, 0.0
     return depth, velocity, accel

@@ -9,10 +9,15 @@ from .formulary import (
     inertial_length_rigid,
     strength_number,
 )
+from .laws import MODEL_CASES, BulkStrength, DragLaw, GravityExponent
 from .validation import to_si
 
 __all__ = [
+    "MODEL_CASES",
+    "BulkStrength",
     "Constant",
+    "DragLaw",
+    "GravityExponent",
     "ModelConstants",
     "load_model",
     "depth_drag_ratio",

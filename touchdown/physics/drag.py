@@ -9,9 +9,7 @@ import numpy as np
 from ..kernels import scaling
 from .constants import ModelConstants
 
-_CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor", "gravity_exponent")
-#: The gravity of the seed's drops [m/s2] (Table 2), at which the depth drag is calibrated.
-LAB_GRAVITY = 9.8
+_CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
 
 
 class DragParameters(NamedTuple):
@@ -31,15 +29,16 @@ class DragParameters(NamedTuple):
     """Pi' = (Y_g/p_ref)/(rho_p v0^2 / 1 Pa) (dimensionless; inf at rest)."""
 
 
-def rigid_depth_drag(friction, bulk_density, probe_density, mass, gravity, diameter, gravity_exponent=1.0):
-    r"""k_s at gravity g with the model's gravity scaling: :math:`k_s(g) = k_s(g_{lab}) (g/g_{lab})^n`, that is
-    :func:`touchdown.kernels.scaling.depth_drag_rigid` times :math:`(g/g_{lab})^{n-1}` (g_lab = 9.8 m/s2, the
-    seed's). n = 1 (the seed's law, k proportional to g) leaves it unchanged to the last bit; n = 0 makes it
-    independent of g. See docs/model.md, Gravity scaling. Arrays broadcast; SI."""
+def rigid_depth_drag(model: ModelConstants, friction, bulk_density, probe_density, mass, gravity, diameter,
+                     contact_speed=np.nan, **values):
+    r"""k_s at gravity g under the model's drag law: :func:`touchdown.kernels.scaling.depth_drag_rigid` as the law
+    scales it (:meth:`~touchdown.physics.laws.DragLaw.rigid_drag`; for k ~ g^n, times :math:`(g/g_{lab})^{n-1}`,
+    g_lab = 9.8 m/s2, the seed's). The seed's law leaves it unchanged to the last bit. ``values`` may replace the
+    law's constants by name (Monte Carlo draws of ``gravity_exponent``). See docs/model.md, Gravity scaling. Arrays
+    broadcast; SI."""
     ks = scaling.depth_drag_rigid(friction, bulk_density, probe_density, mass, gravity, diameter)
-    if np.all(np.asarray(gravity_exponent) == 1.0):
-        return ks
-    return ks * (np.asarray(gravity, float) / LAB_GRAVITY) ** (np.asarray(gravity_exponent, float) - 1.0)
+    scene = {"gravity": gravity, "diameter": diameter, "mass": mass, "contact_speed": contact_speed}
+    return model.law.rigid_drag(np.nan, ks, scene, values)[1]
 
 
 def drag_parameters(
@@ -48,14 +47,23 @@ def drag_parameters(
     """d1, k (and their rigid-grain values, k/k_s and Pi') of SI inputs, arrays broadcast (see docs/model.md).
 
     ``constants`` may replace any of the model's C (``strength_coefficient``), alpha (``strength_exponent``), R
-    (``rigid_ratio``), d1 factor (``d1_factor``) and gravity exponent n (``gravity_exponent``) by name, e.g. with
-    arrays of Monte Carlo draws. The formulas are
+    (``rigid_ratio``) and d1 factor (``d1_factor``), and any of its law's own (``gravity_exponent``), by name, e.g.
+    with arrays of Monte Carlo draws. The gravity scaling is the model's law's
+    (:meth:`~touchdown.physics.laws.DragLaw.rigid_drag`). The formulas are
     those of :mod:`touchdown.kernels.scaling` (Katsuragi & Durian 2013; Okubo & Katsuragi 2022, Eq. 7).
     """
+    unknown = set(constants) - set(_CONSTANTS) - set(model.law.constants())
+    if unknown:  # a constant the law does not have would be ignored: say so
+        raise TypeError(f"drag_parameters() got constants the model's law ({model.gravity_model}) has not: {sorted(unknown)}")
     values = {name: constants.get(name, getattr(model, name).value) for name in _CONSTANTS}
     density = scaling.equivalent_density(mass, diameter)
-    d1s = scaling.inertial_length_rigid(friction, bulk_density, density, diameter)
-    ks = rigid_depth_drag(friction, bulk_density, density, mass, gravity, diameter, values["gravity_exponent"])
+    scene = {"mass": mass, "diameter": diameter, "gravity": gravity, "contact_speed": contact_speed}
+    d1s, ks = model.law.rigid_drag(
+        scaling.inertial_length_rigid(friction, bulk_density, density, diameter),
+        scaling.depth_drag_rigid(friction, bulk_density, density, mass, gravity, diameter),
+        scene,
+        {name: value for name, value in constants.items() if name not in _CONSTANTS},
+    )
     pi_prime = scaling.strength_number(grain_strength, density, contact_speed, model.reference_pressure.value)
     ratio = scaling.depth_drag_ratio(
         pi_prime, values["strength_coefficient"], values["strength_exponent"], values["rigid_ratio"]

@@ -28,14 +28,13 @@ def plot_inversion(inversion):
         axes[0].plot(1e3 * z, v, ".", ms=3, label="record (reconstructed)")
     except Exception:  # a record too flat for the spline still gets the other panels
         pass
-    bulk = () if inversion.bulk is None else inversion.bulk
-    zm, vm, _ = sample_motion(mass, fit.d1, fit.k, gravity, contact.speed, dense - contact.time, *bulk)
+    zm, vm, _ = sample_motion(mass, fit.d1, fit.k, gravity, contact.speed, dense - contact.time, **inversion.terms)
     axes[0].plot(1e3 * zm, vm, "-", label="fit")
     axes[0].set(xlabel="depth z [mm]", ylabel="speed v [m/s]", title="v(z)")
     axes[0].legend(fontsize=8)
 
     def fitted(times):
-        return model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times, inversion.bulk)
+        return model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times, inversion.terms)
 
     scale, unit = _DISPLAY[record.quantity]
     axes[1].plot(record.time, scale * record.values, ".", ms=3, label="record")

@@ -9,9 +9,9 @@ from ..workflows.calibrate.low_gravity import OPTIONS, TREND_TOLERANCE
 from ._figure import subplots
 
 LOW_GRAVITY_FIGURES = ("lowg_trends.png", "lowg_touchdowns.png")
-_LABELS = {"lithostatic": "k ~ g (lithostatic)", "n0": "k independent of g (n = 0)", "bulk_strength": "k ~ g + bulk strength"}
-_MARKERS = {"lithostatic": "o", "n0": "s", "bulk_strength": "^"}
-_COLOURS = {"lithostatic": "#1b6ca8", "n0": "#d95f02", "bulk_strength": "#1a9850"}
+_LABELS = {name: law.case_label for name, law in OPTIONS.items()}
+_MARKERS = dict(zip(OPTIONS, "os^Dv<>", strict=False))
+_COLOURS = dict(zip(OPTIONS, ("#1b6ca8", "#d95f02", "#1a9850", "#7570b3", "#e7298a", "#666666"), strict=False))
 
 
 def plot_low_gravity(validation) -> dict:
@@ -55,10 +55,11 @@ def _touchdowns(table):
             if row.empty or not np.isfinite(row["z_max"].iloc[0] if "z_max" in row else np.nan):
                 continue
             y = i + 0.18 * (j - 1)
-            ax.plot(row["z_max"].iloc[0], y, _MARKERS[option], color=_COLOURS[option], ms=6,
-                    label=_LABELS[option] if event == events[0] or option == "bulk_strength" else None)
             span = row["z_max_at_p_b_range"].iloc[0]
-            if option == "bulk_strength" and span is not None and np.all(np.isfinite(span)):
+            ranged = isinstance(span, tuple)  # a law with a range of p_b
+            ax.plot(row["z_max"].iloc[0], y, _MARKERS[option], color=_COLOURS[option], ms=6,
+                    label=_LABELS[option] if event == events[0] or ranged else None)
+            if ranged and np.all(np.isfinite(span)):
                 ax.plot(span, [y, y], "-", color=_COLOURS[option], lw=2)
     handles, labels = ax.get_legend_handles_labels()
     unique = dict(zip(labels, handles, strict=True))

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ...kernels import stop_depth_dimensionless, stop_time_dimensionless
-from ...physics.drag import LAB_GRAVITY
+from ...physics.laws import LAB_GRAVITY
 from . import methods
 
 #: A result counts as failed beyond this relative error (or NaN, or no stop).

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ...kernels import penetration
+from ...kernels import Bulk, penetration
 from ...physics import load_model
 from ...physics.drag import drag_parameters
 
@@ -94,9 +94,9 @@ def bulk_strength_speed(scenes: int = 10**6, seed: int = 0, repeats: int = 3) ->
         return min(runs)
 
     seed_law = best(lambda: penetration(*args))
-    bulk = best(lambda: penetration(*args, True, pressure, diameter))
-    depth_only = best(lambda: penetration(*args, False, pressure, diameter))
-    before = float(np.mean(penetration(*args, False, pressure, diameter).z_max < diameter / 2))
+    bulk = best(lambda: penetration(*args, bulk=Bulk(pressure, diameter)))
+    depth_only = best(lambda: penetration(*args, bulk=Bulk(pressure, diameter), stopping_time=False))
+    before = float(np.mean(penetration(*args, bulk=Bulk(pressure, diameter), stopping_time=False).z_max < diameter / 2))
     return "\n".join(
         [
             f"| kernel ({scenes} mission-like scenes, p_b 0.01 Pa-100 kPa; best of {repeats}) | time [s] | ratio to the seed's law |",

@@ -24,9 +24,11 @@ from ...kernels import penetration
 from ...kernels.scaling import bearing_pressure, equivalent_density, froude_number
 from ...physics.constants import ModelConstants
 from ...physics.drag import drag_parameters
+from ...physics.laws import MODEL_CASES, own_fields
 
-#: The gravity options compared: name -> (gravity exponent n, bulk resistance acts).
-OPTIONS = {"lithostatic": (1.0, False), "n0": (0.0, False), "bulk_strength": (1.0, True)}
+#: The gravity options compared (the model cases' laws), by their case key, and their columns' heads.
+OPTIONS = {case.case: case for case in MODEL_CASES}
+_HEADS = [name.replace("_", " ") for name in OPTIONS]
 #: A study's "linear" or "independent" read as an exponent within this of 1 or 0. The findings come from abstracts
 #: without error bars; a log-slope over a 5- to 10-fold range of a few drops with 10 % scatter is fixed to about
 #: +-0.15. A qualitative "increases as g decreases" is a sign, met by a log-slope below -TREND_TOLERANCE / 3.
@@ -139,10 +141,10 @@ NOT_RUNNABLE = {
 
 
 def _penetration(model, setup: Setup, option: str, gravity, speed, cohesion=None):
-    exponent, bulk = OPTIONS[option]
+    law = OPTIONS[option]
     cohesion = setup.cohesion if cohesion is None else cohesion
     drag = drag_parameters(
-        model,
+        model.with_law(law),
         setup.mass,
         setup.diameter,
         gravity,
@@ -150,10 +152,9 @@ def _penetration(model, setup: Setup, option: str, gravity, speed, cohesion=None
         setup.friction,
         setup.bulk_density,
         setup.grain_strength,
-        gravity_exponent=exponent,
     )
-    extra = (float(bearing_pressure(cohesion)), setup.diameter) if bulk else ()
-    return penetration(setup.mass, drag.d1, drag.k, gravity, speed, True, *extra)
+    terms = law.terms({"bulk_strength": float(bearing_pressure(cohesion)), "diameter": setup.diameter})
+    return penetration(setup.mass, drag.d1, drag.k, gravity, speed, **terms)
 
 
 def _slope(x, y) -> float:
@@ -276,11 +277,12 @@ def touchdown_table(catalog: Catalog, model: ModelConstants) -> pd.DataFrame:
         froude = float(froude_number(speed, gravity, diameter))
         values = [float(getattr(regolith, n).quantity.si.value) for n in ("friction", "bulk_density", "grain_strength")]
         p_b = None if regolith.bulk_strength is None else float(regolith.bulk_strength.quantity.si.value)
-        for option, (exponent, bulk) in OPTIONS.items():
+        for option, law in OPTIONS.items():
+            bulk = "bulk_strength" in own_fields(law)
             if bulk and p_b is None:
                 rows.append(base | {"option": option, "froude": froude, "note": f"no bulk strength for {regolith.name}"})
                 continue
-            drag = drag_parameters(model, mass, diameter, gravity, speed, *values, gravity_exponent=exponent)
+            drag = drag_parameters(model.with_law(law), mass, diameter, gravity, speed, *values)
             pressures = [p_b]
             if bulk:  # and the ends of the catalogue's range of p_b, which are bounds
                 ends = (regolith.bulk_strength.low, regolith.bulk_strength.high)
@@ -291,8 +293,8 @@ def touchdown_table(catalog: Catalog, model: ModelConstants) -> pd.DataFrame:
                     depths.append(math.nan)
                     times.append(math.nan)
                     continue
-                extra = (pressure, diameter) if bulk else ()
-                result = penetration(mass, drag.d1, drag.k, gravity, speed, True, *extra)
+                terms = law.terms({"bulk_strength": pressure, "diameter": diameter})
+                result = penetration(mass, drag.d1, drag.k, gravity, speed, **terms)
                 depths.append(float(result.z_max))
                 times.append(float(result.t_stop))
             rows.append(
@@ -321,7 +323,7 @@ class LowGravityValidation:
     notes: tuple[str, ...] = field(default_factory=tuple)
 
     def trends_markdown(self) -> str:
-        lines = ["| study | trend | Fr | finding | lithostatic | n0 | bulk strength |", "|---|---|---|---|---|---|---|"]
+        lines = ["| study | trend | Fr | finding | " + " | ".join(_HEADS) + " |", "|---|---|---|---|" + "---|" * len(OPTIONS)]
         run = self.trends[self.trends["option"] != ""]
         for (study, trend), group in run.groupby(["study", "trend"], sort=False):
             cells = []
@@ -333,24 +335,26 @@ class LowGravityValidation:
             fr = f"{first['froude_min']:.3g}" + (f"-{first['froude_max']:.3g}" if first["froude_max"] != first["froude_min"] else "")
             lines.append(f"| {study} | {trend} | {fr} | {first['finding']} | " + " | ".join(cells) + " |")
         for _, row in self.trends[self.trends["option"] == ""].iterrows():
-            lines.append(f"| {row['study']} | - | - | - | {row['verdict']} | | |")
+            lines.append(f"| {row['study']} | - | - | - | {row['verdict']} |" + " |" * (len(OPTIONS) - 1))
         return "\n".join(lines)
 
     def touchdowns_markdown(self) -> str:
+        heads = [f"{_HEADS[0]} z_max [m] / t_stop [s]", *_HEADS[1:]]
         lines = [
-            "| event | Fr | observed depth [m] | observed duration [s] | lithostatic z_max [m] / t_stop [s] | n0 | bulk strength |",
-            "|---|---|---|---|---|---|---|",
+            "| event | Fr | observed depth [m] | observed duration [s] | " + " | ".join(heads) + " |",
+            "|---|---|---|---|" + "---|" * len(OPTIONS),
         ]
         for event, group in self.touchdowns.groupby("event", sort=False):
             first = group.iloc[0]
             if first["option"] == "":
-                lines.append(f"| {event} | - | {_cell(first['observed_penetration'])} | {_cell(first['observed_duration'])} | {first['note']} | | |")
+                lines.append(f"| {event} | - | {_cell(first['observed_penetration'])} | {_cell(first['observed_duration'])} | "
+                             f"{first['note']} |" + " |" * (len(OPTIONS) - 1))
                 continue
             cells = []
             for option in OPTIONS:
                 row = group[group["option"] == option].iloc[0]
                 text = row["note"] if row["note"] else f"{row['z_max']:.3g} / {row['t_stop']:.3g}"
-                if option == "bulk_strength" and not row["note"]:
+                if isinstance(row.get("z_max_at_p_b_range"), tuple) and not row["note"]:  # a law with a p_b range
                     shallow, deep = row["z_max_at_p_b_range"]
                     text = f"p_b {row['bulk_strength']:.3g} Pa: {text} (z_max {shallow:.3g}-{deep:.3g} over the p_b range)"
                 cells.append(text)

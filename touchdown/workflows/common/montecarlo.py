@@ -57,6 +57,18 @@ def draw(rng: np.random.Generator, value: float, spread: Spread | None, size: in
     return rng.uniform(low, high, size)
 
 
+def law_draws(rng: np.random.Generator, law, size: int) -> dict[str, np.ndarray]:
+    """``size`` draws of each of the drag law's own constants that has a spread (normal with its sigma, held to the
+    range where the law is defined; :meth:`~touchdown.physics.laws.DragLaw.clip`), in the order the law lists them.
+    A constant without a spread is not drawn (the law takes its value). Every Monte Carlo draws these last, so a law
+    with no spread leaves the other draws as they were."""
+    return {
+        name: law.clip(name, draw(rng, constant.value, Spread(sigma=constant.sigma), size))
+        for name, constant in law.constants().items()
+        if constant.sigma > 0
+    }
+
+
 def percentiles(samples: np.ndarray, levels=(5, 50, 95)) -> dict[str, float]:
     """{'p5': ..., 'p50': ..., 'p95': ...} of the finite samples."""
     finite = samples[np.isfinite(samples)]

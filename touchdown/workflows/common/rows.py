@@ -15,13 +15,10 @@ from ...kernels.energy import energy_budget
 from ...kernels.scaling import equivalent_density, froude_number
 from ...physics.constants import ModelConstants
 from ...physics.drag import QUASI_STATIC_FROUDE, drag_parameters, fractured, outside_by_quantity
+from ...physics.laws import MODEL_CASES, same_case
 
 #: z_max below this is not resolved by the seed's experiments (their smallest grains, 2 mm).
 SEED_DEPTH_CUT = 2e-3
-#: The gravity scalings a scene is also evaluated under (model cases), by name: the seed's k ~ g, k independent of g,
-#: and k ~ g plus the regolith's bulk pressure on the contact section (where the scene has one), as (the gravity
-#: exponent n, whether the bulk resistance acts).
-MODEL_CASES = {"lithostatic": (1.0, False), "n0": (0.0, False), "bulk_strength": (1.0, True)}
 #: The model cases agree (robust) when z_max, t_stop and the peak deceleration differ by less than this share
 #: between them; they differ by more than MODEL_LIMITED_FACTOR, the answer depends on the open question (limited).
 ROBUST_RTOL = 0.1
@@ -73,14 +70,15 @@ def evaluate_scenes(
     ``k`` are given; either overrides its own. ``constants`` replaces model constants by name (Monte Carlo draws);
     ``stopping_time=False`` skips t_stop (NaN), ``energy=False`` the energy budget, ``flags=False`` the regimes and
     flags (what a Monte Carlo percentile does not need). ``bulk_strength`` [Pa] is the regolith's bearing pressure
-    p_b (NaN where unknown): it acts when the model is the bulk-strength one (then it must be known) and in that
+    p_b (NaN where unknown): it acts where the model's law uses it (which then requires it known) and in that
     model case. Returns d1, k, d1s, ks,
     k_over_ks, pi_prime (NaN without a regolith), froude, density_ratio, fracture and quasi_static (bool), z_max,
     t_stop, peak_deceleration, peak_at_contact, stops, every flag of :data:`FLAGS`, and with ``energy`` the budget
     [J] (energy_kinetic, energy_gravity_work, energy_inertial_drag, energy_depth_drag, over the penetration; 0 where
     the probe does not stop) and the share of each in the energy supplied (inertial_drag_share, ...). With ``cases``
-    (and a regolith), also z_max, t_stop and peak_deceleration under each of :data:`MODEL_CASES` (``z_max_n0``,
-    ...; NaN in the bulk-strength case where p_b is unknown; a case is the scene itself when the model is), their
+    (and a regolith), also z_max, t_stop and peak_deceleration under each law of
+    :data:`~touchdown.physics.laws.MODEL_CASES` (``z_max_n0``, ...; NaN in a case where the scene lacks what its law
+    needs, the bulk-strength case without p_b; a case is the scene itself when the model is), their
     largest ratio ``model_spread`` and ``model_robustness`` (0 robust, 1 sensitive, 2 limited; see
     :data:`ROBUST_RTOL`).
     """
@@ -101,23 +99,15 @@ def evaluate_scenes(
             raise InputError("give the regolith (`friction`, `bulk_density`, `grain_strength`) or both `d1` and `k`")
         d1s = ks = ratio = pi_prime = np.full(shape, np.nan)
         d1, k = np.broadcast_to(np.asarray(d1, float), shape), np.broadcast_to(np.asarray(k, float), shape)
-    bulk = None
+    scene = {"mass": mass, "diameter": diameter, "gravity": gravity, "contact_speed": contact_speed}
     if bulk_strength is not None:
-        bulk = np.broadcast_to(np.asarray(bulk_strength, float), shape)
-    if model.bulk_resistance:
-        if bulk is None or np.any(np.isnan(bulk)):
-            raise InputError(
-                "the bulk-strength gravity model needs the regolith's `bulk_strength` (p_b): the catalogue has none "
-                "for this regolith; give it"
-            )
-        result = penetration(mass, d1, k, gravity, contact_speed, stopping_time, bulk, diameter)
-    else:
-        result = penetration(mass, d1, k, gravity, contact_speed, stopping_time)
+        scene["bulk_strength"] = np.broadcast_to(np.asarray(bulk_strength, float), shape)
+    terms = model.law.terms(scene)
+    result = penetration(mass, d1, k, gravity, contact_speed, stopping_time=stopping_time, **terms)
     stops = result.stops
     energies = {}
     if energy:
-        own_bulk = (bulk, diameter) if model.bulk_resistance else (None, None)
-        budget = energy_budget(mass, d1, k, gravity, contact_speed, np.where(stops, result.z_max, 0.0), *own_bulk)
+        budget = energy_budget(mass, d1, k, gravity, contact_speed, np.where(stops, result.z_max, 0.0), **terms)
         energies = {f"energy_{name}": getattr(budget, name) for name in budget._fields}
         energies |= {f"{name}_share": share for name, share in budget.shares().items()}
     out = {
@@ -138,33 +128,29 @@ def evaluate_scenes(
         out |= _flags(model, out, diameter, gravity, contact_speed, mass, bulk_density, grain_size, layer_thickness)
     if cases and friction is not None and d1_given is None and k_given is None:
         regolith = {"friction": friction, "bulk_density": bulk_density, "grain_strength": grain_strength}
-        scene = {"mass": mass, "diameter": diameter, "gravity": gravity, "contact_speed": contact_speed} | regolith
-        out |= _model_cases(model, out, scene, bulk, constants or {}, stopping_time)
+        out |= _model_cases(model, out, scene, regolith, constants or {}, stopping_time)
     return out
 
 
-def _model_cases(model, out, scene: dict, bulk, constants: dict, stopping_time: bool) -> dict:
-    """z_max, t_stop and peak deceleration under each gravity scaling of :data:`MODEL_CASES`, and how they agree:
-    the largest ratio between any two cases that have a value (the bulk-strength case has none without p_b)."""
+def _model_cases(model, out, scene: dict, regolith: dict, constants: dict, stopping_time: bool) -> dict:
+    """z_max, t_stop and peak deceleration under each law of :data:`~touchdown.physics.laws.MODEL_CASES`, and how they
+    agree: the largest ratio between any two cases that have a value (a case has none where the scene lacks what its
+    law needs, the bulk-strength case without p_b)."""
     cases = {}
     shape = out["z_max"].shape
-    own = model.gravity_exponent
-    for name, (exponent, with_bulk) in MODEL_CASES.items():
-        if own.value == exponent and own.sigma == 0 and model.bulk_resistance == with_bulk:
-            cases[name] = {q: out[q] for q in _CASE_QUANTITIES}  # the scene's own model
+    shared = {name: value for name, value in constants.items() if name not in model.law.constants()}
+    for case in MODEL_CASES:
+        if same_case(model.law, case):
+            cases[case.case] = {q: out[q] for q in _CASE_QUANTITIES}  # the scene's own model
             continue
-        known = np.zeros(shape, bool) if bulk is None else ~np.isnan(bulk)
-        if with_bulk and not np.any(known):
-            cases[name] = {q: np.full(shape, np.nan) for q in _CASE_QUANTITIES}
+        known = np.broadcast_to(case.available(scene), shape)
+        if not np.any(known):
+            cases[case.case] = {q: np.full(shape, np.nan) for q in _CASE_QUANTITIES}
             continue
-        drag = drag_parameters(model, **scene, **(constants | {"gravity_exponent": exponent}))
-        kernel_inputs = (scene["mass"], drag.d1, drag.k, scene["gravity"], scene["contact_speed"], stopping_time)
-        if with_bulk:
-            result = penetration(*kernel_inputs, np.where(known, bulk, 0.0), scene["diameter"])
-            cases[name] = {q: np.where(known, getattr(result, q), np.nan) for q in _CASE_QUANTITIES}
-        else:
-            result = penetration(*kernel_inputs)
-            cases[name] = {q: getattr(result, q) for q in _CASE_QUANTITIES}
+        drag = drag_parameters(model.with_law(case), **scene_inputs(scene), **regolith, **shared)
+        kernel_inputs = (scene["mass"], drag.d1, drag.k, scene["gravity"], scene["contact_speed"])
+        result = penetration(*kernel_inputs, stopping_time=stopping_time, **case.terms(scene, partial=True))
+        cases[case.case] = {q: np.where(known, getattr(result, q), np.nan) for q in _CASE_QUANTITIES}
     values = {f"{q}_{name}": case[q] for name, case in cases.items() for q in _CASE_QUANTITIES}
     compared = [q for q in _CASE_QUANTITIES if stopping_time or q != "t_stop"]
     names = list(cases)
@@ -178,6 +164,11 @@ def _model_cases(model, out, scene: dict, bulk, constants: dict, stopping_time: 
     spread = np.nanmax(np.stack([np.ones(shape), *ratios]), axis=0)  # a case that does not move: 1
     robustness = np.where(spread <= 1 + ROBUST_RTOL, 0, np.where(spread <= MODEL_LIMITED_FACTOR, 1, 2))
     return values | {"model_spread": spread, "model_robustness": robustness}
+
+
+def scene_inputs(scene: dict) -> dict:
+    """The probe, gravity and speed of a scene mapping, as :func:`~touchdown.physics.drag.drag_parameters` takes them."""
+    return {name: scene[name] for name in ("mass", "diameter", "gravity", "contact_speed")}
 
 
 def _flags(model, out, diameter, gravity, contact_speed, mass, bulk_density, grain_size, layer_thickness) -> dict:

@@ -44,6 +44,13 @@ class Scene:
     labels: dict[str, str] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
 
+    def values(self) -> dict[str, float]:
+        """The scene's physical values by field name (SI floats; fields not given are left out), as the drag law's
+        :meth:`~touchdown.physics.laws.DragLaw.terms` reads them."""
+        names = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength",
+                 "bulk_strength", "d1", "k", "grain_size", "layer_thickness")
+        return {name: getattr(self, name) for name in names if getattr(self, name) is not None}
+
     def inputs(self) -> dict[str, u.Quantity | str]:
         """The scene's inputs as Quantities, for reports and JSON."""
         units = REQUEST_UNITS | {"grain_size": u.m, "layer_thickness": u.m}

@@ -83,7 +83,7 @@ def _window(record: Record, contact: Contact) -> np.ndarray:
     return np.arange(max(first - count, 0), min(last + count + 1, record.time.size))
 
 
-def _model(record, mass, gravity, accelerometer, bulk, d1, k, contact_time, speed, times, offset, first_inside,
+def _model(record, mass, gravity, accelerometer, terms, d1, k, contact_time, speed, times, offset, first_inside,
            first_rest=None):
     """The record's quantity at ``times`` for a contact at ``contact_time`` with ``speed``. For an acceleration
     record, which jumps at the contact and at the stop, the samples from index ``first_inside`` on are in the
@@ -95,12 +95,12 @@ def _model(record, mass, gravity, accelerometer, bulk, d1, k, contact_time, spee
         since[:first_inside] = np.minimum(since[:first_inside], -1e-300)
         since[first_inside:] = np.maximum(since[first_inside:], 0.0)
         if first_rest is not None:
-            stop = float(penetration(mass, d1, k, gravity, speed, True, *(bulk or ())).t_stop)
+            stop = float(penetration(mass, d1, k, gravity, speed, **(terms or {})).t_stop)
             if np.isfinite(stop):
                 moving = slice(first_inside, max(first_rest, first_inside))
                 since[moving] = np.minimum(since[moving], stop * (1 - STOP_HOLD_RTOL))
                 since[first_rest:] = np.maximum(since[first_rest:], stop * (1 + STOP_HOLD_RTOL))
-    depth, velocity, acceleration = sample_motion(mass, d1, k, gravity, speed, since, *(bulk or ()))
+    depth, velocity, acceleration = sample_motion(mass, d1, k, gravity, speed, since, **(terms or {}))
     if record.quantity == "depth":
         return depth + offset
     if record.quantity == "velocity":
@@ -116,7 +116,7 @@ def fit_with_contact(
     accelerometer: bool,
     noise: float,
     constraint: ContactConstraint,
-    bulk=None,
+    terms=None,
 ) -> tuple[Fit, Contact]:
     """Fit d1, k and the contact's time and speed (those not held by ``constraint``) to ``record``, each residual
     weighted by ``noise`` [record unit]. Returns the fit (d1 and k with their errors marginal over the contact's, its
@@ -142,10 +142,10 @@ def fit_with_contact(
     times, values = times_all[window], record.values[window]
     first_inside = int(np.searchsorted(times, contact.time, side="left"))
     first_rest = _first_rest(record, contact, times)
-    start = _grid_start(record, contact, mass, gravity, accelerometer, bulk, times, values, first_inside, first_rest)
+    start = _grid_start(record, contact, mass, gravity, accelerometer, terms, times, values, first_inside, first_rest)
 
     def solve(first, rest):
-        return _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constraint, times, values, step,
+        return _solve(record, contact, mass, gravity, accelerometer, terms, noise, constraint, times, values, step,
                       start, fit_time, fit_speed, first, rest) + (first, rest)
 
     best = solve(first_inside, first_rest)  # (chi-square, solution, jacobian, edge, first_inside, first_rest)
@@ -162,7 +162,7 @@ def fit_with_contact(
             break
         best = candidate
     for _ in range(STOP_MOVES if contact.stopped and first_rest is not None else 0):
-        rest = _rest_after_modelled_stop(best, contact, mass, gravity, bulk, times, fit_time, fit_speed, step)
+        rest = _rest_after_modelled_stop(best, contact, mass, gravity, terms, times, fit_time, fit_speed, step)
         if rest == best[5]:  # the modelled stop falls between the last moving sample and the first at rest
             break
         candidate = solve(best[4], rest)
@@ -170,7 +170,7 @@ def fit_with_contact(
             break
         best = candidate
     _, solution, jacobian, _, first_inside, first_rest = best
-    return _result(record, contact, mass, gravity, accelerometer, bulk, noise, constraint, times, values, solution,
+    return _result(record, contact, mass, gravity, accelerometer, terms, noise, constraint, times, values, solution,
                    jacobian, fit_time, fit_speed, first_inside, first_rest, notes)
 
 
@@ -183,21 +183,21 @@ def _first_rest(record, contact, times) -> int | None:
     return int(np.searchsorted(times, contact.stop_time, side="left")) if contact.stopped else int(times.size)
 
 
-def _rest_after_modelled_stop(best, contact, mass, gravity, bulk, times, fit_time, fit_speed, step) -> int:
+def _rest_after_modelled_stop(best, contact, mass, gravity, terms, times, fit_time, fit_speed, step) -> int:
     """The index of the first sample after the stop of the fit ``best`` (kept inside the penetration's samples and
     the record): where the samples held at rest begin if the fit's own stop is right."""
     _, solution, _, _, first_inside, _ = best
     d1, k, contact_time, speed = _unpack(solution, contact, fit_time, fit_speed, step)
-    stop = contact_time + float(penetration(mass, d1, k, gravity, speed, True, *(bulk or ())).t_stop)
+    stop = contact_time + float(penetration(mass, d1, k, gravity, speed, **(terms or {})).t_stop)
     if not np.isfinite(stop):
         return best[5]
     return int(np.clip(np.searchsorted(times, stop, side="left"), first_inside + 1, times.size - 1))
 
 
-def _grid_start(record, contact, mass, gravity, accelerometer, bulk, times, values, first_inside,
+def _grid_start(record, contact, mass, gravity, accelerometer, terms, times, values, first_inside,
                 first_rest) -> np.ndarray:
     """(log d1, log k) to start from: the best point of a grid about the linear fit's start, the contact held."""
-    linear = start_values(record, contact, mass, gravity, accelerometer, bulk)
+    linear = start_values(record, contact, mass, gravity, accelerometer, terms)
     d1_steps = np.linspace(-np.log(START_GRID_D1), np.log(START_GRID_D1), START_GRID_POINTS)
     k_steps = np.linspace(-np.log(START_GRID_K), np.log(START_GRID_K), START_GRID_POINTS)
     candidates = [linear + (dx, dy) for dx in d1_steps for dy in k_steps]
@@ -210,7 +210,7 @@ def _grid_start(record, contact, mass, gravity, accelerometer, bulk, times, valu
     best, start = np.inf, linear
     for candidate in candidates:
         d1, k = np.exp(candidate)
-        predicted = _model(record, mass, gravity, accelerometer, bulk, d1, k, contact.time, contact.speed, times,
+        predicted = _model(record, mass, gravity, accelerometer, terms, d1, k, contact.time, contact.speed, times,
                            contact.depth_offset, first_inside, first_rest)
         misfit = float(np.sum((predicted - values) ** 2))
         if misfit < best:
@@ -258,7 +258,7 @@ def _time_bounds(record, times, contact_time, first_inside, step) -> tuple[float
     ) / step
 
 
-def _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constraint, times, values, step, start,
+def _solve(record, contact, mass, gravity, accelerometer, terms, noise, constraint, times, values, step, start,
            fit_time, fit_speed, first_inside, first_rest):
     """One bounded fit; returns (chi-square, solution, jacobian, edge: -1/0/+1 where the time ended on an edge)."""
     low, high = list(start - FIT_LOG_RANGE), list(start + FIT_LOG_RANGE)
@@ -277,7 +277,7 @@ def _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constrain
         d1, k = np.exp(start)
         scan = np.linspace(low[2], high[2], TIME_SCAN_POINTS)
         costs = [
-            np.sum((_model(record, mass, gravity, accelerometer, bulk, d1, k, contact.time + tau * step,
+            np.sum((_model(record, mass, gravity, accelerometer, terms, d1, k, contact.time + tau * step,
                            contact.speed, times, contact.depth_offset, first_inside, first_rest) - values) ** 2)
             for tau in scan
         ]
@@ -286,7 +286,7 @@ def _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constrain
 
     def residual(q):
         d1, k, contact_time, speed = _unpack(q, contact, fit_time, fit_speed, step)
-        predicted = _model(record, mass, gravity, accelerometer, bulk, d1, k, contact_time, speed, times,
+        predicted = _model(record, mass, gravity, accelerometer, terms, d1, k, contact_time, speed, times,
                            contact.depth_offset, first_inside, first_rest)
         out = [(predicted - values) / noise]
         if fit_time and constraint.time is not None:
@@ -309,17 +309,17 @@ def _solve(record, contact, mass, gravity, accelerometer, bulk, noise, constrain
     return float(result.fun @ result.fun), result.x, result.jac, edge
 
 
-def _result(record, contact, mass, gravity, accelerometer, bulk, noise, constraint, times, values, q, jacobian,
+def _result(record, contact, mass, gravity, accelerometer, terms, noise, constraint, times, values, q, jacobian,
             fit_time, fit_speed, first_inside, first_rest, notes) -> tuple[Fit, Contact]:
     d1, k, contact_time, speed = _unpack(q, contact, fit_time, fit_speed, step := float(np.median(np.diff(times))))
     scale = [d1, k] + ([step] if fit_time else []) + ([contact.speed] if fit_speed else [])
     se, _, cov = covariance_of(jacobian, 1.0, np.array(scale))
-    predicted = _model(record, mass, gravity, accelerometer, bulk, d1, k, contact_time, speed, times,
+    predicted = _model(record, mass, gravity, accelerometer, terms, d1, k, contact_time, speed, times,
                        contact.depth_offset, first_inside, first_rest)
     raw = values - predicted
     fitted = replace(contact, time=float(contact_time), speed=float(speed))
     if first_rest is not None and contact.stopped:  # an acceleration record: the stop is the fit's own
-        stop = contact_time + float(penetration(mass, d1, k, gravity, speed, True, *(bulk or ())).t_stop)
+        stop = contact_time + float(penetration(mass, d1, k, gravity, speed, **(terms or {})).t_stop)
         if np.isfinite(stop):
             fitted = replace(fitted, stop_time=float(stop), stop_how=f"{contact.stop_how}; fitted: {stop:.6g} s")
     inside = times >= fitted.time  # the penetration and the rest after it: the law predicts both

@@ -20,7 +20,7 @@ from scipy.optimize import least_squares
 
 from ...exceptions import ConvergenceError, InputError
 from ...kernels import speed_at_depth
-from ...kernels.scaling import bulk_resistance
+from ...kernels.scaling import acceleration
 from ...kernels.trajectory import sample_motion
 from .contact import Contact
 from .telemetry import Record
@@ -209,21 +209,22 @@ def _errors(jacobian, residual, scale, covariance: bool = False):
     return (se, corr, cov) if covariance else (se, corr)
 
 
-def _bulk_deceleration(bulk, mass, depth):
-    """F_b(z)/m of a known bulk resistance ``bulk`` = (p_b [Pa], D [m]), or 0 without one."""
-    return 0.0 if bulk is None else bulk_resistance(bulk[0], bulk[1], depth) / mass
+def _extra_deceleration(terms, mass, depth, velocity):
+    """The deceleration [m/s2] of the law's known extra terms ``terms`` (the kernels' keywords, e.g. the bulk
+    resistance F_b(z)/m) at ``depth`` and ``velocity``: the one equation of motion without gravity and the drag; 0
+    without terms."""
+    if not terms:
+        return 0.0
+    return -acceleration(mass, np.inf, 0.0, 0.0, depth, velocity, **terms)
 
 
-def _bulk_arguments(bulk) -> tuple:
-    return () if bulk is None else tuple(bulk)
-
-
-def fit_linear(record, contact, mass, gravity, accelerometer, bulk=None) -> Fit:
-    """Method 1: linear least squares of g - a - F_b(z)/m = v^2/d1 + (k/m) z (F_b = 0 without ``bulk``, the
-    known (p_b, D) of the bulk-strength model: the fit stays linear in 1/d1 and k/m)."""
+def fit_linear(record, contact, mass, gravity, accelerometer, terms=None) -> Fit:
+    """Method 1: linear least squares of g - a - F_b(z)/m = v^2/d1 + (k/m) z (F_b/m the deceleration of the law's
+    known extra ``terms``, such as the bulk-strength model's p_b on the contact section; 0 without: the fit stays
+    linear in 1/d1 and k/m)."""
     t, z, v, a = kinematics(record, contact, gravity, accelerometer)
     design = np.column_stack([v**2, z])
-    target = gravity - a - _bulk_deceleration(bulk, mass, z)
+    target = gravity - a - _extra_deceleration(terms, mass, z, v)
     (inverse_d1, kappa), *_ = np.linalg.lstsq(design, target, rcond=None)
     residual = target - design @ (inverse_d1, kappa)
     d1 = 1.0 / inverse_d1
@@ -246,12 +247,12 @@ def fit_linear(record, contact, mass, gravity, accelerometer, bulk=None) -> Fit:
     )
 
 
-def start_values(record, contact, mass, gravity, accelerometer, bulk=None):
+def start_values(record, contact, mass, gravity, accelerometer, terms=None):
     """Starting values of (log d1, log k) from the linear fit, with guards for an unphysical start."""
     step = max(1, int(np.ceil(penetration_window(record, contact).sum() / START_SAMPLES)))
     thinned = replace(record, time=record.time[::step], values=record.values[::step])  # the start needs no more
     try:
-        first = fit_linear(thinned, contact, mass, gravity, accelerometer, bulk)
+        first = fit_linear(thinned, contact, mass, gravity, accelerometer, terms)
         d1, k = first.d1, first.k
     except (InputError, np.linalg.LinAlgError):
         d1 = k = np.nan
@@ -263,20 +264,20 @@ def start_values(record, contact, mass, gravity, accelerometer, bulk=None):
     return np.log([d1, k])
 
 
-def fit_vz(record, contact, mass, gravity, accelerometer, bulk=None) -> Fit:
-    """Method 2: the closed-form v(z) of the seed's Eq. 2 (with ``bulk``, of the bulk-strength law) against the
+def fit_vz(record, contact, mass, gravity, accelerometer, terms=None) -> Fit:
+    """Method 2: the closed-form v(z) of the seed's Eq. 2 (with ``terms``, of the law with its extra terms) against the
     record's v(z)."""
     _, z, v, _ = kinematics(record, contact, gravity, accelerometer)
     v0 = contact.speed
 
     def residual(p):
         d1, k = np.exp(p)
-        return speed_at_depth(mass, d1, k, gravity, v0, z, *_bulk_arguments(bulk)) - v
+        return speed_at_depth(mass, d1, k, gravity, v0, z, **(terms or {})) - v
 
-    return _nonlinear("vz", residual, start_values(record, contact, mass, gravity, accelerometer, bulk), z.size)
+    return _nonlinear("vz", residual, start_values(record, contact, mass, gravity, accelerometer, terms), z.size)
 
 
-def fit_trajectory(record, contact, mass, gravity, accelerometer, bulk=None) -> Fit:
+def fit_trajectory(record, contact, mass, gravity, accelerometer, terms=None) -> Fit:
     """Method 3: the recorded quantity against time, against the forward model, from contact to the stop; a depth
     record to its end, since the model holds the rest after its stop and a window cut at the record's noisy maximum
     depth would select the noise it fits (seeded fits of a 1 g camera track: bias of ln k -0.006 -> -0.0007, spread
@@ -288,19 +289,19 @@ def fit_trajectory(record, contact, mass, gravity, accelerometer, bulk=None) -> 
 
     def residual(p):
         d1, k = np.exp(p)
-        return model_quantity(record, contact, mass, gravity, accelerometer, d1, k, times, bulk) - recorded
+        return model_quantity(record, contact, mass, gravity, accelerometer, d1, k, times, terms) - recorded
 
-    start = start_values(record, contact, mass, gravity, accelerometer, bulk)
+    start = start_values(record, contact, mass, gravity, accelerometer, terms)
     return _nonlinear("trajectory", residual, start, times.size)
 
 
 def model_quantity(
-    record: Record, contact: Contact, mass, gravity, accelerometer, d1, k, times, bulk=None
+    record: Record, contact: Contact, mass, gravity, accelerometer, d1, k, times, terms=None
 ) -> np.ndarray:
-    """The record's quantity at ``times`` as the drag law with (d1, k) (and the bulk resistance ``bulk``) predicts
+    """The record's quantity at ``times`` as the drag law with (d1, k) (and the law's extra terms ``terms``) predicts
     it (depth offset to the record's depth at contact; accelerometer readings as a - g)."""
     depth, velocity, acceleration = sample_motion(
-        mass, d1, k, gravity, contact.speed, times - contact.time, *_bulk_arguments(bulk)
+        mass, d1, k, gravity, contact.speed, times - contact.time, **(terms or {})
     )
     if record.quantity == "depth":
         return depth + contact.depth_offset
@@ -360,7 +361,7 @@ def residual_bootstrap(
     accelerometer,
     resamples: int,
     seed: int | None = None,
-    bulk=None,
+    terms=None,
 ) -> Bootstrap:
     """Refit ``resamples`` records made of the fitted model plus residuals drawn with replacement (seeded).
 
@@ -371,7 +372,7 @@ def residual_bootstrap(
     window = penetration_window(record, contact)
     model = np.zeros_like(record.values)
     model[window] = model_quantity(
-        record, contact, mass, gravity, accelerometer, fit.d1, fit.k, record.time[window], bulk
+        record, contact, mass, gravity, accelerometer, fit.d1, fit.k, record.time[window], terms
     )
     residual = record.values[window] - model[window]
     fitter = FITTERS[fit.method]
@@ -380,7 +381,7 @@ def residual_bootstrap(
         values = record.values.copy()
         values[window] = model[window] + rng.choice(residual, residual.size, replace=True)
         try:
-            refit = fitter(replace(record, values=values), contact, mass, gravity, accelerometer, bulk)
+            refit = fitter(replace(record, values=values), contact, mass, gravity, accelerometer, terms)
         except (InputError, ConvergenceError):
             continue
         draws.append((refit.d1, refit.k))

@@ -116,7 +116,7 @@ def _covariance(jacobian: np.ndarray) -> np.ndarray:
     return covariance
 
 
-def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sensor, bulk=()) -> Precision:
+def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sensor, terms=None) -> Precision:
     """The :class:`Precision` of an inversion of a scene (SI, the kernel's inputs and its stopping time) recorded by
     ``sensor``, as the inversion runs (issue 20): one fit of (ln d1, ln k) with the contact's time (and, for a camera,
     its speed; an accelerometer's is given) over the record from its free fall through the penetration to the rest
@@ -151,7 +151,7 @@ def expected_precision(mass, d1, k, gravity, contact_speed, t_stop, sensor: Sens
     column = {"depth": 0, "acceleration": 2}[sensor.quantity]
 
     def recorded(d1_value, k_value, speed=contact_speed, shift=0.0):
-        return sample_motion(mass, d1_value, k_value, gravity, speed, times - shift, *bulk)[column]
+        return sample_motion(mass, d1_value, k_value, gravity, speed, times - shift, **(terms or {}))[column]
 
     h = DERIVATIVE_STEP
     step = h / sensor.rate
@@ -208,15 +208,15 @@ class DepthDragSignal:
         }
 
 
-def depth_drag_signal(record, contact, mass, gravity, accelerometer, fit, bulk=None, noise=None) -> DepthDragSignal | None:
+def depth_drag_signal(record, contact, mass, gravity, accelerometer, fit, terms=None, noise=None) -> DepthDragSignal | None:
     """The :class:`DepthDragSignal` of a fit (None when k is not positive and finite), against the record's
     ``noise`` [record unit] (measured on its quiet segments; else the fit's residual over the penetration)."""
     if not (np.isfinite(fit.k) and fit.k > 0 and np.isfinite(fit.d1) and fit.d1 > 0):
         return None
     window = penetration_window(record, contact)
     times = record.time[window]
-    full = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times, bulk)
-    half = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, 0.5 * fit.k, times, bulk)
+    full = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, fit.k, times, terms)
+    half = model_quantity(record, contact, mass, gravity, accelerometer, fit.d1, 0.5 * fit.k, times, terms)
     signal = float(np.sqrt(np.mean((full - half) ** 2)))
     if noise is None:
         noise = float(np.sqrt(np.mean((record.values[window] - full) ** 2)))  # in the record's unit, whatever the method

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import astropy.units as u
 import numpy as np
@@ -51,7 +51,7 @@ class Inversion:
     accelerometer: bool = False
     bootstrap: Bootstrap | None = None
     free_fall: FreeFall | None = None
-    bulk: tuple[float, float] | None = None  # (p_b [Pa], D [m]) of the bulk-strength model, subtracted in the fit
+    terms: dict = field(default_factory=dict)  # the law's known extra terms (kernel keywords), subtracted in the fit
     model: str = ""  # the model's label, with its gravity option: what the strength means depends on it
     depth_drag: DepthDragSignal | None = None  # how far the depth drag stands out of the record's noise
     noise: Noise | None = None  # the record's noise, and where it was measured
@@ -81,7 +81,7 @@ class Inversion:
             "contact": self.contact.to_dict(),
             "d1_consistency": self.d1_consistency,
             "model": self.model,
-            "bulk_strength": None if self.bulk is None else {"value": self.bulk[0], "unit": "Pa"},
+            "bulk_strength": None if "bulk" not in self.terms else {"value": self.terms["bulk"].strength, "unit": "Pa"},
             "fit": self.fit.to_dict(),
             "depth_drag_signal": None if self.depth_drag is None else self.depth_drag.to_dict(unit),
             "dropped_rows": self.record.dropped,
@@ -118,7 +118,7 @@ class Inversion:
             f"  stop               t = {self.contact.stop_time:.6g} s ({self.contact.stop_how})",
             f"  method             {f.method}: {self.method_reason}",
             f"  model              {self.model}"
-            + (f" (p_b = {self.bulk[0]:.4g} Pa subtracted before the fit)" if self.bulk is not None else ""),
+            + (f" (p_b = {self.terms['bulk'].strength:.4g} Pa subtracted before the fit)" if "bulk" in self.terms else ""),
             f"  d1                 {f.d1:.4g} +- {f.d1_stderr:.2g} m",
             f"  k                  {f.k:.4g} +- {f.k_stderr:.2g} kg/s2 (correlation {f.correlation:+.2f})",
             f"  fit rms            {f.rms:.3g} (record units, SI) over {f.samples} samples after contact",
@@ -223,16 +223,16 @@ def invert(
     if contact.bias or contact.drift:  # the sensor's zero, found at the rest after the stop
         record = replace(record, values=record.values - contact.zero(record.time))
     method, reason = choose_method(method, record, contact, corrections)
-    bulk = _bulk(model, scene)
+    terms = model.law.terms(scene.values())
     constraint = ContactConstraint(impact_time, impact_time_error, impact_speed, impact_speed_error)
     weight = noise.sigma if noise is not None else _first_noise(record)
-    fit, contact = fit_with_contact(record, contact, scene.mass, scene.gravity, accelerometer, weight, constraint, bulk)
+    fit, contact = fit_with_contact(record, contact, scene.mass, scene.gravity, accelerometer, weight, constraint, terms)
     if noise is None:  # no quiet segment: the noise is the fit's residual, and the fit cannot be judged against it
         noise = residual_noise(fit.residuals, fit.parameters)
         fit = replace(_rescaled(fit, noise.sigma / weight, noise.sigma), widened=fit.widened)  # a rescale, not a widening
     goodness = judge_fit(fit, noise)  # of the whole fit, whichever method then gives d1 and k
     if method != "trajectory":
-        fit = refit_at_contact(FITTERS[method], record, contact, scene.mass, scene.gravity, accelerometer, bulk)
+        fit = refit_at_contact(FITTERS[method], record, contact, scene.mass, scene.gravity, accelerometer, terms)
     warnings = notes
     if goodness.misfit:
         fit = _rescaled(fit, goodness.widening, fit.noise)  # never the narrow interval of a fit that is not good
@@ -263,18 +263,18 @@ def invert(
     k_stderr = fit.k_stderr
     if bootstrap > 0:
         resampled = residual_bootstrap(
-            record, contact, fit, scene.mass, scene.gravity, accelerometer, bootstrap, seed, bulk
+            record, contact, fit, scene.mass, scene.gravity, accelerometer, bootstrap, seed, terms
         )
         k_stderr = max(k_stderr, resampled.k_stderr)
     strength = invert_strength(scene, model, fit.k, k_stderr, samples=samples, seed=seed)
-    signal = depth_drag_signal(record, contact, scene.mass, scene.gravity, accelerometer, fit, bulk, noise.sigma)
+    signal = depth_drag_signal(record, contact, scene.mass, scene.gravity, accelerometer, fit, terms, noise.sigma)
     if strength.regime == "unidentifiable" and signal is not None:
         strength = replace(strength, reason=f"{strength.reason}; {signal.describe()}")
     consistency = _d1_consistency(fit, scene, model, warnings)
     if not np.isfinite(fit.k) or fit.k <= 0:
         warnings.append("the fitted k is not positive: the depth drag is not resolved")
     return Inversion(fit, reason, contact, strength, consistency, record, tuple(warnings), scene, accelerometer,
-                     resampled, fall, bulk, model.label, signal, noise, goodness)
+                     resampled, fall, terms, model.label, signal, noise, goodness)
 
 
 def _check_options(record, method, samples, seed, bootstrap, accelerometer, impact_time_error, impact_speed_error,
@@ -342,16 +342,6 @@ def _contact_and_noise(record, gravity, accelerometer, impact_time, impact_speed
                                 contact.stop_time if contact.stopped else None) or noise
     return contact, noise
 
-
-def _bulk(model: ModelConstants, scene: Scene):
-    if not model.bulk_resistance:
-        return None
-    if scene.bulk_strength is None:
-        raise InputError(
-            "the bulk-strength gravity model needs the regolith's `bulk_strength` (p_b): the catalogue has none "
-            "for this regolith; give it"
-        )
-    return (scene.bulk_strength, scene.diameter)
 
 
 def _rescaled(fit: Fit, factor: float, noise: float) -> Fit:

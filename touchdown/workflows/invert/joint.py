@@ -30,11 +30,10 @@ import numpy as np
 from ...exceptions import InputError
 from ...kernels import scaling
 from ...physics.constants import ModelConstants
-from ...physics.drag import rigid_depth_drag
 from ..common.montecarlo import check_draws
 from ..common.scene import Scene
 from .inversion import Inversion, invert
-from .strength import UNRESOLVED_SHARE, shared_draws
+from .strength import UNRESOLVED_SHARE, nominal_rigid_depth_drag, shared_draws
 
 #: A record this many combined sigmas from the others is inconsistent with one regolith.
 INCONSISTENT_SIGMAS = 3.0
@@ -116,10 +115,7 @@ def joint_strength(
     rng = np.random.default_rng(seed)
     ks_draws, coefficient, exponent, plateau = shared_draws(rng, scene, model, samples)
     rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
-    n_exp = model.gravity_exponent.value
-    nominal_ks = float(
-        rigid_depth_drag(scene.friction, scene.bulk_density, rho_p, scene.mass, scene.gravity, scene.diameter, n_exp)
-    )
+    nominal_ks = nominal_rigid_depth_drag(scene, model)
     pressure = model.reference_pressure.value * rho_p * speeds**2
     r0 = model.rigid_ratio.value
     resolved = (ks > 0) & np.isfinite(ks) & (errors <= UNRESOLVED_SHARE * ks)

@@ -55,17 +55,17 @@ def choose_method(method: str, record: Record, contact: Contact, corrections: Co
     return method, "chosen (method); the contact fitted with d1 and k by the trajectory fit, its error carried in"
 
 
-def refit_at_contact(fitter, record: Record, contact: Contact, mass, gravity, accelerometer, bulk) -> Fit:
+def refit_at_contact(fitter, record: Record, contact: Contact, mass, gravity, accelerometer, terms) -> Fit:
     """Refit d1 and k with ``fitter`` (linear or vz) at the fitted ``contact``, and add to their covariance what the
     contact's time and speed errors carry (central differences of the refit, one standard error each way)."""
-    fit = fitter(record, contact, mass, gravity, accelerometer, bulk)
+    fit = fitter(record, contact, mass, gravity, accelerometer, terms)
     covariance = np.array(fit.covariance, float)
     for field, error in (("time", contact.time_stderr), ("speed", contact.speed_stderr)):
         if not error > 0:
             continue
         shifted = [
             fitter(record, replace(contact, **{field: getattr(contact, field) + sign * error}), mass, gravity,
-                   accelerometer, bulk)
+                   accelerometer, terms)
             for sign in (1.0, -1.0)
         ]
         gradient = 0.5 * np.array([shifted[0].d1 - shifted[1].d1, shifted[0].k - shifted[1].k])

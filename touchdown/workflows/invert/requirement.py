@@ -165,7 +165,7 @@ def requirement(
             "precision at different rates is not monotonic: give `pre_contact` to compare sensors"
         )
     sensor = replace(sensor, pre_contact=sensor.free_fall)
-    bulk = (scene.bulk_strength, scene.diameter) if model.bulk_resistance else ()
+    terms = model.law.terms(scene.values())
     names = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength", "d1", "k")
     row = evaluate_scenes(
         model,
@@ -178,7 +178,7 @@ def requirement(
     if not np.isfinite(t_stop):
         raise InputError("the scene never stops (k = 0): no record to resolve")
     m, d1, k, g, v0 = scene.mass, float(row["d1"]), float(row["k"]), scene.gravity, scene.contact_speed
-    precision = expected_precision(m, d1, k, g, v0, t_stop, sensor, bulk)
+    precision = expected_precision(m, d1, k, g, v0, t_stop, sensor, terms)
     plain = replace(scene, contact_speed=v0)
     model_only = invert_strength(plain, model, k, 1e-9 * k, samples=samples, seed=seed)
     regime = model_only.regime
@@ -227,7 +227,7 @@ def requirement(
         if rate_factor <= SEARCH_RANGE:
             rate_needed = _rate_reaching(
                 sensor.rate * rate_factor,
-                lambda rate: expected_precision(m, d1, k, g, v0, t_stop, replace(sensor, rate=rate), bulk),
+                lambda rate: expected_precision(m, d1, k, g, v0, t_stop, replace(sensor, rate=rate), terms),
                 lambda found: found.sigma_ln_k <= needed_sigma,
                 sensor.rate * SEARCH_RANGE,
             )

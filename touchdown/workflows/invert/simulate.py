@@ -80,7 +80,7 @@ def simulate(
         )
     first, last = -int(np.floor(pre_contact * rate + 1e-9)), int(np.ceil(t_stop * (1 + REST_SHARE) * rate))
     times = step * np.arange(first, last + 1)
-    depth, velocity, acceleration = sample_motion(m, d1, k, g, v0, times, *prediction.bulk)
+    depth, velocity, acceleration = sample_motion(m, d1, k, g, v0, times, **prediction.kernel_terms)
     values = {"depth": depth, "velocity": velocity, "acceleration": acceleration}[quantity]
     if accelerometer:
         values = values - g

@@ -17,7 +17,7 @@ from ...exceptions import InputError
 from ...kernels import scaling
 from ...physics.constants import ModelConstants
 from ...physics.drag import rigid_depth_drag
-from ..common.montecarlo import draw
+from ..common.montecarlo import draw, law_draws
 from ..common.scene import Scene, Spread
 
 #: k is unresolved when its standard error exceeds this share of it (the interval would span zero at 2 sigma).
@@ -77,16 +77,22 @@ def shared_draws(rng: np.random.Generator, scene: Scene, model: ModelConstants, 
         for n in ("strength_coefficient", "strength_exponent", "rigid_ratio")
     )
     rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
-    gravity_exponent = model.gravity_exponent.value
-    if model.gravity_exponent.sigma > 0:  # a spread of the gravity scaling widens the strength (drawn last)
-        spread = Spread(sigma=model.gravity_exponent.sigma)
-        gravity_exponent = np.clip(draw(rng, gravity_exponent, spread, samples), 0.0, 1.0)
-    ks = rigid_depth_drag(friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter, gravity_exponent)
+    law = law_draws(rng, model.law, samples)  # a spread of the gravity scaling widens the strength (drawn last)
+    ks = rigid_depth_drag(model, friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter,
+                          scene.contact_speed, **law)
     scatter = model.depth_drag_scatter
     if scatter.value > 0:  # the law's own scatter at a real bed (docs/model.md): k/k_s off the law by e^delta
         width = np.abs(draw(rng, scatter.value, Spread(sigma=scatter.sigma), samples))
         ks = ks * np.exp(width * rng.standard_normal(samples))
     return ks, coefficient, exponent, plateau
+
+
+def nominal_rigid_depth_drag(scene: Scene, model: ModelConstants) -> float:
+    """k_s [kg/s2] of ``scene`` (its regolith, probe, gravity and speed) under the model's law, at the nominal
+    values."""
+    rho_p = scaling.equivalent_density(scene.mass, scene.diameter)
+    return float(rigid_depth_drag(model, scene.friction, scene.bulk_density, rho_p, scene.mass, scene.gravity,
+                                  scene.diameter, scene.contact_speed))
 
 
 def invert_strength(
@@ -117,17 +123,7 @@ def invert_strength(
     crossover = (coefficient / plateau) ** (1 / exponent) * pressure  # Y_g where the law meets the plateau
     rigid = ratio <= plateau
     rigid_share = float(rigid.mean())
-    nominal_ks = float(
-        rigid_depth_drag(
-            scene.friction,
-            scene.bulk_density,
-            rho_p,
-            scene.mass,
-            scene.gravity,
-            scene.diameter,
-            model.gravity_exponent.value,
-        )
-    )
+    nominal_ks = float(nominal_rigid_depth_drag(scene, model))
     with np.errstate(divide="ignore", over="ignore"):
         fractured = (ratio / coefficient) ** (-1 / exponent) * pressure
     if rigid_share >= RIGID_EVIDENCE_SHARE or k / nominal_ks <= model.rigid_ratio.value:

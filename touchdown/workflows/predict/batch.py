@@ -12,6 +12,7 @@ import pandas as pd
 
 from ...exceptions import InputError
 from ...physics.constants import ModelConstants
+from ...physics.laws import laws_reading
 from ...physics.quantities import parse_unit, split_header
 from ...physics.validation import check_representable, read_text
 from ..common.rows import evaluate_scenes
@@ -109,17 +110,18 @@ def predict_scenarios(frame: pd.DataFrame, model: ModelConstants, source: str = 
     columns = _parse_headers(frame, source)
     given_drag = "d1" in columns and "k" in columns
     used = ("mass", "gravity", "speed") + (("d1", "k") if given_drag else REGOLITH_SET)
-    if model.bulk_resistance:
-        if "bulk_strength" not in columns or "diameter" not in columns:
+    law = model.law
+    if any(name not in columns for name in law.needs):
+        named = " and ".join(f"'{name} [{COLUMNS[name][0]}]'" for name in law.needs)
+        raise InputError(f"{source}: the {law.name} gravity model needs the columns {named}")
+    used += tuple(name for name in law.needs if name not in used)
+    for name in columns:
+        readers = laws_reading(name)
+        if readers and name not in law.needs:
             raise InputError(
-                f"{source}: the bulk-strength gravity model needs the columns 'bulk_strength [Pa]' and 'diameter [m]'"
+                f"{source}: the {name} column applies to the {' or '.join(readers)} gravity model only "
+                f"(give --gravity-model {readers[0]}, or drop the column)"
             )
-        used += ("bulk_strength", "diameter")
-    elif "bulk_strength" in columns:
-        raise InputError(
-            f"{source}: the bulk_strength column applies to the bulk-strength gravity model only "
-            "(give --gravity-model bulk-strength, or drop the column)"
-        )
     n = len(frame)
     values: dict[str, np.ndarray] = {}
     problems: list[RowProblem] = []

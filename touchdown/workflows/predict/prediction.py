@@ -11,9 +11,10 @@ import numpy as np
 from ...exceptions import AssumedValueWarning, DomainWarning, InputError
 from ...kernels.trajectory import Trajectory, trajectory
 from ...physics.constants import ModelConstants
+from ...physics.laws import MODEL_CASES, DragLaw
 from ...physics.quantities import STANDARD_GRAVITY
 from ...physics.validation import require_finite
-from ..common.montecarlo import check_draws, draw, percentiles
+from ..common.montecarlo import check_draws, draw, law_draws, percentiles
 from ..common.rows import evaluate_scenes
 from ..common.scene import Scene, Spread
 
@@ -59,7 +60,7 @@ class Prediction:
     seed: int | None = None
     model_cases: dict[str, dict[str, u.Quantity]] | None = None  # by gravity scaling: z_max, t_stop, peak
     model_robustness: str | None = None  # robust, sensitive or limited: how much the cases differ
-    bulk_resistance: bool = False  # the model's bulk resistance acts on the scene (bulk-strength gravity model)
+    law: DragLaw = DragLaw()  # the model's drag law (its gravity scaling and extra terms)
 
     @property
     def kernel_inputs(self) -> tuple[float, float, float, float, float]:
@@ -68,9 +69,10 @@ class Prediction:
         return s.mass, self.d1.to_value(u.m), self.k.to_value(u.kg / u.s**2), s.gravity, s.contact_speed
 
     @property
-    def bulk(self) -> tuple:
-        """(p_b [Pa], D [m]) when the model's bulk resistance acts, else (): the kernels' trailing arguments."""
-        return (self.scene.bulk_strength, self.scene.diameter) if self.bulk_resistance else ()
+    def kernel_terms(self) -> dict:
+        """The law's extra terms of the kernels for this scene, as keyword arguments (e.g. ``bulk``; {} for the
+        seed's law)."""
+        return self.law.terms(self.scene.values())
 
     @property
     def regime(self) -> str:
@@ -81,7 +83,7 @@ class Prediction:
         """z(t), v(t), a(t) from contact to the stop, as Quantities (empty when the probe never stops)."""
         if not np.isfinite(self.z_max.value):
             return {}
-        path: Trajectory = trajectory(*self.kernel_inputs, samples, *self.bulk)
+        path: Trajectory = trajectory(*self.kernel_inputs, samples, **self.kernel_terms)
         return {
             "time": path.time * u.s,
             "depth": path.depth * u.m,
@@ -144,7 +146,7 @@ class Prediction:
             f"  contact speed      {self.scene.contact_speed:.4g} m/s   gravity {self.scene.gravity:.4g} m/s2",
             f"  probe              m = {self.scene.mass:.4g} kg, D_p = {self.scene.diameter:.4g} m",
             f"  model              {self.model}"
-            + (f" (p_b = {self.scene.bulk_strength:.4g} Pa)" if self.bulk_resistance else ""),
+            + (f" (p_b = {self.scene.bulk_strength:.4g} Pa)" if "bulk_strength" in self.law.needs else ""),
             f"  regime             {self.regime} (Froude {self.froude.value:.3g}"
             + (f", Pi' {_number(self.pi_prime.value, 'no dynamic pressure')}" if self.pi_prime is not None else "")
             + ")",
@@ -165,7 +167,7 @@ class Prediction:
             )
         if self.model_cases is not None:
             cases = "; ".join(
-                f"{CASE_LABELS[name]}: z_max {_fmt(case['z_max'], u.m)}, t_stop {_fmt(case['t_stop'], u.s)}"
+                f"{CASE_LABELS.get(name, name)}: z_max {_fmt(case['z_max'], u.m)}, t_stop {_fmt(case['t_stop'], u.s)}"
                 for name, case in self.model_cases.items()
             )
             lines.append(f"  model cases        {cases} ({self.model_robustness})")
@@ -180,7 +182,7 @@ class Prediction:
 
 
 #: How the report names each gravity scaling of the model cases, and what each robustness level says.
-CASE_LABELS = {"lithostatic": "k ~ g", "n0": "k independent of g", "bulk_strength": "k ~ g plus bulk strength"}
+CASE_LABELS = {case.case: case.case_label for case in MODEL_CASES}
 ROBUSTNESS = ("robust", "sensitive", "limited")
 
 
@@ -300,14 +302,12 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
         if not stops
         else "harmonic closed form (d1 = inf)"
         if np.isinf(d1)
-        else "closed form in two phases (bulk strength)"
-        if model.bulk_resistance
-        else "closed form (Lambert W)"
+        else model.law.method
     )
 
     energy, shares = {}, {}
     if stops and z_max > 0:
-        resisted = ("inertial_drag", "depth_drag") + (("bulk_resistance",) if model.bulk_resistance else ())
+        resisted = model.law.resisting
         energy = {name: float(row[f"energy_{name}"]) * u.J for name in ("kinetic", "gravity_work", *resisted)}
         shares = {name: float(row[f"{name}_share"]) for name in (*resisted, "gravity_work", "kinetic")}
 
@@ -357,7 +357,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
         seed=seed,
         model_cases=model_cases,
         model_robustness=robustness,
-        bulk_resistance=model.bulk_resistance,
+        law=model.law,
     )
 
 
@@ -374,8 +374,6 @@ def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | 
             name: draw(rng, getattr(scene, name), spreads.get(name), samples)
             for name in ("friction", "bulk_density", "grain_strength")
         }
-    exponent = model.gravity_exponent
-    if exponent.sigma > 0:  # drawn last, so that a model without a spread of n draws what it always drew
-        constants["gravity_exponent"] = np.clip(draw(rng, exponent.value, Spread(sigma=exponent.sigma), samples), 0, 1)
+    constants |= law_draws(rng, model.law, samples)  # last, so a law without a spread draws what it always drew
     rows = _evaluate(scene, model, constants=constants, energy=False, flags=False, **draws)
     return {name: percentiles(np.asarray(rows[name])) for name in ("z_max", "t_stop", "peak_deceleration", "d1", "k")}

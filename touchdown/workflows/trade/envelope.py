@@ -23,7 +23,7 @@ from scipy.optimize import brentq
 from ...exceptions import ConvergenceError
 from ...physics.constants import ModelConstants
 from ..common.rows import evaluate_scenes
-from .study import CONSTANTS, DRAWN, Grid, contact_speed, group_draws
+from .study import DRAWN, Grid, contact_speed, drawn_constants, group_draws
 
 #: Upper end of the envelope search in contact speed [m/s] (40 times the seed experiments' fastest drop).
 ENVELOPE_SPEED_CAP = 100.0
@@ -169,7 +169,7 @@ def design_envelope(grid: Grid, model: ModelConstants) -> pd.DataFrame:
             constants = None
         else:
             sample = {name: draws[name][0] for name in DRAWN}
-            constants = {name: draws[name][0] for name in CONSTANTS}
+            constants = {name: values[0] for name, values in drawn_constants(draws).items()}
         level = study.percentile if draws is not None else 50.0  # the median of one value is the value
         basis = f"p{level:g} of {study.samples} draws" if draws is not None else "nominal"
         records.append(_group_envelope(study, group, _metrics(study, model, group, sample, constants, level), basis))

@@ -17,12 +17,13 @@ import pandas as pd
 
 from ...exceptions import InputError
 from ...physics.constants import ModelConstants
+from ...physics.laws import own_fields
 from ...physics.quantities import STANDARD_GRAVITY
 from ..common.files import check_disk_space
 from ..common.rows import evaluate_scenes
 from .envelope import design_envelope, scan_size
 from .result import FLAGS, PERCENTILE_LEVELS, SAMPLED, UNITS, TradeResult, header
-from .study import CONSTANTS, GROUP_FIELDS, Grid, TradeStudy, contact_speed, group_draws
+from .study import GROUP_FIELDS, Grid, TradeStudy, contact_speed, drawn_constants, group_draws
 from .tables import STREAMED_FORMATS, table_format, write_table
 
 #: Scene evaluations per chunk (rows x Monte Carlo draws) unless a chunk size is given.
@@ -82,7 +83,7 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
             bulk_density=draws["bulk_density"],
             grain_strength=draws["grain_strength"],
             bulk_strength=c["bulk_strength"][:, None],
-            constants={name: draws[name] for name in CONSTANTS},
+            constants=drawn_constants(draws),
             energy=False,
             flags=False,
         )
@@ -91,6 +92,10 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
             for level, row in zip(PERCENTILE_LEVELS, levels, strict=True):
                 out[f"{name}_p{level}"] = row
     return out
+
+
+def _fields(group, names) -> dict:
+    return {name: getattr(group, name) for name in names}
 
 
 def _chunks(rows: int, size: int) -> list[slice]:
@@ -179,13 +184,13 @@ def run_trade(
     """
     study = grid.study
     rows = len(grid)
-    if model.bulk_resistance:
-        unknown = sorted({g.regolith for g in grid.groups if np.isnan(g.bulk_strength)})
-        if unknown:
-            raise InputError(
-                f"the bulk-strength gravity model needs each regolith's bulk_strength (p_b) and {', '.join(unknown)} "
-                "lack one: choose other regoliths, or give them one in a --catalog file"
-            )
+    own = own_fields(model.law)
+    unknown = sorted({g.regolith for g in grid.groups if not np.all(model.law.available(_fields(g, own)))})
+    if unknown:
+        raise InputError(
+            f"the {model.gravity_model} gravity model needs each regolith's {', '.join(own)} and {', '.join(unknown)} "
+            "lack one: choose other regoliths, or give them one in a --catalog file"
+        )
     if chunk_size is not None and chunk_size < 1:
         raise InputError(f"chunk size must be >= 1, got {chunk_size}")
     if workers < 1:

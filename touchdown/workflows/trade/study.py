@@ -23,7 +23,7 @@ from ...exceptions import InputError
 from ...physics.constants import ModelConstants, read_toml
 from ...physics.quantities import parse_quantity
 from ...physics.validation import check_representable
-from ..common.montecarlo import check_draws, draw
+from ..common.montecarlo import check_draws, draw, law_draws
 from ..common.scene import Spread, spread_of
 from .grid import ALL, HOME, parse_names, parse_values
 
@@ -239,7 +239,8 @@ GROUP_FIELDS = (
     "layer_thickness",
 )
 DRAWN = ("friction", "bulk_density", "grain_strength", "gravity")
-CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor", "gravity_exponent")
+#: The model's constants every group draws (then the law's own with a spread: :func:`~..common.montecarlo.law_draws`).
+CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
 
 
 def group_key(group: Group) -> int:
@@ -255,17 +256,24 @@ def group_draws(grid: Grid, model: ModelConstants, groups) -> dict[str, np.ndarr
     if samples == 0:
         return None
     groups = np.atleast_1d(groups)
-    out = {name: np.empty((groups.size, samples)) for name in DRAWN + CONSTANTS}
+    law = [name for name, constant in model.law.constants().items() if constant.sigma > 0]
+    out = {name: np.empty((groups.size, samples)) for name in DRAWN + CONSTANTS + tuple(law)}
     for row, i in enumerate(groups):
         group = grid.groups[int(i)]
         rng = np.random.default_rng([grid.study.seed, group_key(group)])
         for name in DRAWN:
             out[name][row] = draw(rng, getattr(group, name), group.spreads.get(name), samples)
-        for name in CONSTANTS:  # the gravity exponent last: adding it left the earlier draws as they were
+        for name in CONSTANTS:
             constant = getattr(model, name)
             out[name][row] = draw(rng, constant.value, Spread(sigma=constant.sigma), samples)
-        out["gravity_exponent"][row] = np.clip(out["gravity_exponent"][row], 0.0, 1.0)
+        for name, values in law_draws(rng, model.law, samples).items():  # last: the earlier draws stay as they were
+            out[name][row] = values
     return out
+
+
+def drawn_constants(draws: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The model's and its law's constants among a group's draws (:func:`group_draws`), by name."""
+    return {name: values for name, values in draws.items() if name not in DRAWN}
 
 
 def contact_speed(variable: str, values, gravity, separation_speed):

@@ -1,0 +1,215 @@
+r"""The drag law's gravity scaling and extra terms as objects: one small frozen class per law.
+
+A law says what it changes in the seed's equation of motion :math:`m\ddot z = mg - m\dot z^2/d_1 - kz` at a scene's
+gravity (docs/model.md, Gravity scaling and Bulk strength):
+
+- :meth:`DragLaw.rigid_drag` scales the rigid-grain :math:`d_{1s}` and :math:`k_s` of the seed's scaling to the
+  scene (the lithostatic law leaves them, the exponent law multiplies :math:`k_s` by :math:`(g/g_{lab})^{n-1}`);
+- :meth:`DragLaw.terms` gives the kernel's extra terms by keyword (the bulk resistance ``bulk=Bulk(p_b, D)``), with
+  the one check of what the scene must supply and its one message;
+- :meth:`DragLaw.constants` lists its own uncertain constants, which every Monte Carlo draws by name;
+- ``name`` is its ``--gravity-model``, :attr:`DragLaw.case` its key among the model cases (column suffixes such as
+  ``z_max_n0``), :attr:`DragLaw.case_label` the words a report uses.
+
+A new law is one subclass (and, if it adds a force, its kernel term); nothing in the jobs names a law. The jobs ask the
+model's law, and :data:`MODEL_CASES` lists the laws a prediction is compared under.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ..exceptions import InputError
+from ..kernels.scaling import Bulk
+from .constant import Constant
+
+#: The gravity of the seed's drops [m/s2] (Table 2), at which the depth drag is calibrated.
+LAB_GRAVITY = 9.8
+
+
+def check_gravity_exponent(exponent: float, sigma: float, where: str) -> None:
+    """:class:`InputError` unless 0 <= exponent <= 1 and sigma >= 0 (both finite)."""
+    if not (0.0 <= exponent <= 1.0) or not (0.0 <= sigma < float("inf")):
+        raise InputError(f"{where}: the gravity exponent must be between 0 and 1 with sigma >= 0, got {exponent} +- {sigma}")
+
+
+@dataclass(frozen=True)
+class DragLaw:
+    """The seed's law, k proportional to g (lithostatic), and the base of every other law: a law overrides only what
+    it changes."""
+
+    #: The law's name in a model file and in ``--gravity-model``.
+    name: ClassVar[str] = "lithostatic"
+    #: Scene fields the law's extra terms read (a batch file must have these columns; those not in
+    #: :data:`SEED_FIELDS` are the law's own, which no other law takes).
+    needs: ClassVar[tuple[str, ...]] = ()
+    #: How the kernel solves the law (a report's "method" line, where the probe stops and d1 is finite).
+    method: ClassVar[str] = "closed form (Lambert W)"
+    #: The forces whose work the energy budget reports (:class:`~touchdown.kernels.energy.EnergyBudget` fields).
+    resisting: ClassVar[tuple[str, ...]] = ("inertial_drag", "depth_drag")
+
+    @property
+    def case(self) -> str:
+        """Its key among the model cases (and the suffix of their columns, e.g. ``z_max_lithostatic``)."""
+        return self.name
+
+    @property
+    def case_label(self) -> str:
+        """What the law assumes, in a report's words."""
+        return "k ~ g"
+
+    def describe(self, model_name: str) -> str:
+        """The model's label under this law (the model's name alone for the seed's)."""
+        return model_name
+
+    def constants(self) -> dict[str, Constant]:
+        """The law's own uncertain constants by name (each Monte Carlo draws those with a sigma, last of all)."""
+        return {}
+
+    def clip(self, name: str, draws: np.ndarray) -> np.ndarray:
+        """Monte Carlo draws of the constant ``name`` held to the range where the law is defined."""
+        return draws
+
+    def rigid_drag(self, d1s, ks, scene: Mapping[str, object], values: Mapping[str, object] | None = None):
+        """(d1s, ks) of the seed's rigid-grain scaling (k_s proportional to the scene's gravity) as this law has
+        them in ``scene`` (SI floats or arrays by field name: ``gravity``, ``contact_speed``, ``diameter``, ...);
+        ``values`` may replace the law's constants by name (e.g. Monte Carlo draws). The seed's law returns them
+        unchanged, to the last bit."""
+        return d1s, ks
+
+    def terms(self, scene: Mapping[str, object], partial: bool = False) -> dict[str, object]:
+        """The kernel's extra terms for ``scene`` (SI floats or arrays by field name), as keyword arguments of
+        :func:`touchdown.kernels.penetration` and the other kernels: {} for the seed's law. ``partial`` fills what
+        the scene lacks with a neutral value (mask the result with :meth:`available`) instead of raising."""
+        return {}
+
+    def available(self, scene: Mapping[str, object]):
+        """True where the scene supplies what the law needs (bool, or an array of bool)."""
+        return True
+
+    def check(self, scene: Mapping[str, object]) -> None:
+        """:class:`InputError` naming what the scene lacks for this law; nothing for the seed's."""
+
+
+Lithostatic = DragLaw
+
+
+@dataclass(frozen=True)
+class GravityExponent(DragLaw):
+    r""":math:`k \propto g^n` with :math:`0 \le n \le 1`: :math:`k_s(g) = k_s(g_{lab})\,(g/g_{lab})^n`, that is the
+    seed's :math:`k_s` times :math:`(g/g_{lab})^{n-1}` (g_lab = 9.8 m/s2, the seed's drops). n = 0 makes the depth
+    drag independent of g; n = 1 is the seed's law. docs/model.md, Gravity scaling."""
+
+    exponent: Constant = Constant(0.0, 0.0, "k independent of g")
+    name: ClassVar[str] = "exponent"
+
+    def __post_init__(self):
+        check_gravity_exponent(self.exponent.value, self.exponent.sigma, "`gravity_exponent`")
+
+    @property
+    def case(self) -> str:
+        return f"n{self.exponent.value:g}"
+
+    @property
+    def case_label(self) -> str:
+        n = self.exponent.value
+        return "k independent of g" if n == 0 else f"k ~ g^{n:g}"
+
+    def describe(self, model_name: str) -> str:
+        n = self.exponent
+        return f"{model_name}, k ~ g^{n.value:g}" + (f" (+- {n.sigma:g})" if n.sigma else "")
+
+    def constants(self) -> dict[str, Constant]:
+        return {"gravity_exponent": self.exponent}
+
+    def clip(self, name: str, draws: np.ndarray) -> np.ndarray:
+        return np.clip(draws, 0.0, 1.0)
+
+    def rigid_drag(self, d1s, ks, scene: Mapping[str, object], values: Mapping[str, object] | None = None):
+        n = (values or {}).get("gravity_exponent", self.exponent.value)
+        if np.all(np.asarray(n) == 1.0):
+            return d1s, ks
+        return d1s, ks * (np.asarray(scene["gravity"], float) / LAB_GRAVITY) ** (np.asarray(n, float) - 1.0)
+
+
+@dataclass(frozen=True)
+class BulkStrength(DragLaw):
+    r"""The lithostatic law plus the force of the regolith's bulk (bearing) pressure :math:`p_b` on the probe's
+    contact section, :math:`F_b = p_b \pi (D z - z^2)` to :math:`z = D/2` and :math:`p_b \pi D^2/4` beyond, which
+    does not scale with g (docs/model.md, Bulk strength)."""
+
+    name: ClassVar[str] = "bulk-strength"
+    needs: ClassVar[tuple[str, ...]] = ("bulk_strength", "diameter")
+    method: ClassVar[str] = "closed form in two phases (bulk strength)"
+    resisting: ClassVar[tuple[str, ...]] = ("inertial_drag", "depth_drag", "bulk_resistance")
+
+    @property
+    def case(self) -> str:
+        return "bulk_strength"
+
+    @property
+    def case_label(self) -> str:
+        return "k ~ g plus bulk strength"
+
+    def describe(self, model_name: str) -> str:
+        return f"{model_name} + bulk strength"
+
+    def available(self, scene: Mapping[str, object]):
+        p_b = scene.get("bulk_strength")
+        return False if p_b is None else ~np.isnan(np.asarray(p_b, float))
+
+    def check(self, scene: Mapping[str, object]) -> None:
+        if not np.all(self.available(scene)):
+            raise InputError(
+                "the bulk-strength gravity model needs the regolith's `bulk_strength` (p_b): the catalogue has none "
+                "for this regolith; give it"
+            )
+
+    def terms(self, scene: Mapping[str, object], partial: bool = False) -> dict[str, object]:
+        if partial:
+            known = self.available(scene)
+            p_b = np.where(known, np.asarray(scene.get("bulk_strength", np.nan), float), 0.0) if np.any(known) else 0.0
+        else:
+            self.check(scene)
+            p_b = scene["bulk_strength"]
+        return {"bulk": Bulk(p_b, scene["diameter"])}
+
+
+#: The laws each prediction is compared under (its model cases), in the order the reports list them.
+MODEL_CASES: tuple[DragLaw, ...] = (DragLaw(), GravityExponent(), BulkStrength())
+
+#: The laws a model file or ``--gravity-model`` names.
+GRAVITY_MODELS: dict[str, type[DragLaw]] = {law.name: law for law in (DragLaw, GravityExponent, BulkStrength)}
+
+#: The scene fields of the seed's law (probe, gravity, speed and regolith).
+SEED_FIELDS = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength")
+
+
+def own_fields(law: type[DragLaw] | DragLaw) -> tuple[str, ...]:
+    """The scene fields only ``law`` reads (its ``needs`` beyond :data:`SEED_FIELDS`), e.g. ('bulk_strength',)."""
+    return tuple(name for name in law.needs if name not in SEED_FIELDS)
+
+
+def laws_reading(field: str) -> list[str]:
+    """The names of the laws of :data:`GRAVITY_MODELS` whose extra terms read the scene field ``field``."""
+    return [name for name, law in GRAVITY_MODELS.items() if field in own_fields(law)]
+
+
+def same_case(law: DragLaw, case: DragLaw) -> bool:
+    """Whether ``law`` is the model case ``case`` exactly (the same case key, and no spread of its constants), so a
+    prediction under it is that case's."""
+    return law.case == case.case and not any(c.sigma for c in law.constants().values())
+
+
+def gravity_law(exponent: float, sigma: float = 0.0, source: str = "") -> DragLaw:
+    """The law of k proportional to g^exponent: the seed's (:class:`DragLaw`) at exponent 1 without a spread, else
+    :class:`GravityExponent`."""
+    check_gravity_exponent(exponent, sigma, "`gravity_exponent`")
+    if exponent == 1.0 and sigma == 0.0:
+        return DragLaw()
+    source = source or f"k proportional to g^{exponent:g} (chosen)"
+    return GravityExponent(Constant(float(exponent), float(sigma), source))
