@@ -67,7 +67,7 @@ def test_cli_batch_writes_csv(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "row 3, column 'mass [g]'" in err
     table = pd.read_csv(target)
-    assert list(table.columns[-15:]) == [
+    assert list(table.columns[-16:]) == [
         "d1 [m]",
         "k [kg/s2]",
         "k_over_ks",
@@ -82,6 +82,7 @@ def test_cli_batch_writes_csv(tmp_path, capsys):
         "buried",
         "below_seed_depth",
         "outside_domain",
+        "extrapolated_froude",
         "warnings",
     ]
     computed = table[table["regime"] != "invalid input"]
@@ -111,6 +112,7 @@ def test_batch_flags_and_regimes_agree_with_predict(catalog, model):
     single = predict(scene, model)
     assert first["regime"] == single.strength_regime and first["flow_regime"] == single.flow_regime
     assert bool(first["outside_domain"]) == any("far outside the calibrated range" in w for w in single.warnings)
+    assert bool(first["extrapolated_froude"]) == any("Froude number" in w for w in single.warnings)
     assert first["pi_prime"] == pytest.approx(single.pi_prime.value, rel=1e-12)
     assert result.table.iloc[1]["regime"] == "invalid input"
     assert [(p.row, p.column) for p in result.problems] == [(2, "mass [kg]")] and "1e-06 to 1e+07 kg" in str(

@@ -145,12 +145,19 @@ def test_body_without_analogue_asks_for_a_regolith(catalog):
 
 
 def test_the_froude_number_belongs_to_the_calibrated_domain(catalog, model):
-    """Issue 13: the seed's drops span Fr = v0^2/(g D_p) of about 1 to 50; Philae at 1 m/s on 67P (Fr ~ 4000) is
-    far outside (x10: above 502) and says so, MASCOT at 0.11 m/s on Ryugu (Fr ~ 250) is not."""
+    """Issues 13 and 23: the seed's drops span Fr = v0^2/(g D_p) of about 1 to 50; Philae at 1 m/s on 67P
+    (Fr ~ 4000) is far outside (x10: above 502) and says so; MASCOT at 0.11 m/s on Ryugu (Fr ~ 250) is outside, not
+    far, and says that; a lab drop inside the range says nothing of Fr."""
     assert model.domain["froude"] == [0.984, 50.2]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         philae = predict(build_scene(catalog, probe="philae"), model)
         mascot = predict(build_scene(catalog, probe="mascot"), model)
-    assert philae.froude.value > 502 and any("Froude number" in w for w in philae.warnings)
-    assert 50.2 < mascot.froude.value < 502 and not any("Froude number" in w for w in mascot.warnings)
+        lab = predict(build_scene(catalog, probe="okubo2022_sphere", body="earth_lab", regolith="wet",
+                                  contact_speed=1.77), model)
+    froude = [w for w in philae.warnings if "Froude number" in w]
+    assert philae.froude.value > 502 and len(froude) == 1 and "far outside" in froude[0]
+    froude = [w for w in mascot.warnings if "Froude number" in w]
+    assert 50.2 < mascot.froude.value < 502 and len(froude) == 1
+    assert "is outside the calibrated range 0.984-50.2" in froude[0] and "extrapolated" in froude[0]
+    assert 0.984 < lab.froude.value < 50.2 and not any("Froude number" in w for w in lab.warnings)

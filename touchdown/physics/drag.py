@@ -100,10 +100,12 @@ def strength_regime(model: ModelConstants, pi_prime):
 DOMAIN_KEYS = ("strength_number", "density_ratio", "contact_speed", "froude")
 
 
-def outside_by_quantity(model: ModelConstants, **values) -> dict[str, np.ndarray]:
-    """For each domain key given (:data:`DOMAIN_KEYS`), True where the value lies more than the domain's
-    ``outside_factor`` beyond the calibration experiments' range; NaN and keys without a range are never outside."""
-    domain, factor = model.domain, float(model.domain.get("outside_factor", 10.0))
+def outside_by_quantity(model: ModelConstants, factor: float | None = None, **values) -> dict[str, np.ndarray]:
+    """For each domain key given (:data:`DOMAIN_KEYS`), True where the value lies more than ``factor`` (default: the
+    domain's ``outside_factor``, "far outside") beyond the calibration experiments' range; ``factor=1`` marks any
+    value outside the range (extrapolated). NaN and keys without a range are never outside."""
+    domain = model.domain
+    factor = float(domain.get("outside_factor", 10.0)) if factor is None else float(factor)
     out = {}
     for key, value in values.items():
         low, high = domain.get(key, (None, None))

@@ -36,6 +36,7 @@ FLAGS = (
     "outside_contact_speed",
     "outside_froude",
     "outside_domain",  # any of the four
+    "extrapolated_froude",  # the Froude number outside the calibrated range at all: the law is extrapolated in Fr
 )
 
 
@@ -180,6 +181,7 @@ def _flags(model, out, diameter, gravity, contact_speed, mass, bulk_density, gra
         model, strength_number=pi_prime, density_ratio=density_ratio, contact_speed=contact_speed, froude=froude
     )
     strength_outside = outside["strength_number"] & np.isfinite(pi_prime)
+    extrapolated = outside_by_quantity(model, factor=1.0, froude=froude)["froude"]
     return {
         "froude": froude,
         "density_ratio": density_ratio,
@@ -195,4 +197,5 @@ def _flags(model, out, diameter, gravity, contact_speed, mass, bulk_density, gra
         "outside_contact_speed": outside["contact_speed"],
         "outside_froude": outside["froude"],
         "outside_domain": strength_outside | outside["density_ratio"] | outside["contact_speed"] | outside["froude"],
+        "extrapolated_froude": extrapolated,
     }

@@ -50,6 +50,7 @@ FLAG_COLUMNS = {
     "buried": "z_max exceeds the contact diameter",
     "below_seed_depth": "z_max below 2 mm, where the seed experiments were not fitted",
     "outside_domain": "outside the calibrated domain (Pi', rho_p/rho_g, contact speed or Froude number)",
+    "extrapolated_froude": "Froude number outside the calibrated range (the law is extrapolated in Fr)",
 }
 
 

@@ -244,6 +244,12 @@ def _warnings(scene: Scene, model: ModelConstants, row: dict) -> list[str]:
                 f"{name} = {value:.3g}{unit} is far outside the calibrated range {low:g}-{high:g}{unit} "
                 f"(Okubo & Katsuragi 2022)"
             )
+    if row["extrapolated_froude"] and not row["outside_froude"]:
+        low, high = model.domain["froude"]
+        out.append(
+            f"Froude number v0^2/(g D_p) = {float(row['froude']):.3g} is outside the calibrated range {low:g}-{high:g} "
+            "(Okubo & Katsuragi 2022): the law is extrapolated in Fr, where its d1 and k/g are not known to hold"
+        )
     z_max = float(row["z_max"])
     if row["never_stops"]:
         out.append("k = 0: the depth drag vanishes and the probe never stops in this model")

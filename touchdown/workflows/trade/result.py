@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import pandas as pd
 
 from ...exceptions import InputError
+from ...physics.laws import MODEL_CASES
 from .tables import records
 
 #: Monte Carlo percentiles reported per row.
@@ -41,22 +42,19 @@ UNITS = {
     "beyond_layer": None,
     "below_grain_size": None,
     "outside_domain": None,
-    "z_max_lithostatic": "m",
-    "t_stop_lithostatic": "s",
-    "peak_deceleration_lithostatic": "m/s2",
-    "z_max_n0": "m",
-    "t_stop_n0": "s",
-    "peak_deceleration_n0": "m/s2",
-    "z_max_bulk_strength": "m",
-    "t_stop_bulk_strength": "s",
-    "peak_deceleration_bulk_strength": "m/s2",
+    "extrapolated_froude": None,
+    **{  # each model case's answer (physics.laws.MODEL_CASES)
+        f"{quantity}_{case.case}": unit
+        for case in MODEL_CASES
+        for quantity, unit in (("z_max", "m"), ("t_stop", "s"), ("peak_deceleration", "m/s2"))
+    },
     "model_spread": "",
     "model_robustness": None,
 }
 for _name in SAMPLED:
     for _level in PERCENTILE_LEVELS:
         UNITS[f"{_name}_p{_level}"] = UNITS[_name]
-FLAGS = ("buried", "beyond_layer", "below_grain_size", "outside_domain")
+FLAGS = ("buried", "beyond_layer", "below_grain_size", "outside_domain", "extrapolated_froude")
 
 
 def header(name: str) -> str:
