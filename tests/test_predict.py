@@ -7,7 +7,8 @@ import astropy.units as u
 import numpy as np
 import pytest
 
-from touchdown.exceptions import AssumedValueWarning, DomainWarning, InputError
+import touchdown
+from touchdown.exceptions import AssumedValueWarning, DomainWarning, InputError, QuantityFormatError
 from touchdown.workflows import build_scene
 from touchdown.workflows.predict import predict
 
@@ -161,3 +162,61 @@ def test_the_froude_number_belongs_to_the_calibrated_domain(catalog, model):
     assert 50.2 < mascot.froude.value < 502 and len(froude) == 1
     assert "is outside the calibrated range 0.984-50.2" in froude[0] and "extrapolated" in froude[0]
     assert 0.984 < lab.froude.value < 50.2 and not any("Froude number" in w for w in lab.warnings)
+
+
+#: The state at a time is interpolated through the closed-form trajectory's exact samples: measured within 1.1e-12
+#: of z_max (depth) and v0 (speed) against DOP853 at rtol 1e-13; the tolerance leaves room for the ODE's own error.
+STATE_RTOL = 1e-10
+
+
+@pytest.mark.parametrize(
+    "scene",
+    [
+        dict(probe="okubo2022_sphere", body="earth_lab", regolith="wet", speed="1.77 m/s"),
+        dict(probe="mascot"),
+        dict(probe="osiris_rex_tagsam"),
+        dict(probe="philae", bulk_strength="1 kPa"),
+    ],
+    ids=["lab", "mascot", "tagsam", "philae-bulk"],
+)
+def test_state_at_a_time_matches_an_ode(scene):
+    """predict --until: the depth and speed at a time after contact agree with an independent ODE integration of
+    the same law (the bulk resistance included), from the first percent of the penetration to its last."""
+    from scipy.integrate import solve_ivp
+
+    from touchdown.kernels.scaling import acceleration
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = touchdown.predict(**scene)
+    m, d1, k, g, v0 = result.kernel_inputs
+    terms = result.kernel_terms
+
+    def motion(_, y):
+        return [y[1], acceleration(m, d1, k, g, y[0], y[1], **terms)]
+
+    t_stop, z_max = float(result.t_stop.value), float(result.z_max.value)
+    for share in (0.01, 0.1, 0.3, 0.5, 0.8, 0.95, 0.99):
+        time = share * t_stop
+        ode = solve_ivp(motion, (0.0, time), [0.0, v0], method="DOP853", rtol=1e-13, atol=1e-15 * v0)
+        state = result.state_at(time)
+        assert state.moving
+        assert abs(state.depth.value - ode.y[0, -1]) < STATE_RTOL * z_max
+        assert abs(state.speed.value - ode.y[1, -1]) < STATE_RTOL * v0
+        expected = -acceleration(m, d1, k, g, ode.y[0, -1], ode.y[1, -1], **terms)
+        assert state.deceleration.value == pytest.approx(expected, rel=1e-8, abs=1e-10 * abs(g) + 1e-14)
+
+
+def test_until_after_the_stop_is_rest_and_the_api_takes_a_time():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        tag = touchdown.predict(probe="osiris_rex_tagsam", until="6 s")
+        late = touchdown.predict(probe="mascot", until="1 h")
+    assert tag.until.moving and 0.0 < tag.until.depth < tag.z_max and tag.until.speed.value > 0
+    assert tag.to_dict()["until"]["time"] == {"value": 6.0, "unit": "s"}
+    assert not late.until.moving and late.until.depth == late.z_max and late.until.speed.value == 0.0
+    assert "at t = 6 s" in tag.report() and "still moving" in tag.report()
+    with pytest.raises(InputError, match="`until` must be a time since contact >= 0"):
+        touchdown.predict(probe="mascot", until="-1 s")
+    with pytest.raises(QuantityFormatError, match="is not a time"):
+        touchdown.predict(probe="mascot", until="1 m")

@@ -68,6 +68,7 @@ def predict(
     k=None,
     samples: int = 0,
     seed: int | None = None,
+    until=None,
     model: str | Path | ModelConstants | None = None,
     gravity_model: str | None = None,
     gravity_exponent: float | None = None,
@@ -79,7 +80,9 @@ def predict(
     (MASCOT, its home body, the body's regolith analogue, the probe's nominal speed). ``catalogs`` are extra ECSV
     catalogues, ``model`` a model-constants TOML file (or a :class:`~touchdown.physics.ModelConstants`, e.g. under a
     drag law of your own: ``load_model().with_law(law)``), ``gravity_model`` and ``gravity_exponent`` its gravity scaling
-    (``bulk_strength`` alone implies the bulk-strength model). Domain and assumed-value warnings are issued as
+    (``bulk_strength`` alone implies the bulk-strength model). ``until`` (a time since contact, "6 s") adds the
+    state then, as ``result.until``: where a contact was cut before the stop. Domain and assumed-value warnings are
+    issued as
     :class:`~touchdown.exceptions.DomainWarning` and :class:`~touchdown.exceptions.AssumedValueWarning` and kept in
     the result's ``warnings``.
 
@@ -95,7 +98,8 @@ def predict(
     """
     scene = build_scene(load_catalog(catalogs), _request(locals(), contact_speed=speed))
     constants = load_model_with(model, gravity_model, gravity_exponent, bulk_strength)
-    return _predict(scene, constants, samples=samples, seed=seed)
+    cut = as_quantity(until, u.s, "`until`")
+    return _predict(scene, constants, samples=samples, seed=seed, until=None if cut is None else float(cut.to_value(u.s)))
 
 
 @_warns_at_caller

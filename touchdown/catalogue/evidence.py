@@ -40,6 +40,7 @@ REFERENCES = {
             "contact_speed": u.m / u.s,
             "penetration": u.m,
             "contact_duration": u.s,
+            "contact_cut": u.s,
             "rebound_speed": u.m / u.s,
             "surface_strength": u.Pa,
             "caveat": None,

@@ -6,9 +6,11 @@ import json
 from pathlib import Path
 from typing import Annotated
 
+import astropy.units as u
 import typer
 
 from ..catalogue import load_catalog
+from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_distinct, check_target, write_figure, write_text_atomically
 from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.predict import predict
@@ -28,6 +30,11 @@ def predict_command(
     ] = None,
     trajectory: Annotated[
         Path | None, typer.Option(help="Write the trajectory (time, depth, velocity, acceleration) as CSV here.")
+    ] = None,
+    until: Annotated[
+        str | None,
+        typer.Option(help="Also give the depth, speed and deceleration this long after contact, e.g. '6 s' (bare: s): "
+                     "where the contact was cut before the stop."),
     ] = None,
     model: so.Model = None,
     gravity_model: so.GravityModel = None,
@@ -54,6 +61,7 @@ def predict_command(
             "--catalog": catalog or None,
             "--samples": samples or None,
             "--json": as_json or None,
+            "--until": until,
         }
         ignored = [flag for flag, value in given.items() if value is not None]
         if ignored:
@@ -80,7 +88,8 @@ def predict_command(
             "--out is the output of --scenarios (batch); for one scene use --trajectory or --plot", param_hint="--out"
         )
     constants = so.load_model_with(model, gravity_model, gravity_exponent, scene.bulk_strength)
-    result = predict(build_scene(load_catalog(catalog or []), scene), constants, samples=samples, seed=seed)
+    cut = None if until is None else parse_quantity(until, u.s, "--until").value
+    result = predict(build_scene(load_catalog(catalog or []), scene), constants, samples=samples, seed=seed, until=cut)
     if plot is not None:
         from ..plots import plot_prediction
 

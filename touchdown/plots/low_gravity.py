@@ -54,10 +54,12 @@ def _touchdowns(table):
             row = mine[mine["option"] == option]
             if row.empty or not np.isfinite(row["z_max"].iloc[0] if "z_max" in row else np.nan):
                 continue
+            cut = np.isfinite(row["contact_cut"].iloc[0])  # a contact cut before the stop: its depth at the cut
+            depth = row["depth_at_cut"].iloc[0] if cut else row["z_max"].iloc[0]
             y = i + 0.18 * (j - 1)
             span = row["z_max_at_p_b_range"].iloc[0]
             ranged = isinstance(span, tuple)  # a law with a range of p_b
-            ax.plot(row["z_max"].iloc[0], y, _MARKERS[option], color=_COLOURS[option], ms=6,
+            ax.plot(depth, y, _MARKERS[option], color=_COLOURS[option], ms=6,
                     label=_LABELS[option] if event == events[0] or ranged else None)
             if ranged and np.all(np.isfinite(span)):
                 ax.plot(span, [y, y], "-", color=_COLOURS[option], lw=2)
@@ -67,6 +69,7 @@ def _touchdowns(table):
     ax.set_yticks(range(len(events)), events, fontsize=8)
     ax.invert_yaxis()
     ax.set_xscale("log")
-    ax.set(xlabel="penetration depth z_max [m] (bar: over the catalogue's bulk-strength range)",
+    ax.set(xlabel="penetration depth [m]: z_max, or the depth at the cut where the contact was cut "
+                  "(bar: z_max over the catalogue's bulk-strength range)",
            title="Real touchdowns: predicted depth under each option and observed")
     return fig

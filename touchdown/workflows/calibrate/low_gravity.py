@@ -22,6 +22,7 @@ from ...catalogue import Catalog
 from ...catalogue.evidence import read_reference
 from ...kernels import penetration
 from ...kernels.scaling import bearing_pressure, equivalent_density, froude_number
+from ...kernels.trajectory import sample_motion
 from ...physics.constants import ModelConstants
 from ...physics.drag import drag_parameters
 from ...physics.laws import MODEL_CASES, own_fields
@@ -269,6 +270,7 @@ def touchdown_table(catalog: Catalog, model: ModelConstants) -> pd.DataFrame:
         speed = _si(event["contact_speed"])
         gravity = float(body.gravity.quantity.si.value)
         observed = {"penetration": _si(event["penetration"]), "duration": _si(event["contact_duration"])}
+        cut = _si(event["contact_cut"])  # NaN: the contact ran to rest
         base = {"event": name, "body": body.name, "caveat": str(event["caveat"]), **{f"observed_{k}": v for k, v in observed.items()}}
         if not np.isfinite(speed) or regolith is None:
             reason = "contact speed not known" if not np.isfinite(speed) else "no regolith analogue"
@@ -287,7 +289,7 @@ def touchdown_table(catalog: Catalog, model: ModelConstants) -> pd.DataFrame:
             if bulk:  # and the ends of the catalogue's range of p_b, which are bounds
                 ends = (regolith.bulk_strength.low, regolith.bulk_strength.high)
                 pressures += [math.nan if end is None else float(end.si.value) for end in ends]
-            depths, times = [], []
+            depths, times, at_cut = [], [], (math.nan, math.nan)
             for pressure in pressures:
                 if bulk and not np.isfinite(pressure):
                     depths.append(math.nan)
@@ -297,6 +299,9 @@ def touchdown_table(catalog: Catalog, model: ModelConstants) -> pd.DataFrame:
                 result = penetration(mass, drag.d1, drag.k, gravity, speed, **terms)
                 depths.append(float(result.z_max))
                 times.append(float(result.t_stop))
+                if len(depths) == 1 and np.isfinite(cut):  # the state where the contact was cut, at the nominal p_b
+                    state = sample_motion(mass, drag.d1, drag.k, gravity, speed, np.array([cut]), **terms)
+                    at_cut = (float(state[0][0]), float(state[1][0]))
             rows.append(
                 base
                 | {
@@ -305,7 +310,11 @@ def touchdown_table(catalog: Catalog, model: ModelConstants) -> pd.DataFrame:
                     "density_ratio": float(equivalent_density(mass, diameter)) / values[1],
                     "z_max": depths[0],
                     "t_stop": times[0],
-                    "z_max_over_observed": depths[0] / observed["penetration"],
+                    "contact_cut": cut,
+                    "depth_at_cut": at_cut[0],
+                    "speed_at_cut": at_cut[1],
+                    # the depth to hold against the observed: the state at the cut where the contact was cut
+                    "z_max_over_observed": (at_cut[0] if np.isfinite(cut) else depths[0]) / observed["penetration"],
                     "bulk_strength": p_b if bulk else math.nan,
                     "z_max_at_p_b_range": (depths[2], depths[1]) if bulk else None,  # strongest bulk first: shallowest
                     "note": "",
@@ -354,6 +363,10 @@ class LowGravityValidation:
             for option in OPTIONS:
                 row = group[group["option"] == option].iloc[0]
                 text = row["note"] if row["note"] else f"{row['z_max']:.3g} / {row['t_stop']:.3g}"
+                if not row["note"] and np.isfinite(row.get("contact_cut", math.nan)):
+                    text += (f"; at the cut ({row['contact_cut']:.3g} s) z {row['depth_at_cut']:.3g}, still moving at "
+                             f"{row['speed_at_cut']:.2g} m/s" if row["speed_at_cut"] > 0 else
+                             f"; at rest before the cut ({row['contact_cut']:.3g} s)")
                 if isinstance(row.get("z_max_at_p_b_range"), tuple) and not row["note"]:  # a law with a p_b range
                     shallow, deep = row["z_max_at_p_b_range"]
                     text = f"p_b {row['bulk_strength']:.3g} Pa: {text} (z_max {shallow:.3g}-{deep:.3g} over the p_b range)"

@@ -1,9 +1,9 @@
 """Job: predict one scene (drag parameters, penetration, regimes, energy, warnings, Monte Carlo) or a batch file
 (:mod:`touchdown.workflows.predict.batch`, which needs pandas and is imported when used)."""
 
-from .prediction import Prediction, predict
+from .prediction import ContactState, Prediction, predict
 
-__all__ = ["BatchResult", "Prediction", "predict", "predict_scenarios", "read_scenarios"]
+__all__ = ["BatchResult", "ContactState", "Prediction", "predict", "predict_scenarios", "read_scenarios"]
 
 
 def __getattr__(name: str):

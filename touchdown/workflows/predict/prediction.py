@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import warnings as _warnings_module
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import astropy.units as u
 import numpy as np
 
 from ...exceptions import AssumedValueWarning, DomainWarning, InputError
-from ...kernels.trajectory import Trajectory, trajectory
+from ...kernels.trajectory import Trajectory, sample_motion, trajectory
 from ...physics.constants import ModelConstants
 from ...physics.laws import MODEL_CASES, DragLaw
 from ...physics.quantities import STANDARD_GRAVITY
@@ -30,6 +30,36 @@ _UNITS = {
     "pi_prime": u.one,
     "froude": u.one,
 }
+
+
+@dataclass(frozen=True)
+class ContactState:
+    """The probe's state at a time after contact (``predict --until``): where a contact was cut before the stop
+    (thrusters fired, an arm retracted), what the law says of it then."""
+
+    time: u.Quantity  #: since contact
+    depth: u.Quantity  #: below the contact point
+    speed: u.Quantity  #: downward; 0 at rest
+    deceleration: u.Quantity  #: upward (the drag less gravity); 0 at rest
+    moving: bool  #: the probe is still moving at ``time`` (the stop comes later)
+
+    def to_dict(self) -> dict:
+        """JSON-ready: each value as {"value", "unit"} in SI (an infinite time as null), and ``moving``."""
+
+        def q(x):
+            return {"value": _finite(x.si.value), "unit": x.si.unit.to_string()}
+
+        return {name: q(getattr(self, name)) for name in ("time", "depth", "speed", "deceleration")} | {
+            "moving": self.moving
+        }
+
+    def describe(self) -> str:
+        """One line: 'depth 0.31 m, speed 0.012 m/s, deceleration ... (still moving)'."""
+        state = "still moving: the stop comes later" if self.moving else "at rest: the probe stopped before"
+        return (
+            f"depth {self.depth.to_value(u.m):.4g} m, speed {self.speed.to_value(u.m / u.s):.4g} m/s, deceleration "
+            f"{self.deceleration.to_value(u.m / u.s**2):.4g} m/s2 ({state})"
+        )
 
 
 @dataclass(frozen=True)
@@ -61,6 +91,7 @@ class Prediction:
     model_cases: dict[str, dict[str, u.Quantity]] | None = None  # by gravity scaling: z_max, t_stop, peak
     model_robustness: str | None = None  # robust, sensitive or limited: how much the cases differ
     law: DragLaw = DragLaw()  # the model's drag law (its gravity scaling and extra terms)
+    until: ContactState | None = None  # the state at the time asked for (a contact cut before the stop)
 
     @property
     def kernel_inputs(self) -> tuple[float, float, float, float, float]:
@@ -90,6 +121,27 @@ class Prediction:
             "velocity": path.velocity * u.m / u.s,
             "acceleration": path.acceleration * u.m / u.s**2,
         }
+
+    def state_at(self, time: float) -> ContactState:
+        """The state ``time`` [s, SI float, >= 0] after contact: depth, speed and deceleration on the law's
+        trajectory (the closed-form samples of :func:`~touchdown.kernels.trajectory.trajectory`, interpolated by cubic
+        Hermite splines through their exact depth, speed and acceleration: docs/validation.md states the accuracy),
+        and rest at z_max after the stop. :class:`InputError` for a negative or NaN time, or a probe that never
+        stops."""
+        if not time >= 0:  # NaN too
+            raise InputError(f"`until` must be a time since contact >= 0, got {time:g} s")
+        if not np.isfinite(self.z_max.value):
+            raise InputError("the probe never stops (k = 0): the law has no trajectory to give a state on")
+        t_stop = float(self.t_stop.to_value(u.s))
+        moving = time < t_stop
+        if moving:
+            depth, velocity, acceleration = (
+                float(a[0]) for a in sample_motion(*self.kernel_inputs, np.array([time]), **self.kernel_terms)
+            )
+        else:
+            depth, velocity, acceleration = float(self.z_max.to_value(u.m)), 0.0, 0.0
+        deceleration = 0.0 - acceleration  # 0, not -0, at rest
+        return ContactState(time * u.s, depth * u.m, velocity * u.m / u.s, deceleration * u.m / u.s**2, moving)
 
     def trajectory_table(self, samples: int = 400):
         """The trajectory as a pandas DataFrame with unit headers ('time [s]', 'depth [m]', ...); an
@@ -124,6 +176,8 @@ class Prediction:
                 name: {quantity: q(value) for quantity, value in case.items()} for name, case in self.model_cases.items()
             }
             out["model_robustness"] = self.model_robustness
+        if self.until is not None:
+            out["until"] = self.until.to_dict()
         if self.percentiles is not None:
             out["percentiles"] = {
                 name: {**{k: _finite(v) for k, v in levels.items()}, "unit": _UNITS[name].si.to_string()}
@@ -158,6 +212,10 @@ class Prediction:
             f"  t_stop             {_fmt(self.t_stop, u.s)}",
             f"  peak deceleration  {_fmt(self.peak_deceleration, u.m / u.s**2)} ({self.peak_deceleration.to_value(u.m / u.s**2) / STANDARD_GRAVITY:.3g} g0) at {self.peak_location}",
         ]
+        if self.until is not None:
+            time = self.until.time.to_value(u.s)
+            label = f"at t = {time:.4g} s" if np.isfinite(time) else "long after contact"
+            lines.append(f"  {label:<19s}{self.until.describe()}")
         if self.energy_shares:
             s = self.energy_shares
             lines.append(
@@ -283,14 +341,19 @@ def _warnings(scene: Scene, model: ModelConstants, row: dict) -> list[str]:
     return out
 
 
-def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | None = None) -> Prediction:
+def predict(
+    scene: Scene, model: ModelConstants, samples: int = 0, seed: int | None = None, until: float | None = None
+) -> Prediction:
     """Predict the penetration of ``scene`` with ``model``; with ``samples`` > 0 add Monte Carlo percentiles.
 
     The Monte Carlo draws the catalogue uncertainties of friction, bulk density and grain strength, the body's
     gravity range, and the model constants C, alpha, R and the d1 factor (normal within their one-sigma spreads,
-    truncated positive). ``seed`` makes it repeatable.
+    truncated positive). ``seed`` makes it repeatable. ``until`` [s since contact] adds the state at that time
+    (:meth:`Prediction.state_at`): where a contact was cut before the stop, the state to compare with what was seen.
     """
     check_draws(samples, seed)
+    if until is not None and not until >= 0:  # checked before any work
+        raise InputError(f"`until` must be a time since contact >= 0, got {until:g} s")
     row = {name: value[()] for name, value in _evaluate(scene, model, cases=True).items()}  # 0-d arrays to scalars
     d1, k, z_max, t_stop, peak = (float(row[n]) for n in ("d1", "k", "z_max", "t_stop", "peak_deceleration"))
     froude, stops = float(row["froude"]), bool(row["stops"])
@@ -338,7 +401,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
     def opt(name, unit):
         return None if given else float(row[name]) * unit
 
-    return Prediction(
+    result = Prediction(
         scene=scene,
         model=model.label,
         d1=d1 * u.m,
@@ -365,6 +428,7 @@ def predict(scene: Scene, model: ModelConstants, samples: int = 0, seed: int | N
         model_robustness=robustness,
         law=model.law,
     )
+    return result if until is None else replace(result, until=result.state_at(float(until)))
 
 
 def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | None) -> dict[str, dict[str, float]]:
