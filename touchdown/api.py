@@ -18,6 +18,7 @@ from .catalogue import load_catalog
 from .physics import ModelConstants
 from .physics.constants import load_model_with
 from .physics.quantities import as_quantity
+from .workflows.common.hops import choose_restitution
 from .workflows.common.scene import SceneRequest, build_scene
 from .workflows.dem import DemResult
 from .workflows.dem import dem as _dem
@@ -69,6 +70,7 @@ def predict(
     samples: int = 0,
     seed: int | None = None,
     until=None,
+    restitution=None,
     model: str | Path | ModelConstants | None = None,
     gravity_model: str | None = None,
     gravity_exponent: float | None = None,
@@ -81,8 +83,9 @@ def predict(
     catalogues, ``model`` a model-constants TOML file (or a :class:`~touchdown.physics.ModelConstants`, e.g. under a
     drag law of your own: ``load_model().with_law(law)``), ``gravity_model`` and ``gravity_exponent`` its gravity scaling
     (``bulk_strength`` alone implies the bulk-strength model). ``until`` (a time since contact, "6 s") adds the
-    state then, as ``result.until``: where a contact was cut before the stop. Domain and assumed-value warnings are
-    issued as
+    state then, as ``result.until``: where a contact was cut before the stop. ``restitution`` (e_n: 0.33,
+    "0.33 +- 0.05", or a case of ``touchdown catalog list restitution``) adds the rebound and the contacts to rest,
+    as ``result.hops``. Domain and assumed-value warnings are issued as
     :class:`~touchdown.exceptions.DomainWarning` and :class:`~touchdown.exceptions.AssumedValueWarning` and kept in
     the result's ``warnings``.
 
@@ -99,7 +102,8 @@ def predict(
     scene = build_scene(load_catalog(catalogs), _request(locals(), contact_speed=speed))
     constants = load_model_with(model, gravity_model, gravity_exponent, bulk_strength)
     cut = as_quantity(until, u.s, "`until`")
-    return _predict(scene, constants, samples=samples, seed=seed, until=None if cut is None else float(cut.to_value(u.s)))
+    return _predict(scene, constants, samples=samples, seed=seed, until=None if cut is None else float(cut.to_value(u.s)),
+                    restitution=choose_restitution(restitution))
 
 
 @_warns_at_caller

@@ -1,8 +1,10 @@
 """The reference tables a low-gravity model is held against: what experiments and simulations report about how
-impact drag changes with gravity (``evidence``), and real touchdowns of probes and spacecraft (``touchdowns``).
+impact drag changes with gravity (``evidence``), real touchdowns of probes and spacecraft (``touchdowns``), and
+measured and simulated rebounds (``restitution``, the coefficients a rebound model may be given by name).
 
 Read on demand from ``catalogs/experiments/`` (ECSV with units, a status and a source per value), checked for the
-columns and units they must have. They enter no scene: they are bounds and trends, never fitting targets.
+columns and units they must have. They are bounds and trends, never fitting targets; only a restitution case named
+by the user enters a scene (as its e_n).
 """
 
 from __future__ import annotations
@@ -47,11 +49,27 @@ REFERENCES = {
             "sources": None,
         },
     ),
+    "restitution": (
+        "restitution.ecsv",
+        {
+            "case": None,
+            "kind": None,
+            "gravity_min": u.m / u.s**2,
+            "gravity_max": u.m / u.s**2,
+            "speed_min": u.m / u.s,
+            "speed_max": u.m / u.s,
+            "restitution": u.one,
+            "restitution_error": u.one,
+            "status": None,
+            "source": None,
+        },
+    ),
 }
 #: The columns a listing shows of each table.
 LISTED = {
     "evidence": ("study", "kind", "gravity_min", "gravity_max", "speed_min", "speed_max", "status"),
     "touchdowns": ("event", "body", "mass", "contact_speed", "penetration", "contact_duration", "surface_strength"),
+    "restitution": ("case", "kind", "gravity_max", "speed_max", "restitution", "restitution_error", "status"),
 }
 
 

@@ -38,7 +38,7 @@ def list_command(
         str | None,
         typer.Argument(
             help="regolith, bodies or probes (default: all three); or the reference tables evidence (low-gravity "
-            "studies) and touchdowns (real contacts)."
+            "studies), touchdowns (real contacts) and restitution (measured rebounds)."
         ),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,

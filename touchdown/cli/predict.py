@@ -12,6 +12,7 @@ import typer
 from ..catalogue import load_catalog
 from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_distinct, check_target, write_figure, write_text_atomically
+from ..workflows.common.hops import choose_restitution
 from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.predict import predict
 from . import scene_options as so
@@ -36,6 +37,12 @@ def predict_command(
         typer.Option(help="Also give the depth, speed and deceleration this long after contact, e.g. '6 s' (bare: s): "
                      "where the contact was cut before the stop."),
     ] = None,
+    restitution: Annotated[
+        str | None,
+        typer.Option(help="Rebound after the stop: e_n as '0.33' or '0.33 +- 0.05', or a case of `touchdown catalog "
+                     "list restitution` (default: none, the seed's law)."),
+    ] = None,
+    hops: Annotated[bool, typer.Option("--hops", help="List every contact of the rebound sequence.")] = False,
     model: so.Model = None,
     gravity_model: so.GravityModel = None,
     gravity_exponent: so.GravityExponent = None,
@@ -62,6 +69,8 @@ def predict_command(
             "--samples": samples or None,
             "--json": as_json or None,
             "--until": until,
+            "--restitution": restitution,
+            "--hops": hops or None,
         }
         ignored = [flag for flag, value in given.items() if value is not None]
         if ignored:
@@ -89,7 +98,10 @@ def predict_command(
         )
     constants = so.load_model_with(model, gravity_model, gravity_exponent, scene.bulk_strength)
     cut = None if until is None else parse_quantity(until, u.s, "--until").value
-    result = predict(build_scene(load_catalog(catalog or []), scene), constants, samples=samples, seed=seed, until=cut)
+    if hops and restitution is None:
+        raise typer.BadParameter("--hops lists the contacts of a rebound: give --restitution", param_hint="--hops")
+    result = predict(build_scene(load_catalog(catalog or []), scene), constants, samples=samples, seed=seed, until=cut,
+                     restitution=choose_restitution(restitution))
     if plot is not None:
         from ..plots import plot_prediction
 
@@ -97,3 +109,5 @@ def predict_command(
     if trajectory is not None:
         write_text_atomically(trajectory, result.trajectory_table().to_csv(index=False), force)
     typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())
+    if hops and not as_json and result.hops is not None:
+        typer.echo(result.hops_table())

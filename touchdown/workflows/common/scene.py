@@ -40,6 +40,8 @@ class Scene:
     k: float | None = None  # kg/s2, override
     grain_size: float | None = None  # m, smallest typical grain
     layer_thickness: float | None = None  # m
+    escape_speed: float | None = None  # m/s, the body's (whether a rebound escapes)
+    body_radius: float | None = None  # m, the body's (whether a hop is small against it)
     spreads: dict[str, Spread] = field(default_factory=dict)
     labels: dict[str, str] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
@@ -234,6 +236,10 @@ def build_scene(
                     notes.append(f"regolith {entry.name}: {key} is an assumption")
     kinds = {"probe": "probes", "body": "bodies", "regolith": "regolith"}
     notes += [n for key, kind in kinds.items() if key in labels and (n := catalog.replaced_note(kind, labels[key]))]
+    escape = radius = None
+    if body_entry is not None:
+        escape = None if body_entry.escape_speed is None else float(body_entry.escape_speed.si.value)
+        radius = None if body_entry.radius is None else float(body_entry.radius.quantity.si.value)
     return Scene(
         mass=mass_si,
         diameter=diameter_si,
@@ -244,6 +250,8 @@ def build_scene(
         k=k_si,
         grain_size=grain_size,
         layer_thickness=layer,
+        escape_speed=escape,
+        body_radius=radius,
         spreads=spreads,
         labels=labels,
         notes=tuple(notes),

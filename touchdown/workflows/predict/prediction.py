@@ -13,7 +13,9 @@ from ...kernels.trajectory import Trajectory, sample_motion, trajectory
 from ...physics.constants import ModelConstants
 from ...physics.laws import MODEL_CASES, DragLaw
 from ...physics.quantities import STANDARD_GRAVITY
+from ...physics.rebound import NO_REBOUND, Restitution
 from ...physics.validation import require_finite
+from ..common.hops import Hops, hop_sequence, sampled_hops
 from ..common.montecarlo import check_draws, draw, law_draws, percentiles
 from ..common.rows import evaluate_scenes
 from ..common.scene import Scene, Spread
@@ -92,6 +94,8 @@ class Prediction:
     model_robustness: str | None = None  # robust, sensitive or limited: how much the cases differ
     law: DragLaw = DragLaw()  # the model's drag law (its gravity scaling and extra terms)
     until: ContactState | None = None  # the state at the time asked for (a contact cut before the stop)
+    hops: Hops | None = None  # the rebound and the contacts after it (with a restitution)
+    rebound_percentiles: dict | None = None  # Monte Carlo of the rebound: percentiles and the escape probability
 
     @property
     def kernel_inputs(self) -> tuple[float, float, float, float, float]:
@@ -121,6 +125,18 @@ class Prediction:
             "velocity": path.velocity * u.m / u.s,
             "acceleration": path.acceleration * u.m / u.s**2,
         }
+
+    def hops_table(self) -> str:
+        """The rebound sequence, one line per contact: speed in, z_max, t_stop, and the hop after it."""
+        if self.hops is None:
+            return ""
+        h = self.hops
+        lines = ["  contact  speed in [m/s]  z_max [m]   t_stop [s]  exit [m/s]  hop [s]     height [m]"]
+        for i in range(h.contacts):
+            hop = (f"{h.exit_speeds[i]:<11.4g} {h.hop_times[i]:<11.4g} {h.hop_heights[i]:<.4g}"
+                   if i < h.exit_speeds.size else "stays")
+            lines.append(f"  {i + 1:<8d} {h.contact_speeds[i]:<15.4g} {h.depths[i]:<11.4g} {h.contact_times[i]:<11.4g} {hop}")
+        return "\n".join(lines)
 
     def state_at(self, time: float) -> ContactState:
         """The state ``time`` [s, SI float, >= 0] after contact: depth, speed and deceleration on the law's
@@ -178,6 +194,10 @@ class Prediction:
             out["model_robustness"] = self.model_robustness
         if self.until is not None:
             out["until"] = self.until.to_dict()
+        if self.hops is not None:
+            out["rebound"] = self.hops.to_dict() | (
+                {"percentiles": self.rebound_percentiles} if self.rebound_percentiles is not None else {}
+            )
         if self.percentiles is not None:
             out["percentiles"] = {
                 name: {**{k: _finite(v) for k, v in levels.items()}, "unit": _UNITS[name].si.to_string()}
@@ -216,6 +236,8 @@ class Prediction:
             time = self.until.time.to_value(u.s)
             label = f"at t = {time:.4g} s" if np.isfinite(time) else "long after contact"
             lines.append(f"  {label:<19s}{self.until.describe()}")
+        if self.hops is not None:
+            lines += _rebound_lines(self.hops, self.rebound_percentiles)
         if self.energy_shares:
             s = self.energy_shares
             lines.append(
@@ -237,6 +259,39 @@ class Prediction:
         for warning in self.warnings:
             lines.append(f"  warning: {warning}")
         return "\n".join(lines)
+
+
+def _rebound_lines(hops: Hops, sampled: dict | None) -> list[str]:
+    """The report's lines on the rebound and the contacts after it."""
+    exit_speed = hops.first_exit_speed
+    first = (
+        f"leaves at {exit_speed:.3g} m/s, hop {_duration(hops.hop_times[0])} up to {hops.hop_heights[0]:.3g} m"
+        if exit_speed > 0
+        else "stays in its first crater"
+    )
+    lines = [
+        f"  rebound            {hops.restitution.describe()}",
+        f"  after the stop     {first}; {hops.contacts} contact(s), "
+        f"{'settles after ' + _duration(hops.settle_time) if np.isfinite(hops.settle_time) else 'never settles'}; "
+        f"{hops.ends}",
+    ]
+    if sampled is not None:
+        p = sampled["settle_time"]
+        which = " of the draws that stay" if sampled["escape_probability"] > 0 else ""
+        settles = (f"settle time{which} {_duration(p['p5'])} / {_duration(p['p50'])} / {_duration(p['p95'])} "
+                   "(5 / 50 / 95 %)" if np.isfinite(p["p50"]) else "no draw settles")
+        lines.append(f"    Monte Carlo      escape probability {sampled['escape_probability']:.3g}; {settles}")
+    return lines
+
+
+def _duration(seconds) -> str:
+    """A duration in s, min or h as it reads best ('never' when infinite)."""
+    seconds = float(seconds)
+    if not np.isfinite(seconds):
+        return "never"
+    if seconds < 120:
+        return f"{seconds:.3g} s"
+    return f"{seconds / 60:.3g} min" if seconds < 7200 else f"{seconds / 3600:.3g} h"
 
 
 #: How the report names each gravity scaling of the model cases, and what each robustness level says.
@@ -282,6 +337,9 @@ def _evaluate(
         **(values | draws),
     )
 
+
+#: Draws of e_n are held below this (e_n = 1 never settles).
+REBOUND_MAX = 0.999
 
 _DOMAIN_LABELS = {
     "strength_number": ("Pi'", "", "pi_prime"),
@@ -342,7 +400,12 @@ def _warnings(scene: Scene, model: ModelConstants, row: dict) -> list[str]:
 
 
 def predict(
-    scene: Scene, model: ModelConstants, samples: int = 0, seed: int | None = None, until: float | None = None
+    scene: Scene,
+    model: ModelConstants,
+    samples: int = 0,
+    seed: int | None = None,
+    until: float | None = None,
+    restitution: Restitution = NO_REBOUND,
 ) -> Prediction:
     """Predict the penetration of ``scene`` with ``model``; with ``samples`` > 0 add Monte Carlo percentiles.
 
@@ -350,6 +413,9 @@ def predict(
     gravity range, and the model constants C, alpha, R and the d1 factor (normal within their one-sigma spreads,
     truncated positive). ``seed`` makes it repeatable. ``until`` [s since contact] adds the state at that time
     (:meth:`Prediction.state_at`): where a contact was cut before the stop, the state to compare with what was seen.
+    ``restitution`` (a :class:`~touchdown.physics.rebound.Restitution` above 0) adds the rebound and the contacts
+    after it (:func:`~touchdown.workflows.common.hops.hop_sequence`; with ``samples``, e_n drawn within its spread
+    too: the escape probability and the settle time's percentiles). The default, no rebound, is the seed's law.
     """
     check_draws(samples, seed)
     if until is not None and not until >= 0:  # checked before any work
@@ -390,13 +456,16 @@ def predict(
         }
         robustness = ROBUSTNESS[int(row["model_robustness"])]
     messages = _warnings(scene, model, row)
+    hops = hop_sequence(scene, model, restitution) if restitution.rebounds else None
+    if hops is not None:
+        messages += list(hops.notes)
     for message in messages:
         category = AssumedValueWarning if message in scene.notes else DomainWarning
         _warnings_module.warn(message, category, stacklevel=2)
 
-    table = None
+    table = rebound = None
     if samples > 0:
-        table = _monte_carlo(scene, model, samples, seed)
+        table, rebound = _monte_carlo(scene, model, samples, seed, restitution if hops is not None else None)
 
     def opt(name, unit):
         return None if given else float(row[name]) * unit
@@ -427,11 +496,14 @@ def predict(
         model_cases=model_cases,
         model_robustness=robustness,
         law=model.law,
+        hops=hops,
+        rebound_percentiles=rebound,
     )
     return result if until is None else replace(result, until=result.state_at(float(until)))
 
 
-def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | None) -> dict[str, dict[str, float]]:
+def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | None, restitution=None):
+    """Percentiles of the drawn scenes (and, with a ``restitution``, of their rebounds: e_n drawn last)."""
     rng = np.random.default_rng(seed)
     spreads = scene.spreads
     draws = {"gravity": draw(rng, scene.gravity, spreads.get("gravity"), samples)}
@@ -446,4 +518,12 @@ def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | 
         }
     constants |= law_draws(rng, model.law, samples)  # last, so a law without a spread draws what it always drew
     rows = _evaluate(scene, model, constants=constants, energy=False, flags=False, **draws)
-    return {name: percentiles(np.asarray(rows[name])) for name in ("z_max", "t_stop", "peak_deceleration", "d1", "k")}
+    table = {name: percentiles(np.asarray(rows[name])) for name in ("z_max", "t_stop", "peak_deceleration", "d1", "k")}
+    if restitution is None:
+        return table, None
+    spread = Spread(sigma=restitution.sigma) if restitution.sigma > 0 else None
+    e = np.clip(draw(rng, restitution.value, spread, samples, positive=False), 0.0, REBOUND_MAX)  # last: the rest as before
+    hops = sampled_hops(scene, model, e, draws, constants)
+    rebound = {name: percentiles(hops[name]) for name in ("first_exit_speed", "settle_time", "contacts")}
+    rebound["escape_probability"] = float(np.mean(hops["escapes"]))  # settle_time's percentiles: of the draws that stay
+    return table, rebound

@@ -1,0 +1,108 @@
+"""After the stop (issue 24): the restitution catalogue and option, the first exit, the hops to rest, escape, and
+e_n = 0 giving exactly the seed's answers."""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import touchdown
+from touchdown.catalogue.evidence import read_reference
+from touchdown.exceptions import InputError
+from touchdown.kernels.ballistic import hop_height, hop_time, leaves_crater
+from touchdown.physics import load_model
+from touchdown.physics.rebound import NO_REBOUND, Restitution, parse_restitution
+from touchdown.workflows.common.hops import choose_restitution, hop_sequence
+
+
+def _predict(**kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return touchdown.predict(**kwargs)
+
+
+def test_the_restitution_catalogue_holds_its_sources():
+    table = read_reference("restitution")
+    given = {str(c): float(e) for c, e in zip(table["case"], table["restitution"], strict=True) if np.isfinite(e)}
+    assert given == {"philae_td1_agilkia": 0.33, "osiris_rex_tag": 0.0, "collide_dust": 0.05, "murdoch2017": 0.0,
+                     "durda2011": 0.83}
+    assert all(str(s).strip() for s in table["source"]) and all(str(s).strip() for s in table["status"])
+    durda = choose_restitution("durda2011")
+    assert (durda.value, durda.sigma) == (0.83, 0.06) and "Durda" in durda.source
+
+
+def test_no_rebound_is_the_seed_law_exactly():
+    plain = _predict(probe="philae", samples=200, seed=1)
+    zero = _predict(probe="philae", samples=200, seed=1, restitution=0)
+    assert zero.hops is None and zero.to_dict() == plain.to_dict() and zero.report() == plain.report()
+    stays = _predict(probe="philae", restitution=choose_restitution("osiris_rex_tag"))
+    assert stays.hops is None
+
+
+def test_the_first_exit_and_the_hop_follow_the_formulas():
+    result = _predict(probe="philae", restitution="0.33")
+    hops, g, v0 = result.hops, result.scene.gravity, result.scene.contact_speed
+    assert hops.first_exit_speed == pytest.approx(0.33 * v0, rel=1e-15)
+    assert hops.hop_times[0] == pytest.approx(2 * 0.33 * v0 / g, rel=1e-15)
+    assert hops.hop_heights[0] == pytest.approx((0.33 * v0) ** 2 / (2 * g), rel=1e-15)
+    assert hops.depths[0] == result.z_max.value and hops.contact_times[0] == result.t_stop.value
+    # each contact lands at the speed the last left with, and the last one cannot leave its crater
+    assert np.allclose(hops.contact_speeds[1:], 0.33 * hops.contact_speeds[:-1], rtol=1e-15)
+    assert not leaves_crater(0.33 * hops.contact_speeds[-1], g, hops.depths[-1])
+    assert np.all(leaves_crater(hops.exit_speeds, g, hops.depths[:-1]))
+    total = np.sum(hops.contact_times) + np.sum(hop_time(hops.exit_speeds, g))
+    assert hops.settle_time == pytest.approx(total, rel=1e-15) and hops.escapes is False
+    assert result.to_dict()["rebound"]["contacts"] == hops.contacts
+
+
+def test_each_contact_is_the_law_at_its_own_speed():
+    result = _predict(probe="mascot", restitution=0.8)
+    second = _predict(probe="mascot", speed=f"{float(result.hops.contact_speeds[1])!r} m/s")
+    assert result.hops.depths[1] == pytest.approx(second.z_max.value, rel=1e-14)
+    assert result.hops.contact_times[1] == pytest.approx(second.t_stop.value, rel=1e-14)
+
+
+def test_an_exit_beyond_the_escape_speed_escapes():
+    # Ryugu's escape speed is about 0.37 m/s: a 1 m/s contact rebounding at 0.5 leaves it for good
+    result = _predict(probe="mascot", speed="1 m/s", restitution=0.5)
+    assert result.hops.escapes is True and result.hops.contacts == 1
+    assert np.isinf(result.hops.settle_time) and "escapes" in result.hops.ends
+    sampled = _predict(probe="mascot", speed="0.5 m/s", restitution="0.74 +- 0.1", samples=2000, seed=3)
+    share = sampled.rebound_percentiles["escape_probability"]
+    assert 0.3 < share < 0.7  # e_n v0 >= 0.37 m/s for e_n >= 0.74: about half the draws
+    assert sampled.to_dict()["rebound"]["percentiles"]["escape_probability"] == share
+
+
+def test_the_monte_carlo_of_a_fixed_restitution_is_its_sequence():
+    fixed = _predict(probe="philae", restitution="0.33", samples=50, seed=4)
+    p = fixed.rebound_percentiles
+    assert p["escape_probability"] == 0.0 and p["first_exit_speed"]["p50"] == pytest.approx(0.33, rel=1e-12)
+    spread = _predict(probe="philae", restitution="0.33 +- 0.1", samples=400, seed=4).rebound_percentiles
+    assert spread["settle_time"]["p95"] > spread["settle_time"]["p5"]
+
+
+def test_bad_restitutions_are_refused_with_the_cases_named():
+    for bad in ("1", "1.5", "-0.1", "nan", "inf", "0.5 +- -1", "0.5 +- inf"):
+        with pytest.raises(InputError, match="`restitution`"):
+            choose_restitution(bad)
+    with pytest.raises(InputError, match="cases with an e_n: collide_dust"):
+        choose_restitution("brisset2018")  # in the catalogue, without a value in our copy
+    with pytest.raises(InputError, match="not a number nor a case"):
+        choose_restitution("bouncy")
+    with pytest.raises(InputError, match="must be a number"):
+        choose_restitution(True)
+    with pytest.raises(InputError, match="gravity must be > 0"):  # refused with the scene
+        _predict(gravity="0 m/s2", mass="1 kg", diameter="0.1 m", regolith="ryugu", speed="0.1 m/s", restitution=0.5)
+    scene = replace(_predict(probe="mascot").scene, gravity=0.0)  # and by the sequence itself, given such a scene
+    with pytest.raises(InputError, match="zero gravity"):
+        hop_sequence(scene, load_model(), Restitution(0.5))
+    assert parse_restitution("0.3 +/- 0.02") == Restitution(0.3, 0.02, "given") and parse_restitution("philae") is None
+    assert choose_restitution(None) is NO_REBOUND
+
+
+def test_the_ballistic_formulas():
+    assert hop_time(1.0, 0.5) == 4.0 and hop_height(1.0, 0.5) == 1.0
+    assert bool(leaves_crater(1.0, 0.5, 0.99)) and not bool(leaves_crater(1.0, 0.5, 1.0))

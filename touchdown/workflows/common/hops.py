@@ -1,0 +1,229 @@
+"""After the stop: the rebound, the flight, the next contact, to rest in a crater or to escape (docs/model.md, After
+the stop). Head-on on level ground, without spin; each contact is the drag law's penetration at its own speed."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...catalogue.evidence import read_reference
+from ...exceptions import ConvergenceError, InputError
+from ...kernels.ballistic import hop_height, hop_time, leaves_crater
+from ...physics.constants import ModelConstants
+from ...physics.rebound import NO_REBOUND, Restitution, parse_restitution
+from .rows import evaluate_scenes
+from .scene import Scene
+
+#: Contacts evaluated at a time (vectorized), and the most a sequence may take before it is refused: at e_n = 0.999
+#: a 1 m/s contact settles after about 9,000.
+CONTACT_BLOCK = 256
+MAX_CONTACTS = 100_000
+#: A hop higher than this share of the body's radius is warned: uniform gravity no longer describes its flight.
+HOP_RADIUS_SHARE = 0.01
+
+
+@dataclass(frozen=True)
+class Hops:
+    """The sequence of contacts of one scene under a restitution: each contact's speed in, depth and duration, each
+    hop's exit speed, time and height (SI arrays), how it ends, and its totals."""
+
+    restitution: Restitution
+    contact_speeds: np.ndarray  #: [m/s] speed at each contact, the first the scene's
+    depths: np.ndarray  #: [m] z_max of each contact
+    contact_times: np.ndarray  #: [s] t_stop of each contact
+    exit_speeds: np.ndarray  #: [m/s] speed leaving the surface after each contact that leaves it
+    hop_times: np.ndarray  #: [s] flight after each such contact (inf for an escape)
+    hop_heights: np.ndarray  #: [m] apex of each flight (inf for an escape)
+    escapes: bool | None  #: the first exit reaches the escape speed (None: the body's escape speed is not known)
+    escape_speed: float | None  #: [m/s]
+    ends: str  #: how the sequence ends, in words
+    notes: tuple[str, ...] = ()
+
+    @property
+    def contacts(self) -> int:
+        """The number of contacts, the first included."""
+        return int(self.contact_speeds.size)
+
+    @property
+    def first_exit_speed(self) -> float:
+        """[m/s] e_n times the contact speed: the speed the first contact returns (0 if it stays in its crater)."""
+        return float(self.exit_speeds[0]) if self.exit_speeds.size else 0.0
+
+    @property
+    def settle_time(self) -> float:
+        """[s] from the first contact to rest: every contact's stopping time and every flight (inf if it escapes or
+        never stops)."""
+        return float(np.sum(self.contact_times) + np.sum(self.hop_times))
+
+    def to_dict(self) -> dict:
+        def q(value, unit):
+            value = float(value)
+            return {"value": value if math.isfinite(value) else None, "unit": unit}
+
+        return {
+            "restitution": {"value": self.restitution.value, "sigma": self.restitution.sigma,
+                            "source": self.restitution.source},
+            "contacts": self.contacts,
+            "first_exit_speed": q(self.first_exit_speed, "m / s"),
+            "first_hop_time": q(self.hop_times[0] if self.hop_times.size else 0.0, "s"),
+            "first_hop_height": q(self.hop_heights[0] if self.hop_heights.size else 0.0, "m"),
+            "settle_time": q(self.settle_time, "s"),
+            "escapes": self.escapes,
+            "escape_speed": None if self.escape_speed is None else q(self.escape_speed, "m / s"),
+            "ends": self.ends,
+            "sequence": [
+                {
+                    "speed_in": q(v, "m / s"),
+                    "z_max": q(z, "m"),
+                    "t_stop": q(t, "s"),
+                    **({"exit_speed": q(self.exit_speeds[i], "m / s"), "hop_time": q(self.hop_times[i], "s"),
+                        "hop_height": q(self.hop_heights[i], "m")} if i < self.exit_speeds.size else {}),
+                }
+                for i, (v, z, t) in enumerate(zip(self.contact_speeds, self.depths, self.contact_times, strict=True))
+            ],
+        }
+
+
+def choose_restitution(option: str | float | Restitution | None) -> Restitution:
+    """The restitution a user asked for: None (no rebound), a :class:`~touchdown.physics.rebound.Restitution`, a
+    number, a text '0.33' or '0.33 +- 0.05', or a case of the restitution catalogue that gives an e_n
+    (``touchdown catalog list restitution``). :class:`InputError` names the cases when the text is none of these."""
+    if option is None:
+        return NO_REBOUND
+    if isinstance(option, Restitution):
+        return option
+    if isinstance(option, bool) or not isinstance(option, (str, int, float)):
+        raise InputError(f"`restitution` must be a number, 'e +- sigma' or a catalogue case, got {type(option).__name__}")
+    parsed = parse_restitution(str(option))
+    if parsed is not None:
+        return parsed
+    table = read_reference("restitution")
+    cases = {str(name).lower(): i for i, name in enumerate(table["case"])}
+    given = {str(name) for name, value in zip(table["case"], table["restitution"], strict=True) if np.isfinite(value)}
+    key = str(option).strip().lower()
+    if key not in cases:
+        raise InputError(f"`restitution` '{option}' is not a number nor a case of the restitution catalogue "
+                         f"(cases with an e_n: {', '.join(sorted(given))})")
+    row = table[cases[key]]
+    value, error = float(row["restitution"]), float(row["restitution_error"])
+    if not np.isfinite(value):
+        raise InputError(f"`restitution` case '{option}' gives no e_n ({row['status']}: {row['note']}); cases with an "
+                         f"e_n: {', '.join(sorted(given))}")
+    return Restitution(value, error if np.isfinite(error) else 0.0, f"{row['case']}: {row['source']}")
+
+
+def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution) -> Hops:
+    """The contacts of ``scene`` under ``model`` and ``restitution`` (its nominal e_n), from the first to rest.
+
+    Each contact at speed v is the law's penetration at v (its own d1 and k); the probe leaves the surface at e_n v
+    if that lifts it out of its crater (:func:`~touchdown.kernels.ballistic.leaves_crater`), flies 2 e_n v / g and
+    lands at e_n v. The sequence ends in the first crater it cannot leave, or at an exit at or above the body's
+    escape speed. :class:`InputError` at zero gravity with a rebound (it never returns); :class:`ConvergenceError`
+    beyond :data:`MAX_CONTACTS` contacts."""
+    e, g = restitution.value, scene.gravity
+    if e > 0 and g == 0:
+        raise InputError("`restitution` at zero gravity: a rebound never returns (give a gravity > 0)")
+    speeds, depths, times = [], [], []
+    start = 0
+    while True:
+        block = scene.contact_speed * e ** np.arange(start, start + CONTACT_BLOCK, dtype=float)
+        row = _contacts(scene, model, block)
+        z, t = row["z_max"], row["t_stop"]
+        out = ~leaves_crater(e * block, g, np.where(row["stops"], z, np.inf))
+        escape = np.zeros(block.size, bool)
+        if scene.escape_speed is not None:
+            escape = e * block >= scene.escape_speed
+        last = np.flatnonzero(out | escape)
+        if last.size:
+            n = int(last[0]) + 1
+            speeds.append(block[:n])
+            depths.append(z[:n])
+            times.append(t[:n])
+            escaped = bool(escape[n - 1])
+            break
+        speeds.append(block), depths.append(z), times.append(t)
+        start += CONTACT_BLOCK
+        if start >= MAX_CONTACTS:
+            raise ConvergenceError(
+                f"the rebounds at e_n = {e:g} do not settle within {MAX_CONTACTS} contacts: give a smaller e_n"
+            )
+    speeds, depths, times = (np.concatenate(a) for a in (speeds, depths, times))
+    leaving = speeds[:-1] * e if not escaped else speeds * e
+    flights, heights = hop_time(leaving, g), hop_height(leaving, g)
+    if escaped:
+        flights[-1] = heights[-1] = np.inf
+        ends = f"escapes: the first exit at {leaving[-1]:.3g} m/s reaches the escape speed {scene.escape_speed:.3g} m/s"
+    elif not np.isfinite(times[-1]):
+        ends = "the first contact never stops (k = 0)"
+    else:
+        ends = f"settles in the crater of contact {speeds.size} (its rebound cannot lift it out)"
+    notes = []
+    if scene.escape_speed is None:
+        notes.append("the body's escape speed is not known: whether a rebound escapes is not checked")
+    if scene.body_radius is not None and heights.size and np.isfinite(heights[0]):
+        if heights[0] > HOP_RADIUS_SHARE * scene.body_radius:
+            notes.append(
+                f"the first hop rises {heights[0]:.3g} m, above {HOP_RADIUS_SHARE:.0%} of the body's radius "
+                f"{scene.body_radius:.3g} m: uniform gravity underestimates its flight"
+            )
+    escapes = True if escaped else (None if scene.escape_speed is None else False)
+    return Hops(restitution, speeds, depths, times, leaving, flights, heights, escapes, scene.escape_speed, ends,
+                tuple(notes))
+
+
+def _contacts(scene: Scene, model: ModelConstants, speeds: np.ndarray) -> dict[str, np.ndarray]:
+    """z_max, t_stop and whether it stops, of the scene's contact at each speed (the one row evaluation)."""
+    names = ("mass", "diameter", "gravity", "friction", "bulk_density", "grain_strength", "bulk_strength", "d1", "k")
+    return evaluate_scenes(
+        model, contact_speed=speeds, energy=False, flags=False, **{name: getattr(scene, name) for name in names}
+    )
+
+
+def sampled_hops(scene: Scene, model: ModelConstants, restitution_draws: np.ndarray, draws: dict,
+                 constants: dict | None = None) -> dict[str, np.ndarray]:
+    """Monte Carlo of the sequence: for each draw of e_n (``restitution_draws``) with its draws of the gravity and
+    the regolith (``draws``, arrays by field name) and of the model constants (``constants``), the contact count,
+    the first exit speed [m/s], the settle time [s] (inf for an escape) and whether it escapes, as arrays. The rule
+    is :func:`hop_sequence`'s, evaluated for every draw at once, a block of contacts at a time."""
+    e = np.asarray(restitution_draws, float)
+    n = e.size
+    fields = {name: getattr(scene, name) for name in ("mass", "diameter", "gravity", "friction", "bulk_density",
+                                                      "grain_strength", "bulk_strength", "d1", "k")}
+    per_draw = {name: np.broadcast_to(np.asarray(value, float), (n,)) for name, value in (draws | (constants or {})).items()}
+    gravity = per_draw.get("gravity", np.full(n, scene.gravity))
+    if np.any((e > 0) & (gravity == 0)):
+        raise InputError("`restitution` at zero gravity: a rebound never returns (give a gravity > 0)")
+    escape = np.inf if scene.escape_speed is None else scene.escape_speed
+    contacts, settle = np.zeros(n, int), np.zeros(n)
+    escapes, done = np.zeros(n, bool), np.zeros(n, bool)
+    start = 0
+    while not done.all():
+        if start >= MAX_CONTACTS:
+            raise ConvergenceError(f"some draws of e_n do not settle within {MAX_CONTACTS} contacts: narrow the spread")
+        live = np.flatnonzero(~done)
+        speeds = scene.contact_speed * e[live, None] ** np.arange(start, start + CONTACT_BLOCK, dtype=float)[None, :]
+        inputs = fields | {name: values[live, None] for name, values in per_draw.items() if name in fields}
+        row = evaluate_scenes(
+            model, contact_speed=speeds, energy=False, flags=False,
+            constants={name: values[live, None] for name, values in per_draw.items() if name not in fields},
+            **inputs,
+        )
+        g = gravity[live, None]
+        leaving = e[live, None] * speeds
+        away = leaving >= escape
+        stays = ~leaves_crater(leaving, g, np.where(row["stops"], row["z_max"], np.inf)) | away
+        ended = stays.any(axis=1)
+        last = np.where(ended, np.argmax(stays, axis=1), CONTACT_BLOCK - 1)
+        taken = np.arange(CONTACT_BLOCK)[None, :] <= last[:, None]
+        flights = np.where(taken & ~stays, hop_time(leaving, g), 0.0)  # a contact that stays has no flight after it
+        settle[live] += np.sum(np.where(taken, row["t_stop"], 0.0), axis=1) + np.sum(flights, axis=1)
+        contacts[live] += last + 1
+        escaped = ended & away[np.arange(live.size), last]
+        escapes[live[escaped]] = True
+        settle[live[escaped]] = np.inf
+        done[live[ended]] = True
+        start += CONTACT_BLOCK
+    first = np.where((contacts > 1) | escapes, e * scene.contact_speed, 0.0)  # 0: the first crater holds it
+    return {"contacts": contacts, "first_exit_speed": first, "settle_time": settle, "escapes": escapes}
