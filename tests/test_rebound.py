@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -106,3 +107,19 @@ def test_bad_restitutions_are_refused_with_the_cases_named():
 def test_the_ballistic_formulas():
     assert hop_time(1.0, 0.5) == 4.0 and hop_height(1.0, 0.5) == 1.0
     assert bool(leaves_crater(1.0, 0.5, 0.99)) and not bool(leaves_crater(1.0, 0.5, 1.0))
+
+
+def test_the_real_cases_table_says_what_docs_validation_says():
+    from touchdown.catalogue import load_catalog
+    from touchdown.workflows.calibrate.rebound_cases import rebound_markdown, rebound_validation
+
+    table = rebound_validation(load_catalog(), load_model())
+    row = table.set_index(["case", "option"])
+    assert row.loc[("MASCOT (Ryugu)", "philae_td1_agilkia"), "contacts"] == 3  # MASCOT: 663 s, 4 intermediate
+    assert 600 < row.loc[("MASCOT (Ryugu)", "philae_td1_agilkia"), "settle_time"] < 800
+    murdoch = table[table["case"].str.startswith("Murdoch")]
+    assert (murdoch[murdoch["option"] != "durda2011"]["contacts"] == 1).all()  # no rebounds, as they saw
+    assert (murdoch[murdoch["option"] == "durda2011"]["contacts"] > 1).any()  # rock on rock would rebound
+    assert (table[table["option"] == "none"]["contacts"] == 1).all()
+    text = rebound_markdown(table)
+    assert text in (Path(__file__).parents[1] / "docs" / "validation.md").read_text()  # the docs show this version's

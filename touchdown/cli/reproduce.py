@@ -13,6 +13,7 @@ from ..physics import load_model
 from ..plots.low_gravity import LOW_GRAVITY_FIGURES, plot_low_gravity
 from ..plots.reproduce import FIGURES, plot_reproduction
 from ..workflows.calibrate.low_gravity import low_gravity_validation
+from ..workflows.calibrate.rebound_cases import rebound_markdown, rebound_validation
 from ..workflows.calibrate.reproduce import reproduce
 from ..workflows.common.files import check_folder_target, write_figure, write_text_atomically
 from .app import app
@@ -29,8 +30,10 @@ def reproduce_command(
 ):
     """Regenerate the seed's Figures 5, 7, 8, its Table 2 comparison, and the low-gravity validation.
 
-    The low-gravity validation (lowg_*) is each study's trends and each real touchdown under each gravity option."""
-    tables = ("table.md", "table.csv", "lowg_trends.md", "lowg_trends.csv", "lowg_touchdowns.md", "lowg_touchdowns.csv")
+    The low-gravity validation (lowg_*) is each study's trends and each real touchdown under each gravity option;
+    rebound_cases is each real case under each restitution option."""
+    tables = ("table.md", "table.csv", "lowg_trends.md", "lowg_trends.csv", "lowg_touchdowns.md", "lowg_touchdowns.csv",
+              "rebound_cases.md", "rebound_cases.csv")
     check_folder_target(out, (*FIGURES, *LOW_GRAVITY_FIGURES, *tables), force)
     catalog, constants = load_catalog(), load_model(model)
     result = reproduce(catalog, constants, bootstrap=bootstrap, seed=seed)
@@ -44,6 +47,9 @@ def reproduce_command(
     write_text_atomically(out / "lowg_trends.csv", low_gravity.trends.to_csv(index=False), force)
     write_text_atomically(out / "lowg_touchdowns.md", low_gravity.touchdowns_markdown() + "\n", force)
     write_text_atomically(out / "lowg_touchdowns.csv", low_gravity.touchdowns.to_csv(index=False), force)
+    rebounds = rebound_validation(catalog, constants)
+    write_text_atomically(out / "rebound_cases.md", rebound_markdown(rebounds) + "\n", force)
+    write_text_atomically(out / "rebound_cases.csv", rebounds.to_csv(index=False), force)
     paths += [out / name for name in tables[2:]]
     summary = result.summary()
     files = [str(p) for p in paths] + [str(out / name) for name in tables[:2]]
@@ -62,6 +68,6 @@ def reproduce_command(
         f"  refit              cross-validated rms {summary['cross_validated_rms_log10']:.2f} in log10 (calibrate)",
         "  low gravity        trends met: "
         + ", ".join(f"{option} {agrees[option]} of {total[option]}" for option in ("lithostatic", "n0", "bulk_strength")),
-        "  (details: table.md, lowg_trends.md, lowg_touchdowns.md; --json for the numbers)",
+        "  (details: table.md, lowg_trends.md, lowg_touchdowns.md, rebound_cases.md; --json for the numbers)",
     ]
     typer.echo("\n".join(lines))

@@ -227,3 +227,16 @@ def sampled_hops(scene: Scene, model: ModelConstants, restitution_draws: np.ndar
         start += CONTACT_BLOCK
     first = np.where((contacts > 1) | escapes, e * scene.contact_speed, 0.0)  # 0: the first crater holds it
     return {"contacts": contacts, "first_exit_speed": first, "settle_time": settle, "escapes": escapes}
+
+
+def format_duration(seconds) -> str:
+    """A duration as it reads best: in s below 2 min, in min below 2 h, else in h; 'never' when infinite, '-' when
+    NaN (no such duration)."""
+    seconds = float(seconds)
+    if math.isnan(seconds):
+        return "-"
+    if not math.isfinite(seconds):
+        return "never"
+    if seconds < 120:
+        return f"{seconds:.3g} s"
+    return f"{seconds / 60:.3g} min" if seconds < 7200 else f"{seconds / 3600:.3g} h"

@@ -15,7 +15,7 @@ from ...physics.laws import MODEL_CASES, DragLaw
 from ...physics.quantities import STANDARD_GRAVITY
 from ...physics.rebound import NO_REBOUND, Restitution
 from ...physics.validation import require_finite
-from ..common.hops import Hops, hop_sequence, sampled_hops
+from ..common.hops import Hops, format_duration, hop_sequence, sampled_hops
 from ..common.montecarlo import check_draws, draw, law_draws, percentiles
 from ..common.rows import evaluate_scenes
 from ..common.scene import Scene, Spread
@@ -265,33 +265,23 @@ def _rebound_lines(hops: Hops, sampled: dict | None) -> list[str]:
     """The report's lines on the rebound and the contacts after it."""
     exit_speed = hops.first_exit_speed
     first = (
-        f"leaves at {exit_speed:.3g} m/s, hop {_duration(hops.hop_times[0])} up to {hops.hop_heights[0]:.3g} m"
+        f"leaves at {exit_speed:.3g} m/s, hop {format_duration(hops.hop_times[0])} up to {hops.hop_heights[0]:.3g} m"
         if exit_speed > 0
         else "stays in its first crater"
     )
     lines = [
         f"  rebound            {hops.restitution.describe()}",
         f"  after the stop     {first}; {hops.contacts} contact(s), "
-        f"{'settles after ' + _duration(hops.settle_time) if np.isfinite(hops.settle_time) else 'never settles'}; "
+        f"{'settles after ' + format_duration(hops.settle_time) if np.isfinite(hops.settle_time) else 'never settles'}; "
         f"{hops.ends}",
     ]
     if sampled is not None:
         p = sampled["settle_time"]
         which = " of the draws that stay" if sampled["escape_probability"] > 0 else ""
-        settles = (f"settle time{which} {_duration(p['p5'])} / {_duration(p['p50'])} / {_duration(p['p95'])} "
+        settles = (f"settle time{which} {format_duration(p['p5'])} / {format_duration(p['p50'])} / {format_duration(p['p95'])} "
                    "(5 / 50 / 95 %)" if np.isfinite(p["p50"]) else "no draw settles")
         lines.append(f"    Monte Carlo      escape probability {sampled['escape_probability']:.3g}; {settles}")
     return lines
-
-
-def _duration(seconds) -> str:
-    """A duration in s, min or h as it reads best ('never' when infinite)."""
-    seconds = float(seconds)
-    if not np.isfinite(seconds):
-        return "never"
-    if seconds < 120:
-        return f"{seconds:.3g} s"
-    return f"{seconds / 60:.3g} min" if seconds < 7200 else f"{seconds / 3600:.3g} h"
 
 
 #: How the report names each gravity scaling of the model cases, and what each robustness level says.
