@@ -77,6 +77,9 @@ CASES = [
     (["predict", "--restitution", "0", "--hops"], 0, "m = 10 kg"),  # no rebound: the seed's law, nothing listed
     (["predict", "--probe", "philae", "--restitution", "philae_td1_agilkia", "--hops"], 0, "settles in the crater"),
     (["predict", "--speed", "1 m/s", "--restitution", "0.5", "--json"], 0, "escapes: the first exit"),
+    (["trade", "--probe", "mascot", "--speed", "0.3 m/s", "--restitution", "bouncy"], 1, "not a number nor a case"),
+    (["trade", "--probe", "mascot", "--speed", "0.3 m/s", "--restitution", "1"], 1, "must be >= 0 and < 1"),
+    (["trade", "--probe", "mascot", "--speed", "1 m/s", "--restitution", "0.5", "--json"], 0, '"escapes": true'),
     (["predict", "--d1", "0.01", "--k", "-1"], 1, "k must be >= 0"),
     (["predict", "--d1", "0.01", "--k", "1e300"], 1, "k = 1e+300"),
     (["predict", "--d1", "-1 m", "--k", "1"], 1, "d1 must be > 0"),

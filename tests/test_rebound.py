@@ -123,3 +123,26 @@ def test_the_real_cases_table_says_what_docs_validation_says():
     assert (table[table["option"] == "none"]["contacts"] == 1).all()
     text = rebound_markdown(table)
     assert text in (Path(__file__).parents[1] / "docs" / "validation.md").read_text()  # the docs show this version's
+
+
+def test_trade_carries_the_rebound_as_predict_does(tmp_path):
+    speeds = "0.05, 0.3, 1 m/s"
+    table = touchdown.trade("mascot,philae", speed=speeds, restitution="0.33").table
+    for _, row in table.iterrows():
+        single = _predict(probe=row["probe"], speed=f"{row['contact_speed [m/s]']!r} m/s", restitution="0.33").hops
+        assert row["contacts"] == single.contacts and row["escapes"] == bool(single.escapes)
+        assert row["settle_time [s]"] == pytest.approx(single.settle_time, rel=1e-12)
+        assert row["first_exit_speed [m/s]"] == pytest.approx(single.first_exit_speed, rel=1e-15)
+        assert row["first_hop_time [s]"] == pytest.approx(single.hop_times[0], rel=1e-15)
+    plain = touchdown.trade("mascot,philae", speed=speeds).table
+    assert "settle_time [s]" not in plain and plain["z_max [m]"].equals(table["z_max [m]"])  # nothing else moves
+    # the escape probability is the share of draws whose first exit reaches the escape speed (Ryugu: 0.37 m/s)
+    drawn = touchdown.trade("mascot", "ryugu", speed="0.5 m/s", restitution="0.74 +- 0.1", samples=4000, seed=2)
+    share = float(drawn.table["escape_probability"].iloc[0])
+    assert 0.4 < share < 0.6
+    study = tmp_path / "study.toml"
+    study.write_text('[trade]\nprobe = "mascot"\nspeed = "0.3 m/s"\nrestitution = "philae_td1_agilkia"\n')
+    from_file = touchdown.trade(file=study).table
+    assert int(from_file["contacts"].iloc[0]) == int(table[table["probe"] == "mascot"]["contacts"].iloc[1])
+    with pytest.raises(InputError, match="must be >= 0 and < 1"):
+        touchdown.trade("mascot", speed="0.3 m/s", restitution=1.0)

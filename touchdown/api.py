@@ -227,6 +227,7 @@ def trade(
     max_deceleration=None,
     percentile: float | None = None,
     envelope_resolution: float | None = None,
+    restitution=None,
     file: str | Path | None = None,
     out: str | Path | None = None,
     fmt: str | None = None,
@@ -244,6 +245,8 @@ def trade(
     'all', or 'home'; speeds a list ("0.05, 0.1 m/s"), a range ("log:1 cm/s:1 m/s:9") or a sequence of values.
     ``out`` streams the rows to a file (CSV and Parquet with flat memory). ``percentile`` (95 unless given) and
     ``envelope_resolution`` (0.01) apply to the envelope, so only with ``max_depth`` or ``max_deceleration``.
+    ``restitution`` (e_n, as for :func:`predict`) adds the rebound columns (first exit speed and hop, settle time,
+    contacts, escapes; with ``samples``, the escape probability).
     A trade larger than ``max_evaluations`` scene evaluations or ``max_memory`` ("4 GiB", or bytes; 2 GiB unless
     given) is refused before any work; ``inf`` lifts a limit.
 
@@ -267,6 +270,7 @@ def trade(
         max_deceleration=_text(max_deceleration),
         percentile=percentile,
         envelope_resolution=envelope_resolution,
+        restitution=restitution,
     )
     study = load_study(catalog, file, **options)
     meta = {"touchdown": "trade", "samples": study.samples, "seed": study.seed}

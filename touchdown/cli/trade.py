@@ -73,6 +73,12 @@ def trade_command(
         float | None,
         typer.Option(help="Envelope: relative step of the speed scan (default 0.01); narrower excursions may be missed."),
     ] = None,
+    restitution: Annotated[
+        str | None,
+        typer.Option(help="Rebound after each contact: e_n ('0.33', '0.33 +- 0.1') or a case of `touchdown catalog "
+                     "list restitution`; adds first exit, hop, settle time, contacts, escapes (escape probability "
+                     "with --samples)."),
+    ] = None,
     out: Annotated[Path | None, typer.Option(help="Write the table here (the envelope beside it).")] = None,
     fmt: Annotated[str | None, typer.Option("--format", help=f"Table format: {', '.join(FORMATS)}.")] = None,
     layout: Annotated[str, typer.Option(help="long (one row per scene) or wide (a pivot for people).")] = "long",
@@ -119,6 +125,7 @@ def trade_command(
         max_deceleration=max_deceleration,
         percentile=percentile,
         envelope_resolution=envelope_resolution,
+        restitution=restitution,
     )
     limits = study.max_depth is not None or study.max_deceleration is not None
     beside = None if out is None else out.with_name(f"{out.stem}_envelope{out.suffix}")

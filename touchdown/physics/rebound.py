@@ -40,6 +40,8 @@ class Restitution:
 
 #: No rebound: the seed's law.
 NO_REBOUND = Restitution()
+#: Monte Carlo draws of e_n are held below this (e_n = 1 would never settle).
+MAX_DRAWN_RESTITUTION = 0.999
 
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|nan|inf"
 

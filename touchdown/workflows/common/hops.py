@@ -185,48 +185,72 @@ def sampled_hops(scene: Scene, model: ModelConstants, restitution_draws: np.ndar
                  constants: dict | None = None) -> dict[str, np.ndarray]:
     """Monte Carlo of the sequence: for each draw of e_n (``restitution_draws``) with its draws of the gravity and
     the regolith (``draws``, arrays by field name) and of the model constants (``constants``), the contact count,
-    the first exit speed [m/s], the settle time [s] (inf for an escape) and whether it escapes, as arrays. The rule
-    is :func:`hop_sequence`'s, evaluated for every draw at once, a block of contacts at a time."""
-    e = np.asarray(restitution_draws, float)
-    n = e.size
-    fields = {name: getattr(scene, name) for name in ("mass", "diameter", "gravity", "friction", "bulk_density",
-                                                      "grain_strength", "bulk_strength", "d1", "k")}
-    per_draw = {name: np.broadcast_to(np.asarray(value, float), (n,)) for name, value in (draws | (constants or {})).items()}
-    gravity = per_draw.get("gravity", np.full(n, scene.gravity))
+    the first exit speed [m/s] and hop [s], the settle time [s] (inf for an escape) and whether it escapes
+    (:func:`hops_of_rows`)."""
+    n = np.size(restitution_draws)
+    fields = {name: np.broadcast_to(np.asarray(getattr(scene, name), float), (n,)) for name in SCENE_FIELDS
+              if getattr(scene, name) is not None}
+    fields |= {name: np.broadcast_to(np.asarray(value, float), (n,)) for name, value in draws.items()}
+    escape = np.full(n, np.inf if scene.escape_speed is None else scene.escape_speed)
+    return hops_of_rows(model, restitution_draws, fields, escape, constants)
+
+
+#: The scene fields a contact is evaluated from (:func:`~touchdown.workflows.common.rows.evaluate_scenes`).
+SCENE_FIELDS = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength",
+                "bulk_strength", "d1", "k")
+
+
+def hops_of_rows(model: ModelConstants, restitution, fields: dict, escape_speed, constants: dict | None = None
+                 ) -> dict[str, np.ndarray]:
+    """The rebound sequence of many scenes at once: ``fields`` holds each scene's :data:`SCENE_FIELDS` (arrays of n,
+    or absent), ``restitution`` its e_n (a float or n of them), ``escape_speed`` its body's [m/s] (inf: not known),
+    ``constants`` model constants by name (arrays of n). The rule is :func:`hop_sequence`'s, evaluated a block of
+    contacts at a time. Returns arrays of n: ``contacts``, ``first_exit_speed`` [m/s] (0 where the first crater holds
+    the probe), ``first_hop_time`` [s] (0 there; inf for an escape), ``settle_time`` [s] (inf for an escape or a
+    contact that never stops) and ``escapes``."""
+    speed0 = np.asarray(fields["contact_speed"], float)
+    n = speed0.size
+    e = np.broadcast_to(np.asarray(restitution, float), (n,))
+    gravity = np.broadcast_to(np.asarray(fields["gravity"], float), (n,))
+    escape = np.broadcast_to(np.asarray(escape_speed, float), (n,))
     if np.any((e > 0) & (gravity == 0)):
         raise InputError("`restitution` at zero gravity: a rebound never returns (give a gravity > 0)")
-    escape = np.inf if scene.escape_speed is None else scene.escape_speed
-    contacts, settle = np.zeros(n, int), np.zeros(n)
+    contacts, settle, first_hop = np.zeros(n, int), np.zeros(n), np.zeros(n)
     escapes, done = np.zeros(n, bool), np.zeros(n, bool)
     start = 0
     while not done.all():
         if start >= MAX_CONTACTS:
-            raise ConvergenceError(f"some draws of e_n do not settle within {MAX_CONTACTS} contacts: narrow the spread")
+            raise ConvergenceError(f"some rebounds do not settle within {MAX_CONTACTS} contacts: lower e_n")
         live = np.flatnonzero(~done)
-        speeds = scene.contact_speed * e[live, None] ** np.arange(start, start + CONTACT_BLOCK, dtype=float)[None, :]
-        inputs = fields | {name: values[live, None] for name, values in per_draw.items() if name in fields}
+        steps = np.arange(start, start + CONTACT_BLOCK, dtype=float)[None, :]
+        speeds = speed0[live, None] * e[live, None] ** steps
+        inputs = {name: np.asarray(v, float)[live, None] for name, v in fields.items() if name != "contact_speed"}
         row = evaluate_scenes(
             model, contact_speed=speeds, energy=False, flags=False,
-            constants={name: values[live, None] for name, values in per_draw.items() if name not in fields},
+            constants={name: np.asarray(v, float)[live, None] for name, v in (constants or {}).items()},
             **inputs,
         )
         g = gravity[live, None]
         leaving = e[live, None] * speeds
-        away = leaving >= escape
+        away = leaving >= escape[live, None]
         stays = ~leaves_crater(leaving, g, np.where(row["stops"], row["z_max"], np.inf)) | away
         ended = stays.any(axis=1)
         last = np.where(ended, np.argmax(stays, axis=1), CONTACT_BLOCK - 1)
         taken = np.arange(CONTACT_BLOCK)[None, :] <= last[:, None]
         flights = np.where(taken & ~stays, hop_time(leaving, g), 0.0)  # a contact that stays has no flight after it
         settle[live] += np.sum(np.where(taken, row["t_stop"], 0.0), axis=1) + np.sum(flights, axis=1)
+        if start == 0:
+            first_hop[live] = flights[:, 0]
         contacts[live] += last + 1
         escaped = ended & away[np.arange(live.size), last]
         escapes[live[escaped]] = True
-        settle[live[escaped]] = np.inf
         done[live[ended]] = True
         start += CONTACT_BLOCK
-    first = np.where((contacts > 1) | escapes, e * scene.contact_speed, 0.0)  # 0: the first crater holds it
-    return {"contacts": contacts, "first_exit_speed": first, "settle_time": settle, "escapes": escapes}
+    settle[escapes] = np.inf
+    first_hop[escapes & (contacts == 1)] = np.inf
+    first = np.where((contacts > 1) | escapes, e * speed0, 0.0)  # 0: the first crater holds it
+    return {"contacts": contacts, "first_exit_speed": first, "first_hop_time": first_hop, "settle_time": settle,
+            "escapes": escapes}
 
 
 def format_duration(seconds) -> str:

@@ -13,7 +13,7 @@ from ...kernels.trajectory import Trajectory, sample_motion, trajectory
 from ...physics.constants import ModelConstants
 from ...physics.laws import MODEL_CASES, DragLaw
 from ...physics.quantities import STANDARD_GRAVITY
-from ...physics.rebound import NO_REBOUND, Restitution
+from ...physics.rebound import MAX_DRAWN_RESTITUTION, NO_REBOUND, Restitution
 from ...physics.validation import require_finite
 from ..common.hops import Hops, format_duration, hop_sequence, sampled_hops
 from ..common.montecarlo import check_draws, draw, law_draws, percentiles
@@ -328,9 +328,6 @@ def _evaluate(
     )
 
 
-#: Draws of e_n are held below this (e_n = 1 never settles).
-REBOUND_MAX = 0.999
-
 _DOMAIN_LABELS = {
     "strength_number": ("Pi'", "", "pi_prime"),
     "density_ratio": ("rho_p/rho_g", "", "density_ratio"),
@@ -512,7 +509,7 @@ def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | 
     if restitution is None:
         return table, None
     spread = Spread(sigma=restitution.sigma) if restitution.sigma > 0 else None
-    e = np.clip(draw(rng, restitution.value, spread, samples, positive=False), 0.0, REBOUND_MAX)  # last: the rest as before
+    e = np.clip(draw(rng, restitution.value, spread, samples, positive=False), 0.0, MAX_DRAWN_RESTITUTION)  # last: the rest as before
     hops = sampled_hops(scene, model, e, draws, constants)
     rebound = {name: percentiles(hops[name]) for name in ("first_exit_speed", "settle_time", "contacts")}
     rebound["escape_probability"] = float(np.mean(hops["escapes"]))  # settle_time's percentiles: of the draws that stay

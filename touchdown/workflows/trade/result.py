@@ -50,6 +50,13 @@ UNITS = {
     },
     "model_spread": "",
     "model_robustness": None,
+    # with a restitution (docs/model.md, After the stop)
+    "first_exit_speed": "m/s",
+    "first_hop_time": "s",
+    "settle_time": "s",
+    "contacts": None,
+    "escapes": None,
+    "escape_probability": "",
 }
 for _name in SAMPLED:
     for _level in PERCENTILE_LEVELS:

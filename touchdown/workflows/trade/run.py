@@ -20,6 +20,7 @@ from ...physics.constants import ModelConstants
 from ...physics.laws import own_fields
 from ...physics.quantities import STANDARD_GRAVITY
 from ..common.files import check_disk_space
+from ..common.hops import hops_of_rows
 from ..common.rows import evaluate_scenes
 from .envelope import design_envelope, scan_size
 from .result import FLAGS, PERCENTILE_LEVELS, SAMPLED, UNITS, TradeResult, header
@@ -91,6 +92,22 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
             levels = np.percentile(sampled[name], PERCENTILE_LEVELS, axis=1)
             for level, row in zip(PERCENTILE_LEVELS, levels, strict=True):
                 out[f"{name}_p{level}"] = row
+    if study.restitution.rebounds:
+        out |= _rebounds(c, model, study, speed, draws)
+    return out
+
+
+def _rebounds(c: dict, model: ModelConstants, study: TradeStudy, speed, draws) -> dict:
+    """The rebound columns of a chunk at the nominal e_n (:func:`~touchdown.workflows.common.hops.hops_of_rows`),
+    and with draws the escape probability: on level ground only the first exit can escape, so it is the share of
+    draws with e_n v0 at or above the escape speed."""
+    fields = {name: c[name] for name in ("mass", "diameter", "gravity", "friction", "bulk_density",
+                                         "grain_strength", "bulk_strength")} | {"contact_speed": speed}
+    hops = hops_of_rows(model, study.restitution.value, fields, c["escape_speed"])
+    out = {name: hops[name] for name in ("first_exit_speed", "first_hop_time", "settle_time", "contacts", "escapes")}
+    if draws is not None:
+        e = draws["restitution"] if "restitution" in draws else np.full(draws["gravity"].shape, study.restitution.value)
+        out["escape_probability"] = np.mean(e * speed[:, None] >= c["escape_speed"][:, None], axis=1)
     return out
 
 

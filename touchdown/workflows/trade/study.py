@@ -10,6 +10,7 @@ curves are continuous in speed, though not monotonic, and the envelope scan refi
 from __future__ import annotations
 
 import functools
+import math
 import numbers
 import zlib
 from dataclasses import dataclass, field
@@ -22,7 +23,9 @@ from ...catalogue import Catalog
 from ...exceptions import InputError
 from ...physics.constants import ModelConstants, read_toml
 from ...physics.quantities import parse_quantity
+from ...physics.rebound import MAX_DRAWN_RESTITUTION, NO_REBOUND, Restitution
 from ...physics.validation import check_representable
+from ..common.hops import choose_restitution
 from ..common.montecarlo import check_draws, draw, law_draws
 from ..common.scene import Spread, spread_of
 from .grid import ALL, HOME, parse_names, parse_values
@@ -49,6 +52,7 @@ class TradeStudy:
     max_deceleration: float | None = None
     percentile: float = 95.0
     envelope_resolution: float = 0.01
+    restitution: Restitution = NO_REBOUND  # the rebound after each contact (docs/model.md, After the stop)
 
     def __post_init__(self):
         if self.speeds is not None and self.drop_heights is not None:
@@ -96,6 +100,7 @@ class Group:
     bulk_density: float
     grain_strength: float
     bulk_strength: float  # Pa, NaN where the regolith has none
+    escape_speed: float  # m/s, the body's (inf where not known: no escape is checked)
     grain_size: float
     layer_thickness: float
     values: np.ndarray = field(compare=False)  # the swept speeds [m/s] or drop heights [m] (shared, not copied)
@@ -164,6 +169,7 @@ def _group(body, case, gravity, gravity_spread, probe, regolith, values) -> Grou
         bulk_density=_si(regolith.bulk_density.quantity),
         grain_strength=_si(regolith.grain_strength.quantity),
         bulk_strength=_si(None if regolith.bulk_strength is None else regolith.bulk_strength.quantity),
+        escape_speed=math.inf if body.escape_speed is None else _si(body.escape_speed),
         grain_size=_si(regolith.grain_size_min),
         layer_thickness=_si(regolith.layer_thickness),
         values=values,
@@ -235,12 +241,14 @@ GROUP_FIELDS = (
     "bulk_density",
     "grain_strength",
     "bulk_strength",
+    "escape_speed",
     "grain_size",
     "layer_thickness",
 )
 DRAWN = ("friction", "bulk_density", "grain_strength", "gravity")
 #: The model's constants every group draws (then the law's own with a spread: :func:`~..common.montecarlo.law_draws`).
 CONSTANTS = ("strength_coefficient", "strength_exponent", "rigid_ratio", "d1_factor")
+
 
 
 def group_key(group: Group) -> int:
@@ -257,7 +265,10 @@ def group_draws(grid: Grid, model: ModelConstants, groups) -> dict[str, np.ndarr
         return None
     groups = np.atleast_1d(groups)
     law = [name for name, constant in model.law.constants().items() if constant.sigma > 0]
-    out = {name: np.empty((groups.size, samples)) for name in DRAWN + CONSTANTS + tuple(law)}
+    restitution = grid.study.restitution
+    rebound = Spread(sigma=restitution.sigma) if restitution.sigma > 0 else None
+    drawn_rebound = ("restitution",) if rebound else ()
+    out = {name: np.empty((groups.size, samples)) for name in DRAWN + CONSTANTS + tuple(law) + drawn_rebound}
     for row, i in enumerate(groups):
         group = grid.groups[int(i)]
         rng = np.random.default_rng([grid.study.seed, group_key(group)])
@@ -268,12 +279,15 @@ def group_draws(grid: Grid, model: ModelConstants, groups) -> dict[str, np.ndarr
             out[name][row] = draw(rng, constant.value, Spread(sigma=constant.sigma), samples)
         for name, values in law_draws(rng, model.law, samples).items():  # last: the earlier draws stay as they were
             out[name][row] = values
+        if rebound:  # and e_n after everything else
+            out["restitution"][row] = np.clip(draw(rng, grid.study.restitution.value, rebound, samples, positive=False),
+                                              0.0, MAX_DRAWN_RESTITUTION)
     return out
 
 
 def drawn_constants(draws: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """The model's and its law's constants among a group's draws (:func:`group_draws`), by name."""
-    return {name: values for name, values in draws.items() if name not in DRAWN}
+    return {name: values for name, values in draws.items() if name not in DRAWN and name != "restitution"}
 
 
 def contact_speed(variable: str, values, gravity, separation_speed):
@@ -297,6 +311,7 @@ STUDY_KEYS = (
     "max_deceleration",
     "percentile",
     "envelope_resolution",
+    "restitution",
 )
 
 
@@ -317,6 +332,7 @@ _KEY_TYPES = {
     "max_deceleration": _TEXT + _NUMBER,
     "percentile": _NUMBER,
     "envelope_resolution": _NUMBER,
+    "restitution": _TEXT + _NUMBER,
 }
 _TYPE_NAMES = {str: "a string", numbers.Integral: "an integer", numbers.Real: "a number", list: "a list", tuple: "a list"}
 
@@ -364,7 +380,8 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
     Options are the :data:`STUDY_KEYS`, as strings in the grid syntax of :mod:`touchdown.workflows.grid` (or TOML
     values): ``probe`` (default ``all``), ``body`` and ``regolith`` (default ``home``), ``speed`` (default: each
     probe's nominal speed) or ``drop_height`` with ``separation_speed``, ``gravity_case`` (nominal, min, max, a
-    comma list, or all), ``samples``, ``seed``, ``max_depth``, ``max_deceleration`` (e.g. '5 g0'), ``percentile``.
+    comma list, or all), ``samples``, ``seed``, ``max_depth``, ``max_deceleration`` (e.g. '5 g0'), ``percentile``,
+    ``restitution`` (e_n: '0.33', '0.33 +- 0.1' or a case of the restitution catalogue; default none).
     """
     unknown = sorted(set(options) - set(STUDY_KEYS))
     if unknown:
@@ -395,6 +412,7 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
         max_deceleration=_quantity(settings.get("max_deceleration"), u.m / u.s**2, "max deceleration"),
         percentile=float(settings.get("percentile", 95.0)),
         envelope_resolution=float(settings.get("envelope_resolution", 0.01)),
+        restitution=choose_restitution(settings.get("restitution")),
     )
     given = [key for key in ("percentile", "envelope_resolution") if key in settings]
     if given and study.max_depth is None and study.max_deceleration is None:
