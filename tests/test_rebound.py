@@ -146,3 +146,30 @@ def test_trade_carries_the_rebound_as_predict_does(tmp_path):
     assert int(from_file["contacts"].iloc[0]) == int(table[table["probe"] == "mascot"]["contacts"].iloc[1])
     with pytest.raises(InputError, match="must be >= 0 and < 1"):
         touchdown.trade("mascot", speed="0.3 m/s", restitution=1.0)
+
+
+def test_the_envelope_limits_the_hop_and_the_escape():
+    result = touchdown.trade("mascot", "ryugu", "ryugu", speed="0.1 m/s", restitution=0.33, max_hop_time="10 min",
+                             no_escape=True)
+    row = result.envelope.iloc[0]
+    g, escape = 1.5e-4, 0.37  # Ryugu's nominal gravity and escape speed (catalogs/bodies.ecsv)
+    assert row["max_contact_speed_by_hop_time [m/s]"] == pytest.approx(600.0 * g / (2 * 0.33), rel=1e-9)
+    assert row["max_contact_speed_by_escape [m/s]"] == pytest.approx(escape / 0.33, rel=1e-9)
+    assert row["limited_by"] == "hop_time"
+    with pytest.raises(InputError, match="give `restitution`"):
+        touchdown.trade("mascot", speed="0.1 m/s", no_escape=True)
+    with pytest.raises(InputError, match="give `restitution`"):
+        touchdown.trade("mascot", speed="0.1 m/s", max_hop_time="10 min", restitution=0)
+
+
+def test_no_escape_refuses_a_body_without_an_escape_speed():
+    from touchdown.catalogue import load_catalog
+    from touchdown.workflows.trade import build_grid, load_study
+    from touchdown.workflows.trade.envelope import design_envelope
+
+    catalog = load_catalog()
+    study = load_study(catalog, probe="mascot", speed="0.1 m/s", restitution="0.33", no_escape=True)
+    grid = build_grid(catalog, study)
+    unknown = replace(grid, groups=tuple(replace(g, escape_speed=float("inf")) for g in grid.groups))
+    with pytest.raises(InputError, match="escape speed of ryugu is not in the catalogue"):
+        design_envelope(unknown, load_model())

@@ -228,6 +228,8 @@ def trade(
     percentile: float | None = None,
     envelope_resolution: float | None = None,
     restitution=None,
+    max_hop_time=None,
+    no_escape: bool = False,
     file: str | Path | None = None,
     out: str | Path | None = None,
     fmt: str | None = None,
@@ -246,7 +248,8 @@ def trade(
     ``out`` streams the rows to a file (CSV and Parquet with flat memory). ``percentile`` (95 unless given) and
     ``envelope_resolution`` (0.01) apply to the envelope, so only with ``max_depth`` or ``max_deceleration``.
     ``restitution`` (e_n, as for :func:`predict`) adds the rebound columns (first exit speed and hop, settle time,
-    contacts, escapes; with ``samples``, the escape probability).
+    contacts, escapes; with ``samples``, the escape probability), and the envelope limits ``max_hop_time`` (the
+    first hop's flight, "10 min") and ``no_escape`` (the first exit below the body's escape speed).
     A trade larger than ``max_evaluations`` scene evaluations or ``max_memory`` ("4 GiB", or bytes; 2 GiB unless
     given) is refused before any work; ``inf`` lifts a limit.
 
@@ -271,6 +274,8 @@ def trade(
         percentile=percentile,
         envelope_resolution=envelope_resolution,
         restitution=restitution,
+        max_hop_time=_text(max_hop_time),
+        no_escape=no_escape or None,
     )
     study = load_study(catalog, file, **options)
     meta = {"touchdown": "trade", "samples": study.samples, "seed": study.seed}

@@ -79,6 +79,12 @@ def trade_command(
                      "list restitution`; adds first exit, hop, settle time, contacts, escapes (escape probability "
                      "with --samples)."),
     ] = None,
+    max_hop_time: Annotated[
+        str | None, typer.Option(help="Envelope (with --restitution): the first hop's longest flight, e.g. '10 min'.")
+    ] = None,
+    no_escape: Annotated[
+        bool, typer.Option("--no-escape", help="Envelope (with --restitution): the first exit below the escape speed.")
+    ] = False,
     out: Annotated[Path | None, typer.Option(help="Write the table here (the envelope beside it).")] = None,
     fmt: Annotated[str | None, typer.Option("--format", help=f"Table format: {', '.join(FORMATS)}.")] = None,
     layout: Annotated[str, typer.Option(help="long (one row per scene) or wide (a pivot for people).")] = "long",
@@ -126,8 +132,10 @@ def trade_command(
         percentile=percentile,
         envelope_resolution=envelope_resolution,
         restitution=restitution,
+        max_hop_time=max_hop_time,
+        no_escape=no_escape or None,
     )
-    limits = study.max_depth is not None or study.max_deceleration is not None
+    limits = bool(study.limits)
     beside = None if out is None else out.with_name(f"{out.stem}_envelope{out.suffix}")
     check_distinct(out=out, envelope=beside if limits else None, plot=plot, file=file)
     for target in (out, beside if limits else None, plot):  # refuse before any work, and before either file

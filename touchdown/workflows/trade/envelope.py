@@ -20,7 +20,8 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
-from ...exceptions import ConvergenceError
+from ...exceptions import ConvergenceError, InputError
+from ...kernels.ballistic import hop_time, leaves_crater
 from ...physics.constants import ModelConstants
 from ..common.rows import evaluate_scenes
 from .study import DRAWN, Grid, contact_speed, drawn_constants, group_draws
@@ -48,7 +49,7 @@ def scan_points(cap: float, floor: float, resolution: float) -> np.ndarray:
 def scan_size(grid: Grid) -> int:
     """Scene evaluations of the envelope scan of ``grid`` (without the Brent refinements), 0 without limits."""
     study = grid.study
-    if study.max_depth is None and study.max_deceleration is None:
+    if not study.limits:
         return 0
     count = np.log(ENVELOPE_SPEED_CAP / ENVELOPE_SPEED_FLOOR) / np.log1p(study.envelope_resolution)
     if study.variable == "drop_height":
@@ -103,9 +104,13 @@ def format_intervals(intervals: list[tuple[float, float]], cap: float) -> str:
 def _metrics(study, model: ModelConstants, group, sample, constants, level):
     """The function of the swept values (array) giving the percentile ``level`` of z_max and peak deceleration."""
 
+    rebound = None
+    if study.restitution.rebounds:
+        rebound = sample.get("restitution", np.full(sample["gravity"].shape, study.restitution.value))
+
     def metrics(values) -> dict[str, np.ndarray]:
         values = np.atleast_1d(np.asarray(values, float))
-        out = {name: np.empty(values.size) for name in _QUANTITY}
+        out = {name: np.empty(values.size) for name in (*_QUANTITY, *(("hop_time", "escape") if rebound is not None else ()))}
         block = max(1, EVALUATIONS_PER_BLOCK // sample["gravity"].size)
         for start in range(0, values.size, block):
             part = slice(start, start + block)
@@ -127,6 +132,13 @@ def _metrics(study, model: ModelConstants, group, sample, constants, level):
             )
             for name, quantity in _QUANTITY.items():
                 out[name][part] = np.percentile(result[quantity], level, axis=1)
+            if rebound is not None:  # the first hop, and the first exit over the escape speed (docs/model.md)
+                leaving = rebound * speed
+                g = sample["gravity"]
+                away = leaving >= group.escape_speed
+                hop = np.where(away, np.inf, np.where(leaves_crater(leaving, g, result["z_max"]), hop_time(leaving, g), 0.0))
+                out["hop_time"][part] = np.percentile(hop, level, axis=1)
+                out["escape"][part] = np.percentile(leaving / group.escape_speed, level, axis=1)
         return out
 
     return metrics
@@ -161,6 +173,10 @@ def design_envelope(grid: Grid, model: ModelConstants) -> pd.DataFrame:
     relative step of the scan: excursions narrower than it may be missed); ``basis`` and ``status``.
     """
     study = grid.study
+    unknown = sorted({g.body for g in grid.groups if not np.isfinite(g.escape_speed)})
+    if study.no_escape and unknown:
+        raise InputError(f"`no_escape`: the escape speed of {', '.join(unknown)} is not in the catalogue, so an "
+                         "escape cannot be checked; choose other bodies or give them one in a --catalog file")
     records = []
     for i, group in enumerate(grid.groups):
         draws = group_draws(grid, model, i)
@@ -168,7 +184,7 @@ def design_envelope(grid: Grid, model: ModelConstants) -> pd.DataFrame:
             sample = {name: np.array([getattr(group, name)]) for name in DRAWN}
             constants = None
         else:
-            sample = {name: draws[name][0] for name in DRAWN}
+            sample = {name: draws[name][0] for name in DRAWN + (("restitution",) if "restitution" in draws else ())}
             constants = {name: values[0] for name, values in drawn_constants(draws).items()}
         level = study.percentile if draws is not None else 50.0  # the median of one value is the value
         basis = f"p{level:g} of {study.samples} draws" if draws is not None else "nominal"
@@ -178,8 +194,7 @@ def design_envelope(grid: Grid, model: ModelConstants) -> pd.DataFrame:
 
 def _group_envelope(study, group, metrics, basis: str) -> dict:
     """The envelope record of one group, with ``metrics`` its percentile curves (see :func:`_metrics`)."""
-    limits = {"depth": study.max_depth, "deceleration": study.max_deceleration}
-    limits = {name: value for name, value in limits.items() if value is not None}
+    limits = study.limits
     unit = _UNITS[study.variable]
     cap, floor = ENVELOPE_SPEED_CAP, ENVELOPE_SPEED_FLOOR
     if study.variable == "drop_height":
@@ -199,7 +214,7 @@ def _group_envelope(study, group, metrics, basis: str) -> dict:
     headlines = {name: _headline(intervals, cap) for name, intervals in per_limit.items()}
     best = _headline(safe, cap)
     binding = "none" if np.isinf(best) else min(headlines, key=headlines.get)
-    at = metrics(best) if np.isfinite(best) else {"depth": [np.nan], "deceleration": [np.nan]}
+    at = metrics(best) if np.isfinite(best) else {name: [np.nan] for name in _QUANTITY}
     record = {
         "body": group.body,
         "gravity_case": group.gravity_case,

@@ -269,7 +269,7 @@ def run_trade(
     else:
         for _ in frames():
             pass
-    envelope = design_envelope(grid, model) if study.max_depth or study.max_deceleration else None
+    envelope = design_envelope(grid, model) if study.limits else None
     return TradeResult(
         summary.table(),
         envelope,

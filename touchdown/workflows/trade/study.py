@@ -50,6 +50,8 @@ class TradeStudy:
     seed: int = 0
     max_depth: float | None = None
     max_deceleration: float | None = None
+    max_hop_time: float | None = None  # s, the first hop's longest flight (with a restitution)
+    no_escape: bool = False  # the first exit must stay below the body's escape speed (with a restitution)
     percentile: float = 95.0
     envelope_resolution: float = 0.01
     restitution: Restitution = NO_REBOUND  # the rebound after each contact (docs/model.md, After the stop)
@@ -65,10 +67,13 @@ class TradeStudy:
             raise InputError(f"seed must be >= 0, got {self.seed}")
         if not 0 < self.percentile < 100:
             raise InputError(f"percentile must be between 0 and 100, got {self.percentile:g}")
-        for name in ("max_depth", "max_deceleration"):
+        for name in ("max_depth", "max_deceleration", "max_hop_time"):
             value = getattr(self, name)
             if value is not None and not (np.isfinite(value) and value > 0):
                 raise InputError(f"{name} must be a positive finite limit, got {value:g}")
+        rebound_limits = [f"`{n}`" for n in ("max_hop_time", "no_escape") if getattr(self, n) not in (None, False)]
+        if rebound_limits and not self.restitution.rebounds:
+            raise InputError(f"{' and '.join(rebound_limits)} limit the rebound: give `restitution` (e_n above 0) too")
         if not 1e-6 <= self.envelope_resolution <= 0.5:
             raise InputError(
                 f"envelope_resolution must be a relative step between 1e-6 and 0.5, got {self.envelope_resolution:g}"
@@ -78,6 +83,14 @@ class TradeStudy:
         check_representable("separation_speed", self.separation_speed)
         if self.speeds is not None:
             check_representable("contact_speed", self.speeds)
+
+    @property
+    def limits(self) -> dict[str, float]:
+        """The envelope's limits by name (depth [m], deceleration [m/s2], hop_time [s], escape: the first exit over
+        the escape speed, below 1); empty without an envelope."""
+        limits = {"depth": self.max_depth, "deceleration": self.max_deceleration, "hop_time": self.max_hop_time,
+                  "escape": 1.0 if self.no_escape else None}
+        return {name: value for name, value in limits.items() if value is not None}
 
     @property
     def variable(self) -> str:
@@ -309,6 +322,8 @@ STUDY_KEYS = (
     "seed",
     "max_depth",
     "max_deceleration",
+    "max_hop_time",
+    "no_escape",
     "percentile",
     "envelope_resolution",
     "restitution",
@@ -330,11 +345,13 @@ _KEY_TYPES = {
     "seed": (numbers.Integral,),
     "max_depth": _TEXT + _NUMBER,
     "max_deceleration": _TEXT + _NUMBER,
+    "max_hop_time": _TEXT + _NUMBER,
+    "no_escape": (bool,),
     "percentile": _NUMBER,
     "envelope_resolution": _NUMBER,
     "restitution": _TEXT + _NUMBER,
 }
-_TYPE_NAMES = {str: "a string", numbers.Integral: "an integer", numbers.Real: "a number", list: "a list", tuple: "a list"}
+_TYPE_NAMES = {bool: "true or false", str: "a string", numbers.Integral: "an integer", numbers.Real: "a number", list: "a list", tuple: "a list"}
 
 
 def read_study_file(path: str | Path) -> dict:
@@ -357,6 +374,10 @@ def check_study_types(settings: dict, where: str) -> None:
         allowed = _KEY_TYPES[key]
         items = value if isinstance(value, list | tuple) else [value]
         scalar_types = tuple(t for t in allowed if t not in _LIST) or allowed
+        if allowed == (bool,):
+            if not isinstance(value, bool):
+                raise InputError(f"{where} {key} = {value!r} must be true or false")
+            continue
         if (
             isinstance(value, bool)
             or not isinstance(value, allowed)
@@ -381,7 +402,8 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
     values): ``probe`` (default ``all``), ``body`` and ``regolith`` (default ``home``), ``speed`` (default: each
     probe's nominal speed) or ``drop_height`` with ``separation_speed``, ``gravity_case`` (nominal, min, max, a
     comma list, or all), ``samples``, ``seed``, ``max_depth``, ``max_deceleration`` (e.g. '5 g0'), ``percentile``,
-    ``restitution`` (e_n: '0.33', '0.33 +- 0.1' or a case of the restitution catalogue; default none).
+    ``restitution`` (e_n: '0.33', '0.33 +- 0.1' or a case of the restitution catalogue; default none), and with it
+    ``max_hop_time`` (e.g. '10 min') and ``no_escape`` (true: the first exit below the escape speed).
     """
     unknown = sorted(set(options) - set(STUDY_KEYS))
     if unknown:
@@ -410,15 +432,17 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
         seed=int(settings.get("seed", 0)),
         max_depth=_quantity(settings.get("max_depth"), u.m, "max depth"),
         max_deceleration=_quantity(settings.get("max_deceleration"), u.m / u.s**2, "max deceleration"),
+        max_hop_time=_quantity(settings.get("max_hop_time"), u.s, "max hop time"),
+        no_escape=bool(settings.get("no_escape", False)),
         percentile=float(settings.get("percentile", 95.0)),
         envelope_resolution=float(settings.get("envelope_resolution", 0.01)),
         restitution=choose_restitution(settings.get("restitution")),
     )
     given = [key for key in ("percentile", "envelope_resolution") if key in settings]
-    if given and study.max_depth is None and study.max_deceleration is None:
+    if given and not study.limits:
         raise InputError(
-            f"{' and '.join(f'`{key}`' for key in given)} apply to the design envelope: give `max_depth` "
-            "or `max_deceleration` too"
+            f"{' and '.join(f'`{key}`' for key in given)} apply to the design envelope: give `max_depth`, "
+            "`max_deceleration`, `max_hop_time` or `no_escape` too"
         )
     if "percentile" in settings and study.samples == 0:
         raise InputError(
