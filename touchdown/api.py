@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import functools
 import warnings
-from dataclasses import fields
+from dataclasses import fields, replace
 from pathlib import Path
 
 import astropy.units as u
 
 from .catalogue import load_catalog
+from .exceptions import InputError
 from .physics import ModelConstants
 from .physics.constants import load_model_with
 from .physics.quantities import as_quantity
@@ -22,6 +23,7 @@ from .workflows.common.hops import choose_restitution
 from .workflows.common.scene import SceneRequest, build_scene
 from .workflows.dem import DemResult
 from .workflows.dem import dem as _dem
+from .workflows.dem.fidelity import FIDELITIES, choose_fidelity
 from .workflows.dem.run import DEFAULT_BUDGET
 from .workflows.dem.setup import DEPTH_PENETRATIONS, WIDTH_DIAMETERS, YOUNGS_MODULUS
 from .workflows.invert import Inversion, Record, Telemetry, read_telemetry
@@ -71,6 +73,7 @@ def predict(
     seed: int | None = None,
     until=None,
     restitution=None,
+    fidelity: str = "law",
     model: str | Path | ModelConstants | None = None,
     gravity_model: str | None = None,
     gravity_exponent: float | None = None,
@@ -85,7 +88,10 @@ def predict(
     (``bulk_strength`` alone implies the bulk-strength model). ``until`` (a time since contact, "6 s") adds the
     state then, as ``result.until``: where a contact was cut before the stop. ``restitution`` (e_n: 0.33,
     "0.33 +- 0.05", or a case of ``touchdown catalog list restitution``) adds the rebound and the contacts to rest,
-    as ``result.hops``. Domain and assumed-value warnings are issued as
+    as ``result.hops``. ``fidelity`` ("law", "auto" or "dem") says which model answers: "auto" keeps the law and,
+    where it is not trusted (outside its calibrated domain, or not robust over the gravity options), costs the
+    discrete-element run that would settle it; "dem" makes that run (``result.fidelity``). Domain and assumed-value
+    warnings are issued as
     :class:`~touchdown.exceptions.DomainWarning` and :class:`~touchdown.exceptions.AssumedValueWarning` and kept in
     the result's ``warnings``.
 
@@ -99,11 +105,17 @@ def predict(
     >>> result.to_dict()["t_stop"]["unit"]
     's'
     """
-    scene = build_scene(load_catalog(catalogs), _request(locals(), contact_speed=speed))
+    catalog = load_catalog(catalogs)
+    scene = build_scene(catalog, _request(locals(), contact_speed=speed))
     constants = load_model_with(model, gravity_model, gravity_exponent, bulk_strength)
     cut = as_quantity(until, u.s, "`until`")
-    return _predict(scene, constants, samples=samples, seed=seed, until=None if cut is None else float(cut.to_value(u.s)),
-                    restitution=choose_restitution(restitution))
+    if fidelity not in FIDELITIES:  # before any work
+        raise InputError(f"`fidelity` '{fidelity}' is not one of {', '.join(FIDELITIES)}")
+    result = _predict(scene, constants, samples=samples, seed=seed,
+                      until=None if cut is None else float(cut.to_value(u.s)), restitution=choose_restitution(restitution))
+    if fidelity == "law":
+        return result
+    return replace(result, fidelity=choose_fidelity(result, catalog, constants, fidelity))
 
 
 @_warns_at_caller

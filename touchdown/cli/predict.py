@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 from typing import Annotated
 
@@ -14,6 +15,7 @@ from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_distinct, check_target, write_figure, write_text_atomically
 from ..workflows.common.hops import choose_restitution
 from ..workflows.common.scene import SceneRequest, build_scene
+from ..workflows.dem.fidelity import FIDELITIES, choose_fidelity
 from ..workflows.predict import predict
 from . import scene_options as so
 from .app import app
@@ -43,6 +45,11 @@ def predict_command(
                      "list restitution` (default: none, the seed's law)."),
     ] = None,
     hops: Annotated[bool, typer.Option("--hops", help="List every contact of the rebound sequence.")] = False,
+    fidelity: Annotated[
+        str,
+        typer.Option(help="Which model answers: law (the drag law), auto (the law, and where it is not trusted the "
+                     "discrete-element run that would settle it, with its cost) or dem (make that run)."),
+    ] = "law",
     model: so.Model = None,
     gravity_model: so.GravityModel = None,
     gravity_exponent: so.GravityExponent = None,
@@ -71,6 +78,7 @@ def predict_command(
             "--until": until,
             "--restitution": restitution,
             "--hops": hops or None,
+            "--fidelity": None if fidelity == "law" else fidelity,
         }
         ignored = [flag for flag, value in given.items() if value is not None]
         if ignored:
@@ -100,8 +108,13 @@ def predict_command(
     cut = None if until is None else parse_quantity(until, u.s, "--until").value
     if hops and restitution is None:
         raise typer.BadParameter("--hops lists the contacts of a rebound: give --restitution", param_hint="--hops")
-    result = predict(build_scene(load_catalog(catalog or []), scene), constants, samples=samples, seed=seed, until=cut,
+    if fidelity not in FIDELITIES:
+        raise typer.BadParameter(f"'{fidelity}' is not one of {', '.join(FIDELITIES)}", param_hint="--fidelity")
+    catalogue = load_catalog(catalog or [])
+    result = predict(build_scene(catalogue, scene), constants, samples=samples, seed=seed, until=cut,
                      restitution=choose_restitution(restitution))
+    if fidelity != "law":
+        result = replace(result, fidelity=choose_fidelity(result, catalogue, constants, fidelity))
     if plot is not None:
         from ..plots import plot_prediction
 

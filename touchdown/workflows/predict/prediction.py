@@ -95,6 +95,8 @@ class Prediction:
     law: DragLaw = DragLaw()  # the model's drag law (its gravity scaling and extra terms)
     until: ContactState | None = None  # the state at the time asked for (a contact cut before the stop)
     hops: Hops | None = None  # the rebound and the contacts after it (with a restitution)
+    outside: tuple[str, ...] = ()  # the calibrated-domain flags the scene raises (rows.FLAGS: outside_*, extrapolated_froude)
+    fidelity: object = None  # which model answered and why (touchdown.workflows.dem.fidelity.Fidelity), when asked
     rebound_percentiles: dict | None = None  # Monte Carlo of the rebound: percentiles and the escape probability
 
     @property
@@ -194,6 +196,8 @@ class Prediction:
             out["model_robustness"] = self.model_robustness
         if self.until is not None:
             out["until"] = self.until.to_dict()
+        if self.fidelity is not None:
+            out["fidelity"] = self.fidelity.to_dict()
         if self.hops is not None:
             out["rebound"] = self.hops.to_dict() | (
                 {"percentiles": self.rebound_percentiles} if self.rebound_percentiles is not None else {}
@@ -238,6 +242,8 @@ class Prediction:
             lines.append(f"  {label:<19s}{self.until.describe()}")
         if self.hops is not None:
             lines += _rebound_lines(self.hops, self.rebound_percentiles)
+        if self.fidelity is not None:
+            lines += self.fidelity.report_lines()
         if self.energy_shares:
             s = self.energy_shares
             lines.append(
@@ -327,6 +333,10 @@ def _evaluate(
         **(values | draws),
     )
 
+
+#: The flags that say the scene leaves the law's calibrated domain (kept on the prediction for ``--fidelity auto``).
+OUTSIDE_FLAGS = ("outside_strength_number", "outside_density_ratio", "outside_contact_speed", "outside_froude",
+                 "extrapolated_froude")
 
 _DOMAIN_LABELS = {
     "strength_number": ("Pi'", "", "pi_prime"),
@@ -485,6 +495,7 @@ def predict(
         law=model.law,
         hops=hops,
         rebound_percentiles=rebound,
+        outside=tuple(name for name in OUTSIDE_FLAGS if bool(row[name])),
     )
     return result if until is None else replace(result, until=result.state_at(float(until)))
 

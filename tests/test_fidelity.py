@@ -1,0 +1,75 @@
+"""--fidelity (issue 23): the law where it is trusted; elsewhere the discrete-element run that would settle the scene,
+costed (auto) or made (dem)."""
+
+from __future__ import annotations
+
+import json
+import warnings
+
+import pytest
+
+import touchdown
+from touchdown.catalogue import load_catalog
+from touchdown.cli import main
+from touchdown.exceptions import InputError
+from touchdown.physics import load_model
+from touchdown.workflows.dem import fidelity as fidelity_module
+from touchdown.workflows.dem.fidelity import choose_fidelity, law_reasons
+
+LAB = dict(probe="okubo2022_sphere", body="earth_lab", regolith="glass_beads", speed="1.77 m/s")
+LOW = dict(LAB, speed="0.5 m/s", gravity="0.1 m/s2")
+
+
+def _predict(**kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return touchdown.predict(**kwargs)
+
+
+def test_the_law_answers_where_it_is_trusted():
+    result = _predict(**LAB, fidelity="auto")
+    assert result.fidelity.answered_by == "law" and result.fidelity.reasons == ()
+    assert "the law answers (inside its calibrated domain, robust)" in result.report()
+    assert _predict(**LAB).fidelity is None  # law: nothing asked, nothing said
+
+
+def test_auto_costs_the_run_that_would_settle_an_untrusted_scene():
+    result = _predict(**LOW, fidelity="auto")
+    f = result.fidelity
+    assert f.answered_by == "law" and "the Froude number outside the calibrated range" in f.reasons  # Fr ~ 200
+    assert any("gravity options" in r for r in f.reasons)  # at 0.1 m/s2 the options disagree
+    assert f.grains > 1000 and f.estimated_seconds > 0 and f.result is None
+    assert json.loads(json.dumps(result.to_dict()))["fidelity"]["dem_grains"] == f.grains
+    mascot = _predict(probe="mascot", fidelity="auto").fidelity  # Ryugu's regolith has no grain size
+    assert mascot.grains is None and "no grain size" in mascot.blocked
+    assert "the Froude number outside the calibrated range" in law_reasons(_predict(probe="mascot"))
+
+
+def test_dem_makes_the_run_and_reports_it(monkeypatch):
+    made = {}
+
+    class Run:  # stands for the engine's result (the engine itself is tests/test_dem.py's)
+        z_max, t_stop, stopped, peak_deceleration, rebound_speed, grains = 0.01, 0.02, True, 30.0, 0.0, 1234
+
+        def to_dict(self):
+            return {"z_max": {"value": self.z_max, "unit": "m"}}
+
+    def fake_dem(scene, catalog, model, **options):
+        made["scene"] = scene
+        return Run()
+
+    monkeypatch.setattr(fidelity_module, "dem", fake_dem)
+    prediction = _predict(**LOW)
+    chosen = choose_fidelity(prediction, load_catalog(), load_model(), "dem")
+    assert made["scene"] is prediction.scene and chosen.answered_by == "dem" and chosen.result.grains == 1234
+    lab = choose_fidelity(_predict(**LAB), load_catalog(), load_model(), "dem")
+    assert lab.answered_by == "law" and len(made) == 1  # trusted: no run
+    with pytest.raises(InputError, match="no grain size"):  # dem cannot fall back silently
+        choose_fidelity(_predict(probe="mascot"), load_catalog(), load_model(), "dem")
+
+
+def test_a_bad_fidelity_is_refused(capsys):
+    with pytest.raises(InputError, match="`fidelity` 'best' is not one of law, auto, dem"):
+        _predict(probe="mascot", fidelity="best")
+    assert main(["predict", "--fidelity", "best"]) == 2
+    assert "is not one of law, auto, dem" in capsys.readouterr().err
