@@ -15,7 +15,6 @@ from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_distinct, check_target, write_figure, write_text_atomically
 from ..workflows.common.hops import choose_restitution
 from ..workflows.common.scene import SceneRequest, build_scene
-from ..workflows.dem.fidelity import FIDELITIES, choose_fidelity
 from ..workflows.predict import predict
 from . import scene_options as so
 from .app import app
@@ -108,12 +107,14 @@ def predict_command(
     cut = None if until is None else parse_quantity(until, u.s, "--until").value
     if hops and restitution is None:
         raise typer.BadParameter("--hops lists the contacts of a rebound: give --restitution", param_hint="--hops")
-    if fidelity not in FIDELITIES:
-        raise typer.BadParameter(f"'{fidelity}' is not one of {', '.join(FIDELITIES)}", param_hint="--fidelity")
+    if fidelity not in ("law", "auto", "dem"):
+        raise typer.BadParameter(f"'{fidelity}' is not one of law, auto, dem", param_hint="--fidelity")
     catalogue = load_catalog(catalog or [])
     result = predict(build_scene(catalogue, scene), constants, samples=samples, seed=seed, until=cut,
                      restitution=choose_restitution(restitution))
-    if fidelity != "law":
+    if fidelity != "law":  # the discrete-element tier (and its tables) only when asked
+        from ..workflows.dem.fidelity import choose_fidelity
+
         result = replace(result, fidelity=choose_fidelity(result, catalogue, constants, fidelity))
     if plot is not None:
         from ..plots import plot_prediction
