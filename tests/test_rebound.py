@@ -173,3 +173,13 @@ def test_no_escape_refuses_a_body_without_an_escape_speed():
     unknown = replace(grid, groups=tuple(replace(g, escape_speed=float("inf")) for g in grid.groups))
     with pytest.raises(InputError, match="escape speed of ryugu is not in the catalogue"):
         design_envelope(unknown, load_model())
+
+
+def test_the_prediction_figure_draws_the_sequence():
+    from touchdown.plots import plot_prediction
+
+    figure = plot_prediction(_predict(probe="philae", restitution="0.33"))
+    sequence = figure.axes[3]
+    assert len(figure.axes) == 4 and "5 contact(s): to rest" in sequence.get_title()
+    assert max(np.max(np.asarray(line.get_ydata(), float)) for line in sequence.get_lines()) == pytest.approx(226.9, rel=1e-3)
+    assert len(plot_prediction(_predict(probe="philae")).axes) == 3  # no rebound: the seed's three panels

@@ -142,7 +142,7 @@ def strength_number(grain_strength, probe_density, contact_speed, reference_pres
     :math:`Y_g` in kPa and :math:`\rho_p v_0^2` in Pa, i.e. :math:`\Pi' = 10^{-3}\,Y_g/\rho_p v_0^2` in SI.
     """
     dynamic = np.asarray(probe_density, float) * np.asarray(contact_speed, float) ** 2
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", over="ignore"):  # inf at rest, and where the dynamic pressure underflows
         return (np.asarray(grain_strength, float) / reference_pressure) / dynamic
 
 

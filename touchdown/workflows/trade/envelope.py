@@ -136,7 +136,9 @@ def _metrics(study, model: ModelConstants, group, sample, constants, level):
                 leaving = rebound * speed
                 g = sample["gravity"]
                 away = leaving >= group.escape_speed
-                hop = np.where(away, np.inf, np.where(leaves_crater(leaving, g, result["z_max"]), hop_time(leaving, g), 0.0))
+                # an escape flies for ever: the largest float, which percentiles interpolate (inf - inf is NaN)
+                hop = np.where(away, np.finfo(float).max,
+                               np.where(leaves_crater(leaving, g, result["z_max"]), hop_time(leaving, g), 0.0))
                 out["hop_time"][part] = np.percentile(hop, level, axis=1)
                 out["escape"][part] = np.percentile(leaving / group.escape_speed, level, axis=1)
         return out
