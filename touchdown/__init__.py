@@ -13,6 +13,14 @@ Layers, each importing only those below it:
 """
 
 from importlib.metadata import PackageNotFoundError, version
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # a type checker sees the API's signatures; at run time it is imported on first use
+    from .api import dem as dem
+    from .api import invert as invert
+    from .api import predict as predict
+    from .api import simulate as simulate
+    from .api import trade as trade
 
 try:
     __version__ = version("touchdown")

@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import functools
 import warnings
+from collections.abc import Callable
 from dataclasses import fields, replace
 from pathlib import Path
+from typing import ParamSpec, TypeVar
 
 import astropy.units as u
 
@@ -37,12 +39,17 @@ from .workflows.trade.run import MAX_EVALUATIONS, MAX_MEMORY
 __all__ = ["dem", "invert", "predict", "simulate", "trade"]
 
 
-def _warns_at_caller(function):
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+
+
+def _warns_at_caller(function: Callable[_P, _R]) -> Callable[_P, _R]:
     """Issue the warnings a job raises (domain, assumed values) at the line of the caller's code that called the API
-    function, not deep inside the library, so that a notebook shows the user's own line."""
+    function, not deep inside the library, so that a notebook shows the user's own line. The signature is kept (a
+    type checker sees the function's own)."""
 
     @functools.wraps(function)
-    def wrapper(*args, **kwargs):
+    def wrapper(*args: _P.args, **kwargs: _P.kwargs) -> _R:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             result = function(*args, **kwargs)
