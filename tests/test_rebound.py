@@ -183,3 +183,11 @@ def test_the_prediction_figure_draws_the_sequence():
     assert len(figure.axes) == 4 and "5 contact(s): to rest" in sequence.get_title()
     assert max(np.max(np.asarray(line.get_ydata(), float)) for line in sequence.get_lines()) == pytest.approx(226.9, rel=1e-3)
     assert len(plot_prediction(_predict(probe="philae")).axes) == 3  # no rebound: the seed's three panels
+
+
+def test_a_gravity_given_does_not_borrow_the_bodys_escape_speed():
+    """--gravity with --body makes the scene another body: Ryugu's escape speed no longer applies, and the report
+    says the escape is not checked rather than checking it against the wrong body."""
+    result = _predict(probe="mascot", gravity="1e-3 m/s2", body="ryugu", restitution=0.5)
+    assert result.hops.escapes is None and result.scene.escape_speed is None
+    assert any("escape speed is not known" in w for w in result.warnings)

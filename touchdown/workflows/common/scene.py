@@ -237,7 +237,7 @@ def build_scene(
     kinds = {"probe": "probes", "body": "bodies", "regolith": "regolith"}
     notes += [n for key, kind in kinds.items() if key in labels and (n := catalog.replaced_note(kind, labels[key]))]
     escape = radius = None
-    if body_entry is not None:
+    if body_entry is not None and gravity is None:  # a gravity given makes it another body: its escape is not known
         escape = None if body_entry.escape_speed is None else float(body_entry.escape_speed.si.value)
         radius = None if body_entry.radius is None else float(body_entry.radius.quantity.si.value)
     return Scene(
