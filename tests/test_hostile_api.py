@@ -177,7 +177,7 @@ def test_the_api_is_discoverable_and_typed():
     """Completion finds the API (``dir(touchdown)``) and the package says it is typed (PEP 561)."""
     from pathlib import Path
 
-    assert {"predict", "invert", "simulate", "trade", "dem"} <= set(dir(touchdown))
+    assert {"predict", "invert", "invert_joint", "requirement", "simulate", "trade", "dem"} <= set(dir(touchdown))
     assert (Path(touchdown.__file__).parent / "py.typed").exists()
     with pytest.raises(AttributeError, match="no attribute 'predikt'"):
         touchdown.predikt  # noqa: B018

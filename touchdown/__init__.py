@@ -18,7 +18,9 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # a type checker sees the API's signatures; at run time it is imported on first use
     from .api import dem as dem
     from .api import invert as invert
+    from .api import invert_joint as invert_joint
     from .api import predict as predict
+    from .api import requirement as requirement
     from .api import simulate as simulate
     from .api import trade as trade
 
@@ -27,7 +29,7 @@ try:
 except PackageNotFoundError:  # running from a source tree that was never installed
     __version__ = "0.0.0+unknown"
 
-_API = ("predict", "invert", "simulate", "trade", "dem")
+_API = ("predict", "invert", "invert_joint", "requirement", "simulate", "trade", "dem")
 __all__ = ["__version__", *_API]
 
 

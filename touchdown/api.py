@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import ParamSpec, TypeVar
 
 import astropy.units as u
+import numpy as np
 
 from .catalogue import load_catalog
 from .exceptions import InputError
@@ -31,12 +32,17 @@ from .workflows.dem.setup import DEPTH_PENETRATIONS, WIDTH_DIAMETERS, YOUNGS_MOD
 from .workflows.invert import Inversion, Record, Telemetry, read_telemetry
 from .workflows.invert import invert as _invert
 from .workflows.invert import simulate as _simulate
+from .workflows.invert.identifiability import NOISE_UNITS, SENSORS, Sensor
+from .workflows.invert.joint import JointInversion
+from .workflows.invert.joint import invert_joint as _invert_joint
+from .workflows.invert.requirement import Requirement
+from .workflows.invert.requirement import requirement as _requirement
 from .workflows.predict import Prediction
 from .workflows.predict import predict as _predict
 from .workflows.trade import TradeResult, build_grid, load_study, run_trade
 from .workflows.trade.run import MAX_EVALUATIONS, MAX_MEMORY
 
-__all__ = ["dem", "invert", "predict", "simulate", "trade"]
+__all__ = ["dem", "invert", "invert_joint", "predict", "requirement", "simulate", "trade"]
 
 
 _P = ParamSpec("_P")
@@ -190,6 +196,97 @@ def invert(
         impact_time_error=0.0 if time_error is None else float(time_error.to_value(u.s)),
         impact_speed_error=0.0 if speed_error is None else float(speed_error.to_value(u.m / u.s)),
     )
+
+
+@_warns_at_caller
+def invert_joint(
+    records,
+    *,
+    probe: str | None = None,
+    mass=None,
+    diameter=None,
+    body: str | None = None,
+    gravity=None,
+    regolith: str | None = None,
+    friction=None,
+    bulk_density=None,
+    bulk_strength=None,
+    impact_speeds=None,
+    accelerometer: bool | None = None,
+    method: str = "auto",
+    samples: int = 4000,
+    seed: int | None = None,
+    model: str | Path | ModelConstants | None = None,
+    gravity_model: str | None = None,
+    gravity_exponent: float | None = None,
+    catalogs=(),
+) -> JointInversion:
+    """Several records of one probe, body and regolith, each fitted as :func:`invert` fits one, combined into one
+    grain strength: ``touchdown invert A B C --joint`` as a function. ``records`` are files or
+    :class:`~touchdown.workflows.invert.Record` objects; ``impact_speeds`` one speed per record ("0.5 m/s", ...), or
+    None to detect each (depth records only)."""
+    loaded = [record if isinstance(record, Record) else read_telemetry(record) for record in records]
+    speeds = None
+    if impact_speeds is not None:
+        given = [impact_speeds] if isinstance(impact_speeds, (str, u.Quantity)) and np.ndim(impact_speeds) == 0 \
+            else list(impact_speeds)
+        speeds = [float(as_quantity(s, u.m / u.s, "`impact_speeds`").to_value(u.m / u.s)) for s in given]
+        if len(speeds) == 1:
+            speeds = speeds * len(loaded)
+    request = _request(locals(), contact_speed=0.0)  # each record's own
+    scene = build_scene(load_catalog(catalogs), request, strength_known=False, defaults=False)
+    return _invert_joint(loaded, scene, load_model_with(model, gravity_model, gravity_exponent, bulk_strength),
+                         impact_speeds=speeds, samples=samples, seed=seed, method=method, accelerometer=accelerometer)
+
+
+@_warns_at_caller
+def requirement(
+    probe: str | None = None,
+    *,
+    sensor: str = "camera",
+    rate="1000 Hz",
+    noise=None,
+    bias: bool = False,
+    duration=None,
+    pre_contact=None,
+    target: float = 2.0,
+    seed: int = 0,
+    speed=None,
+    mass=None,
+    diameter=None,
+    body: str | None = None,
+    gravity=None,
+    regolith: str | None = None,
+    friction=None,
+    bulk_density=None,
+    grain_strength=None,
+    bulk_strength=None,
+    d1=None,
+    k=None,
+    model: str | Path | ModelConstants | None = None,
+    gravity_model: str | None = None,
+    gravity_exponent: float | None = None,
+    catalogs=(),
+) -> Requirement:
+    """Can this sensor tell the regolith's grain strength, and what sensor would: ``touchdown requirement`` as a
+    function. ``sensor`` is 'camera' (``noise`` a length, "30 um") or 'accelerometer' (an acceleration,
+    "0.5 m/s2"); ``bias`` an unknown constant offset fitted with d1 and k; ``duration`` and ``pre_contact`` the
+    record after and before contact; ``target`` the 95 % factor on Y_g to reach. The scene as for :func:`predict`."""
+    if sensor not in SENSORS:
+        raise InputError(f"`sensor` must be one of {', '.join(SENSORS)}, got '{sensor}'")
+    if noise is None:
+        raise InputError("give the sensor's one-sigma `noise`, e.g. '30 um' (camera) or '0.5 m/s2' (accelerometer)")
+    unit = u.Unit(NOISE_UNITS[sensor])
+
+    def si(value, unit, name):
+        q = as_quantity(value, unit, name)
+        return None if q is None else float(q.to_value(unit))
+
+    design = Sensor(sensor, si(rate, u.Hz, "`rate`"), si(noise, unit, "`noise`"), bias, si(duration, u.s, "`duration`"),
+                    si(pre_contact, u.s, "`pre_contact`"))
+    scene = build_scene(load_catalog(catalogs), _request(locals(), contact_speed=speed))
+    constants = load_model_with(model, gravity_model, gravity_exponent, bulk_strength)
+    return _requirement(scene, constants, design, target, seed=seed)
 
 
 @_warns_at_caller

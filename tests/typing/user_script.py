@@ -14,6 +14,11 @@ lines: str = result.report()
 telemetry = touchdown.simulate(result, rate="1 kHz", noise="1e-4 m/s2", quantity="acceleration", seed=1)
 inversion = touchdown.invert(telemetry.record(), probe="mascot", body="ryugu", impact_speed="0.11 m/s", seed=1)
 summary: dict[str, object] = inversion.to_dict()
+needed = touchdown.requirement("mascot", sensor="accelerometer", noise="0.01 m/s2", target=2.0)
+verdict: str = needed.report()
+joint = touchdown.invert_joint([telemetry.record(), telemetry.record()], probe="mascot", body="ryugu",
+                               impact_speeds=["0.11 m/s", "0.11 m/s"], seed=1)
+joint_summary: dict[str, object] = joint.to_dict()
 trade = touchdown.trade("mascot", "ryugu", "ryugu", speed="0.05, 0.1 m/s", max_depth="15 cm", restitution="0.3")
 rows: int = trade.rows
 run = touchdown.dem("okubo2022_sphere", body="earth_lab", regolith="glass_beads", speed="0.5 m/s", budget=60.0)

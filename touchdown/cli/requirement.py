@@ -13,12 +13,10 @@ from ..catalogue import load_catalog
 from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_target, write_figure
 from ..workflows.common.scene import SceneRequest, build_scene
-from ..workflows.invert.identifiability import SENSORS, Sensor
+from ..workflows.invert.identifiability import NOISE_UNITS, SENSORS, Sensor
 from ..workflows.invert.requirement import requirement
 from . import scene_options as so
 from .app import app
-
-_NOISE_UNITS = {"camera": u.m, "accelerometer": u.m / u.s**2}
 
 
 @app.command("requirement")
@@ -55,7 +53,7 @@ def requirement_command(
     design = Sensor(
         sensor,
         parse_quantity(rate, u.Hz, "--rate").value,
-        parse_quantity(noise, _NOISE_UNITS[sensor], "--noise").value,
+        parse_quantity(noise, u.Unit(NOISE_UNITS[sensor]), "--noise").value,
         bias,
         None if duration is None else parse_quantity(duration, u.s, "--duration").value,
         None if pre_contact is None else parse_quantity(pre_contact, u.s, "--pre-contact").value,

@@ -24,6 +24,8 @@ from .fitting import model_quantity, penetration_window
 #: derivative's error is about 1e-15/h + h^2 (the third derivative is of order 1): 1e-5 leaves about 1e-10.
 DERIVATIVE_STEP = 1e-5
 SENSORS = {"camera": "depth", "accelerometer": "acceleration"}
+#: The unit of each sensor's noise (and bias): a camera's in length, an accelerometer's in acceleration (SI).
+NOISE_UNITS = {"camera": "m", "accelerometer": "m / s2"}
 #: Frames of free fall a record holds before contact unless told (a camera's contact speed is fitted on them).
 PRE_CONTACT_FRAMES = 10
 #: Most samples a design may ask for (as simulate's MAX_SAMPLES).
