@@ -228,8 +228,7 @@ def invert_joint(
     loaded = [record if isinstance(record, Record) else read_telemetry(record) for record in records]
     speeds = None
     if impact_speeds is not None:
-        given = [impact_speeds] if isinstance(impact_speeds, (str, u.Quantity)) and np.ndim(impact_speeds) == 0 \
-            else list(impact_speeds)
+        given = [impact_speeds] if np.ndim(impact_speeds) == 0 else list(impact_speeds)  # one for all, or one each
         speeds = [float(as_quantity(s, u.m / u.s, "`impact_speeds`").to_value(u.m / u.s)) for s in given]
         if len(speeds) == 1:
             speeds = speeds * len(loaded)
