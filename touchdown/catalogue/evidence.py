@@ -1,6 +1,8 @@
 """The reference tables a low-gravity model is held against: what experiments and simulations report about how
 impact drag changes with gravity (``evidence``), real touchdowns of probes and spacecraft (``touchdowns``), and
-measured and simulated rebounds (``restitution``, the coefficients a rebound model may be given by name).
+measured and simulated rebounds (``restitution``, the coefficients a rebound model may be given by name), and the
+project's own discrete-element gravity series (``dem_series``, written by ``touchdown dem series``: the calibration
+set of the Froude-aware law).
 
 Read on demand from ``catalogs/experiments/`` (ECSV with units, a status and a source per value), checked for the
 columns and units they must have. They are bounds and trends, never fitting targets; only a restitution case named
@@ -64,17 +66,38 @@ REFERENCES = {
             "source": None,
         },
     ),
+    "dem_series": (
+        "dem_gravity_series.ecsv",
+        {
+            "regolith": None,
+            "gravity": u.m / u.s**2,
+            "contact_speed": u.m / u.s,
+            "froude": None,
+            "point": None,
+            "probe_mass": u.kg,
+            "probe_diameter": u.m,
+            "z_max": u.m,
+            "t_stop": u.s,
+            "d1": u.m,
+            "k": u.N / u.m,
+            "law_z_max": u.m,
+            "law_d1": u.m,
+            "law_k": u.N / u.m,
+            "floor_gap": u.m,
+        },
+    ),
 }
 #: The columns a listing shows of each table.
 LISTED = {
     "evidence": ("study", "kind", "gravity_min", "gravity_max", "speed_min", "speed_max", "status"),
     "touchdowns": ("event", "body", "mass", "contact_speed", "penetration", "contact_duration", "surface_strength"),
     "restitution": ("case", "kind", "gravity_max", "speed_max", "restitution", "restitution_error", "status"),
+    "dem_series": ("regolith", "gravity", "contact_speed", "froude", "point", "z_max", "law_z_max", "d1", "k"),
 }
 
 
 def read_reference(name: str) -> Table:
-    """The reference table ``name`` ('evidence' or 'touchdowns'), with its units checked."""
+    """The reference table ``name`` (a key of REFERENCES), with its units checked."""
     if name not in REFERENCES:
         raise CatalogError(f"unknown reference table '{name}'; known: {', '.join(REFERENCES)}")
     filename, columns = REFERENCES[name]

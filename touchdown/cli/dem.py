@@ -9,19 +9,33 @@ from typing import Annotated
 import typer
 
 from ..catalogue import load_catalog
-from ..workflows.common.files import check_target, write_text_atomically
+from ..workflows.common.files import check_target, write_atomically, write_text_atomically
 from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.dem import dem
 from ..workflows.dem.run import DEFAULT_BUDGET
+from ..workflows.dem.series import (
+    SERIES_GRAVITIES,
+    SERIES_IMPACTS,
+    SERIES_SPEEDS,
+    SeriesPlan,
+    run_series,
+    series_table,
+    traces_table,
+)
 from ..workflows.dem.setup import DEPTH_PENETRATIONS, WIDTH_DIAMETERS, YOUNGS_MODULUS
 from . import scene_options as so
 from .app import app
 
+HELP = "Run the scene in the discrete-element engine (LAMMPS) beside the drag law: depth, stop, peak, rebound."
+dem_app = typer.Typer(help=HELP)
+app.add_typer(dem_app, name="dem")
 
-@app.command("dem")
+
+@dem_app.callback(invoke_without_command=True)
 @so.scene_options("probe", "mass", "diameter", "body", "gravity", "regolith", "friction", "bulk_density",
                   "contact_speed")
 def dem_command(
+    context: typer.Context,
     scene: SceneRequest,
     width: Annotated[float, typer.Option(help="Box width in probe diameters.")] = WIDTH_DIAMETERS,
     depth: Annotated[float, typer.Option(help="Bed depth in the law's predicted depths (plus one diameter).")] = DEPTH_PENETRATIONS,
@@ -38,7 +52,11 @@ def dem_command(
     model: so.Model = None,
     catalog: so.Catalogs = None,
 ):
-    """Run the scene in the discrete-element engine (LAMMPS) beside the drag law: depth, stop, peak, rebound."""
+    """Run the scene in the discrete-element engine (LAMMPS) beside the drag law: depth, stop, peak, rebound.
+
+    `touchdown dem series` runs the project's gravity series instead (its own options)."""
+    if context.invoked_subcommand is not None:
+        return
     if trace is not None:
         check_target(trace, force)
     constants = so.load_model_with(model, None, None)
@@ -51,3 +69,50 @@ def dem_command(
         rows = "\n".join(f"{t:.12g},{z:.12g}" for t, z in zip(record.time, record.values, strict=True))
         write_text_atomically(trace, "time [s],depth [m]\n" + rows + "\n", force)
     typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())
+
+
+def _numbers(text: str, name: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(part) for part in text.split(",") if part.strip())
+    except ValueError:
+        raise typer.BadParameter(f"'{text}' is not a comma-separated list of numbers", param_hint=f"--{name}") from None
+    if not values:
+        raise typer.BadParameter("give at least one number", param_hint=f"--{name}")
+    return values
+
+
+@dem_app.command("series")
+def series_command(
+    regolith: Annotated[str, typer.Option(help="Catalogue regolith of the bed (it needs a grain size).")] = "glass_beads",
+    gravities: Annotated[str, typer.Option(help="Gravities [m/s2], comma-separated.")] = ",".join(
+        f"{g:g}" for g in SERIES_GRAVITIES),
+    speeds: Annotated[str, typer.Option(help="Contact speeds [m/s], comma-separated.")] = ",".join(
+        f"{v:g}" for v in SERIES_SPEEDS),
+    impacts: Annotated[int, typer.Option(min=1, help="Impact points per scene.")] = SERIES_IMPACTS,
+    seed: Annotated[int, typer.Option(min=0, help="Seed of the beds' grains.")] = 0,
+    np_: Annotated[int, typer.Option("--np", min=1, help="MPI processes (mpirun -np N).")] = 1,
+    budget: Annotated[float, typer.Option(help="Refuse a series estimated above this wall time [s].")] = 4 * 3600.0,
+    cache: Annotated[Path | None, typer.Option(help="Folder of cached runs (default: ~/.cache/touchdown/dem).")] = None,
+    refresh: Annotated[bool, typer.Option(help="Run again, ignoring cached results.")] = False,
+    out: Annotated[Path | None, typer.Option(help="Write the series table (ECSV) here.")] = None,
+    traces: Annotated[Path | None, typer.Option(help="Write the probe's traces (ECSV) here.")] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite --out and --traces if they exist.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+    model: so.Model = None,
+    catalog: so.Catalogs = None,
+):
+    """Run the project's discrete-element gravity series: a steel sphere into one regolith at each gravity and
+    speed, several points each, the law's d1 and k fitted to every trace (the calibration set of the low-gravity
+    law)."""
+    for target in (out, traces):
+        if target is not None:
+            check_target(target, force)
+    plan = SeriesPlan(regolith=regolith, gravities=_numbers(gravities, "gravities"), speeds=_numbers(speeds, "speeds"),
+                      impacts=impacts, seed=seed)
+    series = run_series(plan, load_catalog(catalog or []), so.load_model_with(model, None, None), processes=np_,
+                        budget=budget, cache=cache, refresh=refresh, progress=lambda line: typer.echo(line, err=True))
+    for target, table in ((out, series_table), (traces, traces_table)):
+        if target is not None:
+            write_atomically(target, lambda path, table=table(series): table.write(path, format="ascii.ecsv",
+                                                                               overwrite=True), force)
+    typer.echo(json.dumps(series.to_dict(), indent=2, default=str) if as_json else series.report())

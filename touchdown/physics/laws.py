@@ -24,7 +24,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..exceptions import InputError
-from ..kernels.scaling import Bulk
+from ..kernels.scaling import Bulk, froude_number
 from .constant import Constant
 
 #: The gravity of the seed's drops [m/s2] (Table 2), at which the depth drag is calibrated.
@@ -177,6 +177,85 @@ class BulkStrength(DragLaw):
             self.check(scene)
             p_b = scene["bulk_strength"]
         return {"bulk": Bulk(p_b, scene["diameter"])}
+
+
+#: The upper edge of the Froude numbers the seed's law was calibrated on (its drops at 9.8 m/s2 with the 12.7 mm
+#: sphere, Table 2: 0.98-50.2); the Froude-aware law is the seed's below it.
+SEED_FROUDE_MAX = 50.2
+
+
+def froude_factors(froude, d1_rise, k_exponent, knee=SEED_FROUDE_MAX):
+    r"""The factors by which the Froude-aware law multiplies the seed's d1 and k at Froude number ``froude``.
+
+    .. math::
+
+        \Phi_d = \frac{1 + a}{1 + a \sqrt{Fr_c / Fr}}, \qquad \Phi_k = (Fr / Fr_c)^{-\beta}
+        \qquad (Fr > Fr_c;\ \text{both 1 for } Fr \le Fr_c)
+
+    Parameters
+    ----------
+    froude : float or ndarray
+        Fr = v0^2 / (g D_p), >= 0 (inf: the microgravity limit, Phi_d = 1 + a, Phi_k = 0).
+    d1_rise : float or ndarray
+        a >= 0: d1 grows to (1 + a) times the seed's as Fr -> inf (the inertial drag coefficient falls to a finite
+        microgravity value, the gravity part of it fading as Fr^-1/2; Pongo et al. 2026).
+    k_exponent : float or ndarray
+        beta >= 0: the depth drag's fall beyond the seed's range, k / k_seed = (Fr / Fr_c)^-beta.
+    knee : float
+        Fr_c, the seed's largest Froude number (50.2).
+
+    Returns
+    -------
+    (Phi_d, Phi_k) : float or ndarray
+        Both 1 inside the seed's range, continuous at Fr_c. Fitted on touchdown's discrete-element gravity series
+        (docs/model.md, The Froude-aware law; docs/validation.md).
+    """
+    fr = np.asarray(froude, float)
+    above = fr > knee
+    ratio = np.where(above, knee / np.where(above, fr, knee), 1.0)  # Fr_c / Fr, 1 at and below the knee
+    a, beta = np.asarray(d1_rise, float), np.asarray(k_exponent, float)
+    return (1 + a) / (1 + a * np.sqrt(ratio)), ratio**beta
+
+
+@dataclass(frozen=True)
+class FroudeAware(DragLaw):
+    r"""The seed's law with d1 and k carried beyond its Froude range on touchdown's discrete-element gravity
+    series: :math:`d_1 = \Phi_d(Fr)\, d_1^{seed}` and :math:`k = \Phi_k(Fr)\, k^{seed}` (:func:`froude_factors`),
+    the seed's own below Fr_c = 50.2. Within a scene it is still the seed's equation with its own d1 and k (the exact
+    kernel serves). docs/model.md, The Froude-aware law."""
+
+    d1_rise: Constant
+    k_exponent: Constant
+    name: ClassVar[str] = "froude"
+
+    def __post_init__(self):
+        for name in ("d1_rise", "k_exponent"):
+            constant = getattr(self, name)
+            if not (0.0 <= constant.value < float("inf") and 0.0 <= constant.sigma < float("inf")):
+                raise InputError(f"`froude_{name}` must be >= 0 and finite with sigma >= 0, got {constant.value} +- "
+                                 f"{constant.sigma}")
+
+    @property
+    def case_label(self) -> str:
+        return "Froude-aware (DEM series)"
+
+    def describe(self, model_name: str) -> str:
+        return f"{model_name}, Froude-aware d1 and k"
+
+    def constants(self) -> dict[str, Constant]:
+        return {"froude_d1_rise": self.d1_rise, "froude_k_exponent": self.k_exponent}
+
+    def clip(self, name: str, draws: np.ndarray) -> np.ndarray:
+        return np.clip(draws, 0.0, None)
+
+    def rigid_drag(self, d1s, ks, scene: Mapping[str, object], values: Mapping[str, object] | None = None):
+        values = values or {}
+        froude = froude_number(scene["contact_speed"], scene["gravity"], scene["diameter"])
+        phi_d, phi_k = froude_factors(froude, values.get("froude_d1_rise", self.d1_rise.value),
+                                      values.get("froude_k_exponent", self.k_exponent.value))
+        if np.ndim(phi_d) == 0 and np.ndim(d1s) == 0:
+            return float(d1s * phi_d), float(ks * phi_k)
+        return d1s * phi_d, ks * phi_k
 
 
 #: The laws each prediction is compared under (its model cases), in the order the reports list them.

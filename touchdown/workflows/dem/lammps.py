@@ -24,7 +24,6 @@ from .setup import (
     MAX_RELAX_CHUNKS,
     RELAX_ENERGY_SHARE,
     STOP_HELD_CHECKS,
-    STOP_SPEED_SHARE,
     DemSetup,
 )
 
@@ -70,8 +69,9 @@ def _rolling_stiffness(setup: DemSetup) -> float:
     return 2 * setup.youngs_modulus / (1 - setup.poisson_ratio**2) * math.sqrt(radius * overlap) / 3
 
 
-def _common(setup: DemSetup) -> list[str]:
+def _common(setup: DemSetup, gravity: float | None = None) -> list[str]:
     s = setup
+    gravity = s.gravity if gravity is None else gravity
     contact = _contact(s)
     return [
         "pair_style granular",
@@ -81,7 +81,7 @@ def _common(setup: DemSetup) -> list[str]:
         "neigh_modify delay 0 every 1 check yes",
         "comm_modify mode multi vel yes",
         "fix integrate all nve/sphere",
-        f"fix gravity all gravity {s.gravity:.10g} vector 0 0 -1",
+        f"fix gravity all gravity {gravity:.10g} vector 0 0 -1",
         f"timestep {s.time_step:.8g}",
     ]
 
@@ -96,10 +96,9 @@ def bed_script(setup: DemSetup) -> str:
     fill = s.depth * DEFAULT_PACKING / lattice_fraction  # the lattice is looser than the bed; it settles to its depth
     box_height = fill + 4 * s.probe_diameter + s.depth
     grain_mass = s.grain_density * math.pi / 6 * s.grain_diameter**3
-    criterion = RELAX_ENERGY_SHARE * grain_mass * s.gravity * s.grain_diameter
     gap = max(0.05 * s.grain_diameter, FREE_FALL_SAMPLES * s.record_every * s.time_step * s.contact_speed)
     probe_density = s.probe_mass / (math.pi / 6 * s.probe_diameter**3)
-    damping = 2 * grain_mass * math.sqrt(s.gravity / s.grain_diameter)  # a grain falls at half sqrt(g d)
+    damping = 2 * grain_mass * math.sqrt(s.pour_gravity / s.grain_diameter)  # a grain falls at half sqrt(g d)
     return "\n".join([
         "# touchdown dem: the bed (generated; see touchdown/workflows/dem/lammps.py)",
         "units si", "atom_style sphere", "dimension 3", "boundary p p fm", "newton off",
@@ -113,27 +112,23 @@ def bed_script(setup: DemSetup) -> str:
         # settles is a random packing
         f"displace_atoms bed random {JITTER * largest:.8g} {JITTER * largest:.8g} {JITTER * largest:.8g} {s.seed + 2} "
         "units box",
-        *(f"variable v{axis} atom {math.sqrt(s.gravity * s.grain_diameter):.8g}*(2*random(0,1,{s.seed + 3 + i})-1)"
+        *(f"variable v{axis} atom {math.sqrt(s.pour_gravity * s.grain_diameter):.8g}*(2*random(0,1,{s.seed + 3 + i})-1)"
           for i, axis in enumerate("xyz")),
         "velocity bed set v_vx v_vy v_vz units box",
         f"variable diameter atom {smallest:.8g}+{largest - smallest:.8g}*random(0,1,{s.seed + 1})",
         "set group bed diameter v_diameter",
         f"set group bed density {s.grain_density:.8g}",
-        *_common(s),
+        *_common(s, s.pour_gravity),
         "compute kinetic bed ke",
         "variable energy_per_grain equal c_kinetic/count(bed)",
         "thermo_style custom step atoms v_energy_per_grain",
         f"thermo {s.relax_steps}",
         f"fix damp bed viscous {damping:.8g}",
-        f"variable chunk loop {MAX_RELAX_CHUNKS}",
-        "label relax",
-        f"run {s.relax_steps}",
-        f'if "${{energy_per_grain}} < {criterion:.8g}" then "jump SELF relaxed"',
-        "next chunk",
-        "jump SELF relax",
-        "label relaxed",
+        *_relaxation(s, grain_mass, s.pour_gravity, "relax"),
+        # a low-gravity bed: settled at the pour gravity, then relaxed (its overlaps eased) at the scene's
+        *([f"fix gravity all gravity {s.gravity:.10g} vector 0 0 -1", *_relaxation(s, grain_mass, s.gravity, "ease")]
+          if s.pour_gravity != s.gravity else []),
         "unfix damp",
-        f'print "TOUCHDOWN relaxed chunks ${{chunk}} energy_per_grain ${{energy_per_grain}} criterion {criterion:.8g}"',
         # the probe, at rest above the highest grain (it is given its speed in impact.in)
         "variable top equal bound(bed,zmax)",
         'print "TOUCHDOWN surface ${top}"',
@@ -145,6 +140,23 @@ def bed_script(setup: DemSetup) -> str:
         "write_restart bed.restart",
         "",
     ])
+
+
+def _relaxation(setup: DemSetup, grain_mass: float, gravity: float, label: str) -> list[str]:
+    """Chunks of relaxation under ``gravity`` until the kinetic energy per grain is below RELAX_ENERGY_SHARE m g d
+    (at most MAX_RELAX_CHUNKS), and the line :func:`~touchdown.workflows.dem.run.run_dem` checks."""
+    criterion = RELAX_ENERGY_SHARE * grain_mass * gravity * setup.grain_diameter
+    return [
+        f"variable {label}_chunk loop {MAX_RELAX_CHUNKS}",
+        f"label {label}",
+        f"run {setup.relax_steps}",
+        f'if "${{energy_per_grain}} < {criterion:.8g}" then "jump SELF {label}_done"',
+        f"next {label}_chunk",
+        f"jump SELF {label}",
+        f"label {label}_done",
+        f'print "TOUCHDOWN relaxed chunks ${{{label}_chunk}} energy_per_grain ${{energy_per_grain}} criterion '
+        f'{criterion:.8g}"',
+    ]
 
 
 def impact_points(setup: DemSetup, impacts: int) -> list[tuple[float, float]]:
@@ -183,7 +195,7 @@ def impact_script(setup: DemSetup, point: tuple[float, float] | None = None) -> 
         "variable held equal 0",
         f"variable extension loop {MAX_IMPACT_EXTENSIONS}",
         "label extend",
-        f'if "$(abs(v_vz)) < {STOP_SPEED_SHARE * s.contact_speed:.8g}" then "variable held equal $(v_held+1)" '
+        f'if "$(abs(v_vz)) < {s.rest_speed:.8g}" then "variable held equal $(v_held+1)" '
         'else "variable held equal 0"',
         f'if "${{held}} >= {STOP_HELD_CHECKS}" then "jump SELF settled"',
         f"run {s.extension_steps}",

@@ -39,6 +39,19 @@ def run_dem(setup: DemSetup, *, impacts: int = 1, processes: int = 1, budget: fl
     its input file and the LAMMPS release, each impact in the bed's folder by its own; a killed run resumes at the
     first impact without a result. A run estimated above ``budget`` seconds of wall time is refused before it
     starts. The result is the first impact's, with every point's summary in ``points``."""
+    results, wall, cached = run_impacts(setup, impacts=impacts, processes=processes, budget=budget, cache=cache,
+                                        refresh=refresh)
+    points = tuple(
+        (x, y, r.z_max, r.t_stop, r.peak_deceleration, r.rebound_speed)
+        for (x, y), r in zip(impact_points(setup, impacts), results, strict=True)
+    )
+    return replace(results[0], points=points, wall_time=wall, cached=cached)
+
+
+def run_impacts(setup: DemSetup, *, impacts: int = 1, processes: int = 1, budget: float = DEFAULT_BUDGET,
+                cache: str | Path | None = None, refresh: bool = False) -> tuple[list[DemResult], float, bool]:
+    """The runs of :func:`run_dem`: every impact's result (in the order of its points), the wall time spent in this
+    call [s], and whether everything came from the cache."""
     for name, value in (("impacts", impacts), ("processes", processes)):
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
             raise InputError(f"`{name}` must be a whole number >= 1, got {value!r}")
@@ -76,24 +89,19 @@ def run_dem(setup: DemSetup, *, impacts: int = 1, processes: int = 1, budget: fl
                                         "setup": setup.to_dict()}))
         wall = json.loads(done.read_text())["wall_time"]
         results.append(read_trace(stage / "trace.txt", setup, release, wall, grains, cached=stage not in missing))
-    first = results[0]
-    points = tuple(
-        (x, y, r.z_max, r.t_stop, r.peak_deceleration, r.rebound_speed)
-        for (x, y), r in zip(impact_points(setup, impacts), results, strict=True)
-    )
     bed_wall = json.loads((folder / "bed.json").read_text())["wall_time"] if (folder / "bed.json").exists() else 0.0
     wall = bed_wall * fresh_bed + sum(r.wall_time for r in results if not r.cached)
-    return replace(first, points=points, wall_time=wall, cached=not fresh_bed and not missing)
+    return results, wall, not fresh_bed and not missing
 
 
 def _check_relaxed(log: str, folder: Path) -> None:
     """:class:`TouchdownError` unless the bed's relaxation met its criterion (the restart is removed then)."""
     number = r"([-+]?[0-9.]+(?:[eE][-+]?\d+)?)"  # the printed line, not the echoed command with its ${...}
     found = re.findall(rf"TOUCHDOWN relaxed chunks (\d+) energy_per_grain {number} criterion {number}", log)
-    match = found[-1] if found else None
-    if match is None or not float(match[1]) < float(match[2]):
+    failed = [match for match in found if not float(match[1]) < float(match[2])]  # each stage (pour, ease) must pass
+    if not found or failed:
         (folder / "bed.restart").unlink(missing_ok=True)
-        energy = "unknown" if match is None else match[1]
+        energy = failed[0][1] if failed else "unknown"
         raise TouchdownError(
             f"the bed did not relax: its kinetic energy per grain is {energy} J, above {RELAX_ENERGY_SHARE:g} m g d "
             f"after the most relaxation chunks allowed ({folder / 'bed.log'})"

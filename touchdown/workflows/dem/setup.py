@@ -38,16 +38,26 @@ RELAX_ENERGY_SHARE = 1e-3
 RELAX_CHUNK_COLLISIONS = 100
 MAX_RELAX_CHUNKS = 200
 #: The impact runs for at least this many of the law's stopping times (and MIN_IMPACT_DURATION_DIAMETERS D_p / v0),
-#: then on in quarters of that until the probe's speed has stayed below STOP_SPEED_SHARE of the contact speed at
+#: then on in quarters of that until the probe's speed has stayed below STOP_SPEED_SHARE of the contact speed (or
+#: REST_SPEED_SHARE sqrt(g d), whichever is larger: ``DemSetup.rest_speed``) at
 #: STOP_HELD_CHECKS checks in a row, or for MAX_IMPACT_EXTENSIONS quarters more (the law's stopping time can be far
 #: off where the law is: a rebound is recorded, not cut); the probe's trace is recorded this many times per law
 #: stopping time.
 IMPACT_DURATION_STOPS = 3.0
 MIN_IMPACT_DURATION_DIAMETERS = 4.0
 STOP_SPEED_SHARE = 1e-3
+#: ... or below this share of sqrt(g d), the speed of a grain's rattling in a soft bed (the larger of the two).
+REST_SPEED_SHARE = 0.05
 STOP_HELD_CHECKS = 2
 MAX_IMPACT_EXTENSIONS = 68
 RECORD_POINTS_PER_STOP = 400
+#: A bed for a gravity below this [m/s2] is poured and settled at it, then relaxed at the scene's gravity (the time a
+#: bed takes to settle grows as g^-1/2; the packing of cohesionless grains is set by their friction and the pouring,
+#: not by g: docs/model.md).
+POUR_GRAVITY = 9.81
+#: The stiffness number E / (rho_s max(v0^2, g D_p)) of the run whose depth was checked against a stiffer one (1e7 Pa
+#: glass grains at 0.5 m/s; tripling E moved z_max by 4 %): a similar scene keeps it (matched_youngs_modulus).
+STIFFNESS_NUMBER = 1.6e4
 #: Atom-steps a LAMMPS granular run takes per second on one core (measured on the CI machine: 1-2e6; the lower
 #: rounded down), for the cost estimate before a run.
 ATOM_STEPS_PER_SECOND = 1e6
@@ -61,11 +71,13 @@ class DemSetup:
 
     ``grain_diameter`` is the mean, ``grain_ratio`` the largest over the smallest diameter; ``width`` and ``depth`` the
     box's side and the bed's settled depth; ``time_step`` [s]; ``relax_steps`` per relaxation chunk; ``impact_steps``;
-    ``record_every`` steps between two samples of the probe's trace."""
+    ``record_every`` steps between two samples of the probe's trace; ``pour_gravity`` the gravity the bed settled
+    under before it was relaxed at ``gravity`` (the same where the scene's gravity is POUR_GRAVITY or more)."""
 
     probe_mass: float
     probe_diameter: float
     gravity: float
+    pour_gravity: float
     contact_speed: float
     grain_diameter: float
     grain_ratio: float
@@ -104,6 +116,11 @@ class DemSetup:
         """Steps of one extension of the impact (a quarter of its shortest duration)."""
         return max(1, self.impact_steps // 4)
 
+    @property
+    def rest_speed(self) -> float:
+        """The speed [m/s] below which the probe is at rest (the impact's stop criterion)."""
+        return max(STOP_SPEED_SHARE * self.contact_speed, REST_SPEED_SHARE * math.sqrt(self.gravity * self.grain_diameter))
+
     def estimated_seconds(self, processes: int = 1, *, bed: bool = True, impacts: int = 1) -> float:
         """Wall time on ``processes`` of a typical relaxation (a tenth of the chunks allowed; with ``bed``) and of
         ``impacts`` impacts of their shortest duration."""
@@ -128,24 +145,29 @@ def collision_time(diameter: float, density: float, youngs_modulus: float, poiss
     return 2.87 * ((mass / 2) ** 2 / (diameter / 4 * effective_modulus**2 * max(speed, 1e-9))) ** 0.2
 
 
-def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *, seed: int = 0,
-              width_diameters: float = WIDTH_DIAMETERS, depth_penetrations: float = DEPTH_PENETRATIONS,
-              youngs_modulus: float = YOUNGS_MODULUS) -> DemSetup:
-    """The run of ``scene`` (a :class:`~touchdown.workflows.common.scene.Scene`) on the bed of ``regolith`` (its
-    catalogue entry), with the box sized from the law's ``predicted_depth`` [m] and ``predicted_stop`` [s].
+def matched_youngs_modulus(grain_density: float, contact_speed: float, gravity: float, probe_diameter: float) -> float:
+    r"""The softened Young's modulus [Pa] that gives a scene the stiffness number of the checked run.
 
-    Raises :class:`InputError` when the regolith has no grain size, or the box holds more than MAX_GRAINS grains."""
+    .. math:: E = \kappa \, \rho_s \max(v_0^2, g D_p)
+
+    with :math:`\kappa` = STIFFNESS_NUMBER, :math:`\rho_s` the grains' density [kg/m3], :math:`v_0` the contact speed
+    [m/s], g [m/s2] and :math:`D_p` the probe's diameter [m]: the dynamic (or, in a slow drop, the static) pressure of
+    the impact stays the same small share of E, so the overlaps, and what the softening does to the depth, stay as in
+    the run that was checked against a stiffer one. A slow, low-gravity scene then runs on a much softer contact
+    and a longer time step (t_c grows as E^-2/5): its cost is that of a 1 g drop at the same Froude number.
+    """
+    return STIFFNESS_NUMBER * grain_density * max(contact_speed**2, gravity * probe_diameter)
+
+
+def bed_grain_sizes(regolith) -> tuple[float, float, list[str], list[str]]:
+    """The bed's smallest grain diameter [m] and its ratio of largest to smallest (the catalogue's range kept
+    between MIN_SIZE_RATIO and MAX_SIZE_RATIO), with the notes and assumptions that says. The mean diameter is
+    smallest (1 + ratio) / 2. ``regolith`` is a catalogue entry with a grain size."""
     if regolith.grain_size_min is None or not math.isfinite(regolith.grain_size_min.si.value):
         raise InputError(
             f"regolith {regolith.name} has no grain size in the catalogue: the discrete-element bed needs one (give "
             "a --catalog entry with grain_size_min and grain_size_max)"
         )
-    if not (math.isfinite(width_diameters) and width_diameters > 0 and math.isfinite(depth_penetrations)
-            and depth_penetrations > 0):
-        raise InputError("`width` and `depth` of the box must be positive multiples")
-    check_count("seed", seed)  # LAMMPS's random() needs a positive seed (seed + 1 and up)
-    if not (math.isfinite(youngs_modulus) and youngs_modulus > 0):
-        raise InputError(f"`youngs_modulus` must be > 0 Pa, got {youngs_modulus:g}")
     notes, assumptions = [], []
     smallest = float(regolith.grain_size_min.si.value)
     largest = float(regolith.grain_size_max.si.value) if regolith.grain_size_max is not None else smallest
@@ -159,20 +181,52 @@ def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *,
         notes.append(f"grain sizes {smallest:.3g}-{largest:.3g} m capped to a ratio {MAX_SIZE_RATIO:g} (the bed's cost "
                      "grows with the cube of the ratio)")
         ratio = MAX_SIZE_RATIO
+    return smallest, ratio, notes, assumptions
+
+
+def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *, seed: int = 0,
+              width_diameters: float = WIDTH_DIAMETERS, depth_penetrations: float = DEPTH_PENETRATIONS,
+              youngs_modulus: float | str = YOUNGS_MODULUS, impact_stops: float = IMPACT_DURATION_STOPS) -> DemSetup:
+    """The run of ``scene`` (a :class:`~touchdown.workflows.common.scene.Scene`) on the bed of ``regolith`` (its
+    catalogue entry), with the box sized from the law's ``predicted_depth`` [m] and ``predicted_stop`` [s].
+    ``youngs_modulus`` [Pa], or "matched" for :func:`matched_youngs_modulus`; ``impact_stops`` the impact's shortest
+    duration in law stopping times (it runs on until the probe rests).
+
+    Raises :class:`InputError` when the regolith has no grain size, or the box holds more than MAX_GRAINS grains."""
+    if not (math.isfinite(width_diameters) and width_diameters > 0 and math.isfinite(depth_penetrations)
+            and depth_penetrations > 0):
+        raise InputError("`width` and `depth` of the box must be positive multiples")
+    check_count("seed", seed)  # LAMMPS's random() needs a positive seed (seed + 1 and up)
+    if not (math.isfinite(impact_stops) and impact_stops > 0):
+        raise InputError(f"`impact_stops` must be a positive number of law stopping times, got {impact_stops}")
+    density = float(scene.bulk_density) / DEFAULT_PACKING
+    if youngs_modulus == "matched":
+        youngs_modulus = matched_youngs_modulus(density, float(scene.contact_speed), float(scene.gravity),
+                                                float(scene.diameter))
+    elif isinstance(youngs_modulus, str):
+        raise InputError(f"`youngs_modulus` must be a number of Pa or 'matched', got {youngs_modulus!r}")
+    if not (math.isfinite(youngs_modulus) and youngs_modulus > 0):
+        raise InputError(f"`youngs_modulus` must be > 0 Pa, got {youngs_modulus:g}")
+    smallest, ratio, notes, assumptions = bed_grain_sizes(regolith)
     mean = smallest * (1 + ratio) / 2
     # a grain of the bed is the catalogue's grain (an agglomerate where the regolith is hierarchical): the spheres pack
     # at about DEFAULT_PACKING, so each holds rho_g / DEFAULT_PACKING (the catalogue's packing fraction counts the pores
     # inside agglomerates too)
-    density = float(scene.bulk_density) / DEFAULT_PACKING
     assumptions.append(f"grain density rho_g / {DEFAULT_PACKING} = {density:.4g} kg/m3 (spheres packed at "
                        f"{DEFAULT_PACKING})")
+    stiffness = youngs_modulus / (density * max(float(scene.contact_speed) ** 2, float(scene.gravity * scene.diameter)))
     assumptions += [
-        f"Young's modulus {youngs_modulus:.3g} Pa (softened; the run's time step follows it; at 1e7 Pa z_max is within "
-        "4 % of a 3e7 Pa run, t_stop and the peak deceleration are not settled: docs/model.md)",
+        f"Young's modulus {youngs_modulus:.3g} Pa (softened; stiffness number E / (rho_s max(v0^2, g D_p)) = "
+        f"{stiffness:.3g}; at 1.6e4, z_max is within 4 % of a run three times stiffer, t_stop and the peak "
+        "deceleration are not settled: docs/model.md)",
         f"Poisson ratio {POISSON_RATIO}", f"restitution {RESTITUTION}", f"rolling friction {ROLLING_FRICTION}",
         f"sliding friction = the regolith's bulk friction {scene.friction:.3g}",
         "no cohesion, no grain fracture (the grain strength does not enter)",
     ]
+    pour_gravity = max(float(scene.gravity), POUR_GRAVITY)
+    if pour_gravity > scene.gravity:
+        assumptions.append(f"the bed poured and settled at {pour_gravity:g} m/s2, then relaxed at {scene.gravity:.3g} "
+                           "m/s2 (a cohesionless packing does not depend on the gravity it settled in)")
     ratio_probe = scene.diameter / mean
     if ratio_probe < 5:
         notes.append(f"the probe is {ratio_probe:.3g} grains across (fewer than 5): grain-scale, not a continuum drag")
@@ -187,13 +241,13 @@ def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *,
     step = STEP_SHARE * collision_time(smallest, density, youngs_modulus, POISSON_RATIO,
                                        max(scene.contact_speed, math.sqrt(scene.gravity * mean)))
     collision = step / STEP_SHARE
-    duration = max(IMPACT_DURATION_STOPS * predicted_stop, MIN_IMPACT_DURATION_DIAMETERS * scene.diameter
+    duration = max(impact_stops * predicted_stop, MIN_IMPACT_DURATION_DIAMETERS * scene.diameter
                    / max(scene.contact_speed, 1e-9))
     impact_steps = int(math.ceil(duration / step))
     record_every = max(1, int(predicted_stop / RECORD_POINTS_PER_STOP / step))
     setup = DemSetup(
         probe_mass=float(scene.mass), probe_diameter=float(scene.diameter), gravity=float(scene.gravity),
-        contact_speed=float(scene.contact_speed), grain_diameter=mean, grain_ratio=ratio, grain_density=density,
+        pour_gravity=pour_gravity, contact_speed=float(scene.contact_speed), grain_diameter=mean, grain_ratio=ratio, grain_density=density,
         friction=float(scene.friction), youngs_modulus=float(youngs_modulus), poisson_ratio=POISSON_RATIO,
         restitution=RESTITUTION, rolling_friction=ROLLING_FRICTION, width=width, depth=depth, time_step=step,
         relax_steps=int(math.ceil(RELAX_CHUNK_COLLISIONS * collision / step)), impact_steps=impact_steps,

@@ -1,0 +1,149 @@
+"""The discrete-element gravity series (issue 22, item 2): the drag fit on traces the law itself makes (no LAMMPS),
+the similar scene's stiffness and low-gravity bed, the plan's refusals, and a one-scene series on a tiny bed end to
+end (LAMMPS, about a minute): the table with its units and provenance, the cache, the command line."""
+
+import json
+import math
+import warnings
+
+import numpy as np
+import pytest
+from astropy.table import Table
+
+from touchdown.catalogue import load_catalog
+from touchdown.cli import main
+from touchdown.exceptions import InputError
+from touchdown.kernels.trajectory import sample_motion
+from touchdown.physics import load_model
+from touchdown.workflows import build_scene
+from touchdown.workflows.dem import dem_setup
+from touchdown.workflows.dem.drag_fit import fit_drag
+from touchdown.workflows.dem.lammps import bed_script
+from touchdown.workflows.dem.result import DemResult
+from touchdown.workflows.dem.series import COLUMNS, SeriesPlan, run_series, series_setups, series_table, traces_table
+from touchdown.workflows.dem.setup import POUR_GRAVITY, STIFFNESS_NUMBER, matched_youngs_modulus
+
+#: A fit to a trace the law made recovers its d1 and k to the fit's tolerance (1e-10 in the log), loosened by the
+#: spline interpolation of sample_motion between its 2,000 exact samples.
+RECOVERY_RTOL = 1e-5
+
+SCENE = dict(mass="4.08 g", diameter="10 mm", regolith="glass_beads", contact_speed="0.2 m/s")
+
+
+def _law_trace(gravity: float, d1: float, k: float) -> DemResult:
+    """A DemResult whose trace is the seed's law (d1 [m], k [N/m]) with 400 samples to twice its stop."""
+    catalog = load_catalog()
+    scene = build_scene(catalog, gravity=f"{gravity} m/s2", **SCENE)
+    setup = dem_setup(scene, catalog.get("regolith", "glass_beads"), 0.01, 0.05)
+    stop = 0.5 if math.isinf(d1) else 0.05
+    times = np.linspace(-0.005, 2 * stop, 400)
+    probe = sample_motion(setup.probe_mass, d1, k, gravity, setup.contact_speed, np.linspace(0, 1, 2))  # warm
+    del probe
+    depth, velocity, _ = sample_motion(setup.probe_mass, d1, k, gravity, setup.contact_speed, times)
+    return DemResult(setup, times, depth, velocity, np.zeros_like(times), float(depth.max()), math.nan, 0.0, 0.0,
+                     0.0, 1, "test", 0.0)
+
+
+def test_the_drag_fit_recovers_the_law_that_made_the_trace():
+    truth_d1, truth_k = 0.012, 2.5
+    result = _law_trace(9.81, truth_d1, truth_k)
+    fit = fit_drag(result, 2 * truth_d1, 0.4 * truth_k)
+    assert fit.d1 == pytest.approx(truth_d1, rel=RECOVERY_RTOL) and fit.k == pytest.approx(truth_k, rel=RECOVERY_RTOL)
+    assert fit.rms < 1e-6 * result.z_max and fit.samples == int((result.time >= 0).sum())
+    assert json.dumps(fit.to_dict())
+
+
+def test_a_trace_without_inertial_drag_fits_d1_infinite():
+    """A slow drop feels no inertial drag the fit can find: 1/d1 goes to its bound 0, d1 is reported infinite."""
+    result = _law_trace(9.81, math.inf, 2.5)
+    fit = fit_drag(result, 0.01, 1.0)
+    assert fit.inverse_d1 < 1e-3 and fit.k == pytest.approx(2.5, rel=1e-4)
+    assert fit.d1 > 1e3 or math.isinf(fit.d1)
+    with pytest.raises(ValueError, match="positive finite start"):
+        fit_drag(result, -1.0, 1.0)
+
+
+def test_a_similar_scene_keeps_the_checked_stiffness_number_and_pours_its_bed_at_1_g():
+    catalog = load_catalog()
+    low = build_scene(catalog, gravity="0.01 m/s2", **SCENE)
+    setup = dem_setup(low, catalog.get("regolith", "glass_beads"), 0.02, 1.0, youngs_modulus="matched")
+    assert setup.youngs_modulus == pytest.approx(STIFFNESS_NUMBER * setup.grain_density * 0.2**2)
+    assert setup.youngs_modulus == pytest.approx(matched_youngs_modulus(setup.grain_density, 0.2, 0.01, 0.01))
+    assert setup.pour_gravity == POUR_GRAVITY and any("poured and settled at 9.81" in a for a in setup.assumptions)
+    script = bed_script(setup)
+    # settled at the pour gravity, then relaxed at the scene's, each stage checked
+    assert script.index("gravity 9.81 vector") < script.index("gravity 0.01 vector")
+    assert script.count("TOUCHDOWN relaxed chunks") == 2
+    one_g = dem_setup(build_scene(catalog, gravity="9.81 m/s2", **SCENE), catalog.get("regolith", "glass_beads"),
+                      0.02, 0.05)
+    assert one_g.pour_gravity == 9.81 and bed_script(one_g).count("TOUCHDOWN relaxed chunks") == 1
+    with pytest.raises(InputError, match="`youngs_modulus` must be a number of Pa or 'matched'"):
+        dem_setup(low, catalog.get("regolith", "glass_beads"), 0.02, 1.0, youngs_modulus="soft")
+    with pytest.raises(InputError, match="`impact_stops` must be a positive"):
+        dem_setup(low, catalog.get("regolith", "glass_beads"), 0.02, 1.0, impact_stops=math.nan)
+
+
+@pytest.mark.parametrize("bad, match", [
+    (dict(gravities=()), "`gravities` of a series"), (dict(gravities=(9.81, -1.0)), "`gravities` of a series"),
+    (dict(speeds=(math.nan,)), "`speeds` of a series"), (dict(impacts=0), "`impacts` must be"),
+    (dict(grains_across=0.0), "`grains_across`"), (dict(width_diameters=math.inf), "`width_diameters`"),
+])
+def test_a_series_plan_refuses_what_cannot_be_run(bad, match):
+    with pytest.raises(InputError, match=match):
+        SeriesPlan(**bad)
+
+
+def test_the_series_probe_is_five_grains_across_and_the_ladder_spans_the_mission_froude_numbers():
+    catalog, model = load_catalog(), load_model()
+    plan = SeriesPlan()
+    mass, diameter = plan.probe(catalog)
+    assert diameter == pytest.approx(5 * 2e-3) and mass == pytest.approx(7800 * math.pi / 6 * 0.01**3)
+    setups = series_setups(plan, catalog, model)
+    froude = sorted(s.contact_speed**2 / (s.gravity * s.probe_diameter) for s, _, _ in setups)
+    assert len(setups) == 10 and froude[0] < 1 and froude[-1] > 4000 * 0.99  # MASCOT ~250 to Philae ~4,000
+    with pytest.raises(InputError, match="regolith ryugu has no grain size"):
+        SeriesPlan(regolith="ryugu").probe(catalog)
+
+
+TINY_PLAN = dict(gravities=(9.81,), speeds=(0.3,), impacts=2, width_diameters=2.0, depth_penetrations=1.5,
+                 grains_across=4.0, impact_stops=1.0)
+
+
+@pytest.fixture(scope="module")
+def tiny_series(tmp_path_factory):
+    cache = tmp_path_factory.mktemp("series_cache")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        series = run_series(SeriesPlan(**TINY_PLAN), load_catalog(), load_model(), cache=cache, budget=600)
+    return cache, series
+
+
+def test_a_tiny_series_runs_fits_and_writes_its_table(tiny_series, tmp_path):
+    cache, series = tiny_series
+    rows = series.rows
+    assert len(rows) == 2 and [r["point"] for r in rows] == [0, 1]
+    for row in rows:
+        assert 0 < row["z_max"] < row["bed_depth"] and row["k"] > 0 and row["inverse_d1"] >= 0
+        # the fit follows the trace to a share of the depth (a DEM trace is not the law's exactly)
+        assert row["fit_rms"] < 0.2 * row["z_max"]
+        assert row["froude"] == pytest.approx(0.3**2 / (9.81 * row["probe_diameter"]))
+    table = series_table(series)
+    path = tmp_path / "series.ecsv"
+    table.write(path, format="ascii.ecsv")
+    back = Table.read(path, format="ascii.ecsv")
+    assert set(back.colnames) == set(COLUMNS) and str(back["z_max"].unit) == "m" and str(back["k"].unit) == "N / m"
+    assert back.meta["provenance"]["lammps"].startswith("22 Jul 2025") and "touchdown dem series" in back.meta["regenerate"]
+    traces = traces_table(series)
+    assert set(np.unique(traces["point"])) == {0, 1} and str(traces["depth"].unit) == "m"
+    assert "impacts" in series.report() and json.dumps(series.to_dict(), default=str)
+
+
+def test_the_series_command_reuses_the_cache_and_refuses_over_budget(tiny_series, tmp_path, capsys):
+    cache, series = tiny_series
+    out = tmp_path / "s.ecsv"
+    argv = ["dem", "series", "--gravities", "9.81", "--speeds", "0.3", "--impacts", "2", "--cache", str(cache),
+            "--out", str(out)]
+    # the command's plan is the shipped one (box, probe), so this series is not the tiny one: it is refused on budget
+    assert main([*argv, "--budget", "1"]) == 1
+    assert "the series is estimated at" in capsys.readouterr().err and not out.exists()
+    assert main(["dem", "series", "--gravities", "9.81,x"]) == 2

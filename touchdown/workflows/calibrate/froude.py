@@ -1,0 +1,184 @@
+"""The Froude-aware law's two constants fitted on touchdown's discrete-element gravity series (issue 23, item 1;
+docs/model.md, The Froude-aware law).
+
+The series gives, per scene, the d1 and k the seed's law needs to follow the probe (fitted to each impact point's
+trace, catalogs/experiments/dem_gravity_series.ecsv). Divided by their mean over the scenes inside the seed's Froude
+range (the law's level there is the seed's, set by its laboratory drops; the series gives only how it changes), they
+are the factors Phi_d and Phi_k of :func:`~touchdown.physics.laws.froude_factors` at each scene's Froude number:
+
+- ``a`` (``froude_d1_rise``) by least squares of 1/Phi_d = (1 + a sqrt(Fr_c/Fr)) / (1 + a) on the scenes beyond Fr_c;
+- ``beta`` (``froude_k_exponent``) by least squares of ln Phi_k = -beta ln(Fr/Fr_c) on the same scenes.
+
+Their spreads come from a bootstrap over the impact points of every scene (the scatter between two points on one bed
+is the series' real error; each fit's own standard error is far smaller), seeded.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ...exceptions import CatalogError, ConvergenceError
+from ...physics.constant import Constant
+from ...physics.laws import SEED_FROUDE_MAX, FroudeAware, froude_factors
+
+#: The seed's Froude range [Fr_min, Fr_c]: the scenes there set the series' reference level.
+SEED_FROUDE_MIN = 0.984
+#: Bootstrap resamples of the impact points, and their seed.
+BOOTSTRAP_SAMPLES = 2000
+BOOTSTRAP_SEED = 20261218
+#: Tolerances of the fit of a.
+FIT_XTOL = 1e-12
+#: The largest d1 rise the fit may return (d1 a thousand times the seed's in microgravity is not a drag law).
+MAX_D1_RISE = 1e3
+
+
+@dataclass(frozen=True)
+class FroudeFit:
+    """The fitted constants (value and bootstrap sigma), and per scene of the series: its Froude number and the
+    factors Phi_d and Phi_k the series gives (mean over its points) and the fit gives."""
+
+    d1_rise: Constant
+    k_exponent: Constant
+    scenes: tuple[dict, ...]
+    reference_scenes: int
+
+    def law(self) -> FroudeAware:
+        """The Froude-aware law with these constants."""
+        return FroudeAware(self.d1_rise, self.k_exponent)
+
+    def report(self) -> str:
+        lines = [f"Froude-aware law on {len(self.scenes)} scenes ({self.reference_scenes} inside the seed's range set "
+                 "the level)",
+                 f"  froude_d1_rise    a    = {self.d1_rise.value:.4g} +- {self.d1_rise.sigma:.2g}",
+                 f"  froude_k_exponent beta = {self.k_exponent.value:.4g} +- {self.k_exponent.sigma:.2g}",
+                 f"  {'Fr':>9} {'Phi_d series':>13} {'fit':>6} {'Phi_k series':>13} {'fit':>6}"]
+        for scene in self.scenes:
+            lines.append(f"  {scene['froude']:9.4g} {scene['phi_d']:13.3g} {scene['phi_d_fit']:6.3g} "
+                         f"{scene['phi_k']:13.3g} {scene['phi_k_fit']:6.3g}")
+        return "\n".join(lines)
+
+
+def _scenes(table) -> list[dict]:
+    """The series' scenes in order of Froude number: gravity, speed, Fr, regolith, probe mass and diameter, and per
+    impact point z_max, d1_law/d1 (``inverse_d1``) and k/k_law (``k``)."""
+    grouped: dict[tuple[float, float], dict] = {}
+    for row in table:
+        key = (float(row["gravity"]), float(row["contact_speed"]))
+        scene = grouped.setdefault(key, {
+            "gravity": key[0], "contact_speed": key[1], "froude": float(row["froude"]), "regolith": str(row["regolith"]),
+            "mass": float(row["probe_mass"]), "diameter": float(row["probe_diameter"]), "z_max": [], "inverse_d1": [],
+            "k": []})
+        scene["z_max"].append(float(row["z_max"]))
+        scene["inverse_d1"].append(float(row["inverse_d1"]) * float(row["law_d1"]))
+        scene["k"].append(float(row["k"]) / float(row["law_k"]))
+    scenes = sorted(grouped.values(), key=lambda s: s["froude"])
+    for scene in scenes:
+        for name in ("z_max", "inverse_d1", "k"):
+            scene[name] = np.array(scene[name])
+    return scenes
+
+
+def _fit(froude: np.ndarray, inverse_d1: np.ndarray, log_k: np.ndarray) -> tuple[float, float]:
+    """(a, beta) from the normalized 1/Phi_d and ln Phi_k of the scenes beyond the knee."""
+    ratio = np.sqrt(SEED_FROUDE_MAX / froude)
+
+    def residual(x):
+        return (1 + x[0] * ratio) / (1 + x[0]) - inverse_d1
+
+    solution = least_squares(residual, [1.0], bounds=([0.0], [MAX_D1_RISE]), xtol=FIT_XTOL)
+    if solution.status <= 0:
+        raise ConvergenceError(f"the fit of the d1 rise did not converge: {solution.message}")
+    x = np.log(froude / SEED_FROUDE_MAX)
+    beta = max(0.0, float(-(x @ log_k) / (x @ x)))
+    return float(solution.x[0]), beta
+
+
+def _levels(scenes: list[dict], pick) -> list[tuple[float, float, float]]:
+    """Each scene's Froude number, 1/Phi_d and ln Phi_k: its points' mean 1/d1 and mean ln k (``pick`` choosing the
+    points), over the mean of those of the scenes inside the seed's range."""
+    means = [(s["froude"], pick(s, "inverse_d1").mean(), np.log(pick(s, "k")).mean()) for s in scenes]
+    inside = [(d, k) for fr, d, k in means if SEED_FROUDE_MIN <= fr <= SEED_FROUDE_MAX]
+    reference_d1, reference_k = np.mean([d for d, _ in inside]), np.mean([k for _, k in inside])
+    return [(fr, d / reference_d1, k - reference_k) for fr, d, k in means]
+
+
+def _beyond(levels: list[tuple[float, float, float]]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The levels of the scenes beyond the knee, as three arrays (Fr, 1/Phi_d, ln Phi_k)."""
+    chosen = np.array([level for level in levels if level[0] > SEED_FROUDE_MAX])
+    return chosen[:, 0], chosen[:, 1], chosen[:, 2]
+
+
+def fit_froude_law(table=None, *, samples: int = BOOTSTRAP_SAMPLES, seed: int = BOOTSTRAP_SEED) -> FroudeFit:
+    """Fit the Froude-aware law's a and beta on the discrete-element series ``table`` (an astropy Table of the
+    series' columns; default the shipped catalogs/experiments/dem_gravity_series.ecsv), with bootstrap sigmas.
+    :class:`CatalogError` when the series has no scene inside the seed's Froude range or none beyond it."""
+    if table is None:
+        from ...catalogue.evidence import read_reference
+
+        table = read_reference("dem_series")
+    scenes = _scenes(table)
+    inside = sum(SEED_FROUDE_MIN <= s["froude"] <= SEED_FROUDE_MAX for s in scenes)
+    beyond = sum(s["froude"] > SEED_FROUDE_MAX for s in scenes)
+    if not inside or not beyond:
+        raise CatalogError(f"the series needs scenes inside the seed's Froude range ({SEED_FROUDE_MIN}-"
+                           f"{SEED_FROUDE_MAX}) and beyond it; it has {inside} and {beyond}")
+    levels = _levels(scenes, lambda s, name: s[name])
+    a, beta = _fit(*_beyond(levels))
+    rng = np.random.default_rng(seed)
+    draws = []
+    for _ in range(samples):
+        chosen = {id(s): rng.integers(0, s["k"].size, s["k"].size) for s in scenes}
+        draws.append(_fit(*_beyond(_levels(scenes, lambda s, name, chosen=chosen: s[name][chosen[id(s)]]))))
+    draws = np.array(draws)
+    phi_d_fit, phi_k_fit = froude_factors(np.array([s["froude"] for s in scenes]), a, beta)
+    rows = []
+    for scene, (_, inverse, log_k), fd, fk in zip(scenes, levels, phi_d_fit, phi_k_fit, strict=True):
+        rows.append({"froude": scene["froude"], "phi_d": 1 / inverse if inverse > 0 else math.inf,
+                     "phi_k": float(np.exp(log_k)), "phi_d_fit": float(fd), "phi_k_fit": float(fk),
+                     "points": int(scene["k"].size)})
+    source = (f"fitted on touchdown's discrete-element gravity series (catalogs/experiments/dem_gravity_series.ecsv, "
+              f"{len(scenes)} scenes, Fr {scenes[0]['froude']:.2g}-{scenes[-1]['froude']:.2g}); sigma: bootstrap over "
+              f"the impact points ({samples} resamples)")
+    return FroudeFit(Constant(a, float(draws[:, 0].std()), source), Constant(beta, float(draws[:, 1].std()), source),
+                     tuple(rows), inside)
+
+
+def series_depths(catalog, model, table=None):
+    """Each scene of the discrete-element series beside each model case's law: the series' z_max (mean, and the
+    smallest and largest of its points), each case's z_max and its ratio to the series' mean, and whether the
+    cases' bracket (their smallest to largest z_max) holds the series' range of points. A pandas DataFrame, one row
+    per scene. Cases whose law needs what the bed has not (a bulk strength) are left out."""
+    import pandas as pd
+
+    from ...kernels import penetration
+    from ...physics.drag import drag_parameters
+    from ...physics.laws import MODEL_CASES, own_fields
+
+    if table is None:
+        from ...catalogue.evidence import read_reference
+
+        table = read_reference("dem_series")
+    rows = []
+    for scene in _scenes(table):
+        regolith = catalog.get("regolith", scene["regolith"])
+        out = {key: scene[key] for key in ("gravity", "contact_speed", "froude")}
+        out |= {"dem_z_max": scene["z_max"].mean(), "dem_z_low": scene["z_max"].min(),
+                "dem_z_high": scene["z_max"].max(), "points": scene["z_max"].size}
+        cases = []
+        for law in MODEL_CASES:
+            if own_fields(law):  # the bed has no bulk strength: not a case of this scene
+                continue
+            drag = drag_parameters(model.with_law(law), scene["mass"], scene["diameter"], scene["gravity"],
+                                   scene["contact_speed"], float(regolith.friction.value),
+                                   float(regolith.bulk_density.si.value), float(regolith.grain_strength.si.value))
+            z = float(penetration(scene["mass"], drag.d1, drag.k, scene["gravity"], scene["contact_speed"]).z_max)
+            out[f"z_max_{law.case}"], out[f"ratio_{law.case}"] = z, z / out["dem_z_max"]
+            cases.append(z)
+        out["bracket_low"], out["bracket_high"] = min(cases), max(cases)
+        out["bracket_holds"] = bool(out["bracket_low"] <= out["dem_z_low"] and out["dem_z_high"] <= out["bracket_high"])
+        rows.append(out)
+    return pd.DataFrame(rows)
