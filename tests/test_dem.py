@@ -112,6 +112,9 @@ def test_refusals_are_one_clear_line(tiny, monkeypatch, capsys):
         dem(scene, catalog, model, cache=cache, seed=-1, **SIZES)
     lander = build_scene(catalog, probe="mascot", regolith="glass_beads")
     with pytest.raises(InputError, match="the bed holds 6.64e\\+08 grains .* 162 grains across; a similar, smaller"):
+        dem(lander, catalog, model, cache=cache, similar=False)
+    # by default the lander runs as a similar scene, whose cost the budget then refuses
+    with pytest.raises(InputError, match="estimated at .* the budget is 900 s"):
         dem(lander, catalog, model, cache=cache)
     ryugu = build_scene(catalog, probe="mascot")
     with pytest.raises(InputError, match="regolith ryugu has no grain size"):

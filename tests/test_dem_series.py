@@ -100,7 +100,8 @@ def test_the_series_probe_is_five_grains_across_and_the_ladder_spans_the_mission
     assert diameter == pytest.approx(5 * 2e-3) and mass == pytest.approx(7800 * math.pi / 6 * 0.01**3)
     setups = series_setups(plan, catalog, model)
     froude = sorted(s.contact_speed**2 / (s.gravity * s.probe_diameter) for s, _, _ in setups)
-    assert len(setups) == 10 and froude[0] < 1 and froude[-1] > 4000 * 0.99  # MASCOT ~250 to Philae ~4,000
+    assert len(setups) == 9 and froude[0] < 1 and froude[-1] == pytest.approx(1000)  # to the mission range (MASCOT ~250)
+    assert len(series_setups(SeriesPlan(max_froude=math.inf), catalog, model)) == 10  # Fr 4,000 left out by default
     with pytest.raises(InputError, match="regolith ryugu has no grain size"):
         SeriesPlan(regolith="ryugu").probe(catalog)
 
@@ -147,3 +148,39 @@ def test_the_series_command_reuses_the_cache_and_refuses_over_budget(tiny_series
     assert main([*argv, "--budget", "1"]) == 1
     assert "the series is estimated at" in capsys.readouterr().err and not out.exists()
     assert main(["dem", "series", "--gravities", "9.81,x"]) == 2
+
+
+def test_a_similar_scene_keeps_the_froude_number_and_its_trace_scales_back_to_the_scene_asked(tmp_path):
+    """A 24 mm steel ball at 1 m/s on 2 mm beads runs as a 12 mm ball (6 grains) at 1/sqrt(2) m/s; a trace that is
+    the law's in the similar scene reads back as the law's in the scene asked (the law is exactly Froude-similar)."""
+    from touchdown.physics.drag import drag_parameters
+    from touchdown.workflows.dem.result import read_trace
+
+    catalog = load_catalog()
+    mass = 7800 * math.pi / 6 * 0.024**3
+    scene = build_scene(catalog, mass=f"{mass!r} kg", diameter="24 mm", gravity="9.81 m/s2", regolith="glass_beads",
+                        contact_speed="1 m/s")
+    regolith = catalog.get("regolith", "glass_beads")
+    setup = dem_setup(scene, regolith, 0.02, 0.05, similar=True)
+    assert setup.length_scale == pytest.approx(2.0) and setup.probe_diameter == pytest.approx(0.012)
+    assert setup.contact_speed**2 / (9.81 * setup.probe_diameter) == pytest.approx(1.0 / (9.81 * 0.024))
+    assert setup.probe_mass == pytest.approx(mass / 8) and any("a similar scene" in n for n in setup.notes)
+    assert dem_setup(scene, regolith, 0.02, 0.05).length_scale == 1.0  # small enough to run as it is
+
+    def law(m, d, v):
+        drag = drag_parameters(load_model(), m, d, 9.81, v, 0.45, 1500.0, 1.5e8)
+        return float(drag.d1), float(drag.k)
+
+    m_s, d_s, v_s = setup.probe_mass, setup.probe_diameter, setup.contact_speed
+    d1_s, k_s = law(m_s, d_s, v_s)
+    times = np.concatenate([np.linspace(-0.002, 0, 11)[:-1], np.linspace(0, 0.06, 290)])  # a sample at contact
+    depth, velocity, accel = sample_motion(m_s, d1_s, k_s, 9.81, v_s, times)
+    force = np.where(times <= 0, 0.0, m_s * (9.81 - accel)) - m_s * 9.81  # the law's drag on the probe, and gravity
+    trace = tmp_path / "trace.txt"
+    np.savetxt(trace, np.column_stack([times - times[0], 0.1 - depth, -velocity, force]), header="time z vz fz")
+    result = read_trace(trace, setup, "test", 0.0, 0)
+    d1, k = law(mass, 0.024, 1.0)
+    full_depth, full_velocity, _ = sample_motion(mass, d1, k, 9.81, 1.0, result.time)
+    inside = result.time >= 0
+    assert np.allclose(result.depth[inside], full_depth[inside], rtol=1e-6, atol=1e-9)
+    assert np.allclose(result.velocity[inside], full_velocity[inside], rtol=1e-6, atol=1e-9)

@@ -73,3 +73,38 @@ def test_a_bad_fidelity_is_refused(capsys):
         _predict(probe="mascot", fidelity="best")
     assert main(["predict", "--fidelity", "best"]) == 2
     assert "is not one of law, auto, dem" in capsys.readouterr().err
+
+
+def _trade(**kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return touchdown.trade(**kwargs)
+
+
+def test_a_trade_lists_the_rows_the_law_is_not_trusted_on_with_their_runs_cost():
+    """The seed's sphere into glass beads on the Moon and in the laboratory at 2 m/s: the lunar row (Fr ~ 190) is
+    Froude-extrapolated and costed (the sphere is 6 grains across, so its own bed is small); the laboratory row
+    (Fr ~ 32) is trusted."""
+    result = _trade(probe="okubo2022_sphere", body="moon,earth_lab", regolith="glass_beads", speed="2 m/s",
+                    fidelity="auto")
+    table = result.fidelity
+    assert list(table["body"]) == ["moon"] and "Froude number outside" in table["reasons"].iloc[0]
+    assert table["dem_grains"].iloc[0] > 1000 and table["dem_estimated_seconds"].iloc[0] > 0
+    assert "not trusted on 1 of 2 rows; 1 can be settled by a discrete-element run" in result.report()
+    assert json.loads(json.dumps(result.to_dict(), default=str))["fidelity"][0]["body"] == "moon"
+    # a regolith without a grain size: listed, with why no run can be set up
+    blocked = _trade(probe="mascot", body="ryugu", regolith="ryugu", speed="0.1 m/s", fidelity="auto").fidelity
+    assert blocked["dem_grains"].isna().all() and "no grain size" in blocked["dem_blocked"].iloc[0]
+    assert _trade(probe="okubo2022_sphere", body="moon", regolith="glass_beads", speed="1 m/s").fidelity is None
+
+
+def test_a_trade_refuses_a_fidelity_it_cannot_give(tmp_path, capsys):
+    with pytest.raises(InputError, match="`fidelity` 'dem' is not one of law, auto"):
+        touchdown.trade(probe="mascot", fidelity="dem")
+    with pytest.raises(InputError, match="needs the trade's rows in memory"):
+        touchdown.trade(probe="mascot", fidelity="auto", out=tmp_path / "t.csv")
+    assert main(["trade", "--probe", "mascot", "--fidelity", "dem"]) == 2
+    assert "is not one of law, auto" in capsys.readouterr().err
+    assert main(["trade", "--probe", "okubo2022_sphere", "--body", "moon", "--regolith", "glass_beads", "--speed",
+                 "2 m/s", "--fidelity", "auto"]) == 0
+    assert "fidelity auto: the law answers, but is not trusted on 1 of 1 rows" in capsys.readouterr().out

@@ -26,7 +26,7 @@ from .workflows.common.hops import choose_restitution
 from .workflows.common.scene import SceneRequest, build_scene
 from .workflows.dem import DemResult
 from .workflows.dem import dem as _dem
-from .workflows.dem.fidelity import FIDELITIES, choose_fidelity
+from .workflows.dem.fidelity import FIDELITIES, choose_fidelity, trade_fidelity
 from .workflows.dem.run import DEFAULT_BUDGET
 from .workflows.dem.setup import DEPTH_PENETRATIONS, WIDTH_DIAMETERS, YOUNGS_MODULUS
 from .workflows.invert import Inversion, Record, Telemetry, read_telemetry
@@ -352,6 +352,7 @@ def trade(
     workers: int = 1,
     max_evaluations: float = MAX_EVALUATIONS,
     max_memory=None,
+    fidelity: str = "law",
     model: str | Path | ModelConstants | None = None,
     gravity_model: str | None = None,
     gravity_exponent: float | None = None,
@@ -366,13 +367,21 @@ def trade(
     contacts, escapes; with ``samples``, the escape probability), and the envelope limits ``max_hop_time`` (the
     first hop's flight, "10 min") and ``no_escape`` (the first exit below the body's escape speed).
     A trade larger than ``max_evaluations`` scene evaluations or ``max_memory`` ("4 GiB", or bytes; 2 GiB unless
-    given) is refused before any work; ``inf`` lifts a limit.
+    given) is refused before any work; ``inf`` lifts a limit. ``fidelity="auto"`` adds ``result.fidelity``: the rows
+    the law is not trusted on, why, and the discrete-element run that would settle each (grains, estimated wall
+    time) or why none can be set up; a trade makes no run ("law", the default, leaves it None).
 
     >>> import touchdown
     >>> result = touchdown.trade("mascot", "ryugu", "ryugu", speed="0.05, 0.1, 0.2 m/s", max_depth="15 cm")
     >>> result.rows, list(result.envelope["limited_by"])
     (3, ['depth'])
     """
+    if fidelity not in ("law", "auto"):  # before any work
+        raise InputError(f"`fidelity` '{fidelity}' is not one of law, auto (a trade lists the discrete-element runs; "
+                         "touchdown.dem or predict(fidelity='dem') makes one)")
+    if fidelity == "auto" and out is not None:
+        raise InputError("`fidelity` auto needs the trade's rows in memory: write result.table yourself instead of "
+                         "giving `out`")
     catalog = load_catalog(catalogs)
     options = dict(
         probe=probe,
@@ -397,8 +406,9 @@ def trade(
     grid = build_grid(catalog, study)
     constants = load_model_with(model, gravity_model, gravity_exponent)
     memory = MAX_MEMORY if max_memory is None else as_quantity(max_memory, u.byte, "max_memory").to_value(u.byte)
-    return run_trade(grid, constants, workers=workers, out=out, fmt=fmt, force=force, meta=meta,
-                     max_evaluations=max_evaluations, max_memory=memory)
+    result = run_trade(grid, constants, workers=workers, out=out, fmt=fmt, force=force, meta=meta,
+                       max_evaluations=max_evaluations, max_memory=memory)
+    return result if fidelity == "law" else trade_fidelity(result, catalog, constants)
 
 
 @_warns_at_caller
@@ -416,6 +426,7 @@ def dem(
     width: float = WIDTH_DIAMETERS,
     depth: float = DEPTH_PENETRATIONS,
     youngs_modulus=YOUNGS_MODULUS,
+    similar: bool | None = None,
     seed: int = 0,
     impacts: int = 1,
     processes: int = 1,
@@ -428,15 +439,20 @@ def dem(
     """Run a scene grain by grain in LAMMPS beside the drag law: ``touchdown dem`` as a function (``pip install
     'touchdown[dem]'``). The scene is given as for :func:`predict` (its regolith must be a catalogue entry with a grain
     size); ``width`` and ``depth`` size the box in probe diameters and the law's predicted depths, ``youngs_modulus``
-    [Pa] is the grains' softened modulus, ``impacts`` the impact points on one bed, ``processes`` the MPI ranks, ``budget`` [s] the most estimated wall time,
+    [Pa] is the grains' softened modulus (or "matched": the checked stiffness number, E = 1.6e4 rho_s max(v0^2,
+    g D_p), for a similar scene), ``similar`` runs a similar scene (the probe 6 grains across, the same Froude
+    number, density ratio and friction) and scales its results back: True always, False never, None (the default)
+    where the scene's own bed would hold more than 2e6 grains; ``impacts`` the impact points on one bed, ``processes`` the MPI ranks, ``budget`` [s] the most estimated wall time,
     ``cache`` the folder of cached runs. Returns a :class:`~touchdown.workflows.dem.DemResult` (its ``record()`` is a
     depth record :func:`invert` reads)."""
     catalog = load_catalog(catalogs)
     scene = build_scene(catalog, _request(locals(), contact_speed=speed))
-    modulus = as_quantity(youngs_modulus, u.Pa, "`youngs_modulus`").to_value(u.Pa)
+    modulus = ("matched" if isinstance(youngs_modulus, str) and youngs_modulus.strip() == "matched"
+               else as_quantity(youngs_modulus, u.Pa, "`youngs_modulus`").to_value(u.Pa))
     return _dem(scene, catalog, load_model_with(model), seed=seed, impacts=impacts, processes=processes, budget=budget,
                 cache=cache,
-                refresh=refresh, width_diameters=width, depth_penetrations=depth, youngs_modulus=modulus)
+                refresh=refresh, width_diameters=width, depth_penetrations=depth, youngs_modulus=modulus,
+                similar=similar)
 
 
 def _request(arguments: dict, **renamed) -> SceneRequest:

@@ -16,6 +16,7 @@ from ..workflows.dem.run import DEFAULT_BUDGET
 from ..workflows.dem.series import (
     SERIES_GRAVITIES,
     SERIES_IMPACTS,
+    SERIES_MAX_FROUDE,
     SERIES_SPEEDS,
     SeriesPlan,
     run_series,
@@ -39,7 +40,13 @@ def dem_command(
     scene: SceneRequest,
     width: Annotated[float, typer.Option(help="Box width in probe diameters.")] = WIDTH_DIAMETERS,
     depth: Annotated[float, typer.Option(help="Bed depth in the law's predicted depths (plus one diameter).")] = DEPTH_PENETRATIONS,
-    youngs_modulus: Annotated[float, typer.Option(help="Softened Young's modulus of the grains [Pa].")] = YOUNGS_MODULUS,
+    youngs_modulus: Annotated[str, typer.Option(
+        help="Softened Young's modulus of the grains [Pa], or 'matched' (the checked stiffness number: E = 1.6e4 "
+             "rho_s max(v0^2, g D_p)).")] = f"{YOUNGS_MODULUS:g}",
+    similar: Annotated[bool | None, typer.Option(
+        "--similar/--no-similar",
+        help="Run a similar scene (the probe 6 grains across, the same Froude number, density ratio and friction) and "
+             "scale back; default: where the scene's own bed would be too large.")] = None,
     seed: Annotated[int, typer.Option(min=0, help="Seed of the bed's grains.")] = 0,
     impacts: Annotated[int, typer.Option(min=1, help="Impact points on one bed (their scatter is reported).")] = 1,
     np_: Annotated[int, typer.Option("--np", min=1, help="MPI processes (mpirun -np N).")] = 1,
@@ -63,12 +70,21 @@ def dem_command(
     catalogue = load_catalog(catalog or [])
     result = dem(build_scene(catalogue, scene), catalogue, constants, seed=seed,
                  impacts=impacts, processes=np_, budget=budget, cache=cache, refresh=refresh, width_diameters=width,
-                 depth_penetrations=depth, youngs_modulus=youngs_modulus)
+                 depth_penetrations=depth, youngs_modulus=_modulus(youngs_modulus), similar=similar)
     if trace is not None:
         record = result.record()
         rows = "\n".join(f"{t:.12g},{z:.12g}" for t, z in zip(record.time, record.values, strict=True))
         write_text_atomically(trace, "time [s],depth [m]\n" + rows + "\n", force)
     typer.echo(json.dumps(result.to_dict(), indent=2) if as_json else result.report())
+
+
+def _modulus(text: str) -> float | str:
+    if text.strip() == "matched":
+        return "matched"
+    try:
+        return float(text)
+    except ValueError:
+        raise typer.BadParameter(f"'{text}' is neither a number of Pa nor 'matched'", param_hint="--youngs-modulus") from None
 
 
 def _numbers(text: str, name: str) -> tuple[float, ...]:
@@ -89,6 +105,8 @@ def series_command(
     speeds: Annotated[str, typer.Option(help="Contact speeds [m/s], comma-separated.")] = ",".join(
         f"{v:g}" for v in SERIES_SPEEDS),
     impacts: Annotated[int, typer.Option(min=1, help="Impact points per scene.")] = SERIES_IMPACTS,
+    max_froude: Annotated[float, typer.Option(help="Leave out the scenes above this Froude number (inf: none).")] = (
+        SERIES_MAX_FROUDE),
     seed: Annotated[int, typer.Option(min=0, help="Seed of the beds' grains.")] = 0,
     np_: Annotated[int, typer.Option("--np", min=1, help="MPI processes (mpirun -np N).")] = 1,
     budget: Annotated[float, typer.Option(help="Refuse a series estimated above this wall time [s].")] = 4 * 3600.0,
@@ -108,7 +126,7 @@ def series_command(
         if target is not None:
             check_target(target, force)
     plan = SeriesPlan(regolith=regolith, gravities=_numbers(gravities, "gravities"), speeds=_numbers(speeds, "speeds"),
-                      impacts=impacts, seed=seed)
+                      impacts=impacts, seed=seed, max_froude=max_froude)
     series = run_series(plan, load_catalog(catalog or []), so.load_model_with(model, None, None), processes=np_,
                         budget=budget, cache=cache, refresh=refresh, progress=lambda line: typer.echo(line, err=True))
     for target, table in ((out, series_table), (traces, traces_table)):

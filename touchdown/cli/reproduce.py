@@ -10,9 +10,11 @@ import typer
 
 from ..catalogue import load_catalog
 from ..physics import load_model
+from ..plots.froude import FROUDE_FIGURES, plot_froude
 from ..plots.low_gravity import LOW_GRAVITY_FIGURES, plot_low_gravity
 from ..plots.reproduce import FIGURES, plot_reproduction
-from ..workflows.calibrate.low_gravity import low_gravity_validation
+from ..workflows.calibrate.froude import fit_froude_law, froude_markdown, series_depths
+from ..workflows.calibrate.low_gravity import OPTIONS, low_gravity_validation
 from ..workflows.calibrate.rebound_cases import rebound_markdown, rebound_validation
 from ..workflows.calibrate.reproduce import reproduce
 from ..workflows.common.files import check_folder_target, write_figure, write_text_atomically
@@ -31,15 +33,17 @@ def reproduce_command(
     """Regenerate the seed's Figures 5, 7, 8, its Table 2 comparison, and the low-gravity validation.
 
     The low-gravity validation (lowg_*) is each study's trends and each real touchdown under each gravity option;
-    rebound_cases is each real case under each restitution option."""
+    rebound_cases is each real case under each restitution option; froude_* is the Froude-aware law's fit on the
+    discrete-element gravity series and the series' depths under each option."""
     tables = ("table.md", "table.csv", "lowg_trends.md", "lowg_trends.csv", "lowg_touchdowns.md", "lowg_touchdowns.csv",
-              "rebound_cases.md", "rebound_cases.csv")
-    check_folder_target(out, (*FIGURES, *LOW_GRAVITY_FIGURES, *tables), force)
+              "rebound_cases.md", "rebound_cases.csv", "froude_series.md", "froude_series.csv")
+    check_folder_target(out, (*FIGURES, *LOW_GRAVITY_FIGURES, *FROUDE_FIGURES, *tables), force)
     catalog, constants = load_catalog(), load_model(model)
     result = reproduce(catalog, constants, bootstrap=bootstrap, seed=seed)
     low_gravity = low_gravity_validation(catalog, constants)
     out.mkdir(exist_ok=True)
-    figures = plot_reproduction(result) | plot_low_gravity(low_gravity)
+    froude, depths = fit_froude_law(), series_depths(catalog, constants)
+    figures = plot_reproduction(result) | plot_low_gravity(low_gravity) | plot_froude(froude, depths)
     paths = [write_figure(figure, out / name, force) for name, figure in figures.items()]
     write_text_atomically(out / "table.md", result.markdown() + "\n", force)
     write_text_atomically(out / "table.csv", result.table.to_csv(index=False), force)
@@ -50,6 +54,8 @@ def reproduce_command(
     rebounds = rebound_validation(catalog, constants)
     write_text_atomically(out / "rebound_cases.md", rebound_markdown(rebounds) + "\n", force)
     write_text_atomically(out / "rebound_cases.csv", rebounds.to_csv(index=False), force)
+    write_text_atomically(out / "froude_series.md", froude_markdown(froude, depths) + "\n", force)
+    write_text_atomically(out / "froude_series.csv", depths.to_csv(index=False), force)
     paths += [out / name for name in tables[2:]]
     summary = result.summary()
     files = [str(p) for p in paths] + [str(out / name) for name in tables[:2]]
@@ -67,7 +73,11 @@ def reproduce_command(
         f"{summary['catalogue_rms_log10_all_rows']:.2f} in log10 (fitted rows {summary['catalogue_rms_log10_fitted_rows']:.2f})",
         f"  refit              cross-validated rms {summary['cross_validated_rms_log10']:.2f} in log10 (calibrate)",
         "  low gravity        trends met: "
-        + ", ".join(f"{option} {agrees[option]} of {total[option]}" for option in ("lithostatic", "n0", "bulk_strength")),
-        "  (details: table.md, lowg_trends.md, lowg_touchdowns.md, rebound_cases.md; --json for the numbers)",
+        + ", ".join(f"{option} {agrees[option]} of {total[option]}" for option in OPTIONS if option in total),
+        f"  Froude-aware law   a = {froude.d1_rise.value:.3g} +- {froude.d1_rise.sigma:.2g}, beta = "
+        f"{froude.k_exponent.value:.3g} +- {froude.k_exponent.sigma:.2g} on {len(froude.scenes)} series scenes; the "
+        f"bracket holds {int(depths['bracket_holds'].sum())} of {len(depths)}",
+        "  (details: table.md, lowg_trends.md, lowg_touchdowns.md, rebound_cases.md, froude_series.md; --json for the "
+        "numbers)",
     ]
     typer.echo("\n".join(lines))

@@ -106,6 +106,11 @@ def trade_command(
     max_memory: Annotated[
         str, typer.Option(help="Refuse a trade whose estimated memory is larger, e.g. '8 GiB' (bare: bytes).")
     ] = "2 GiB",
+    fidelity: Annotated[
+        str,
+        typer.Option(help="law (the drag law answers) or auto (also list the rows the law is not trusted on, with the "
+                          "discrete-element run that would settle each and their total cost)."),
+    ] = "law",
     model: so.Model = None,
     gravity_model: so.GravityModel = None,
     gravity_exponent: so.GravityExponent = None,
@@ -114,6 +119,9 @@ def trade_command(
     """Trade table of predicted penetration over bodies x probes x regolith x speeds, with optional envelope."""
     if layout not in ("long", "wide"):
         raise typer.BadParameter(f"--layout must be long or wide, got '{layout}'")
+    if fidelity not in ("law", "auto"):
+        raise typer.BadParameter(f"'{fidelity}' is not one of law, auto (a trade lists the runs; touchdown dem or "
+                                 "predict --fidelity dem makes one)", param_hint="--fidelity")
     catalogue = load_catalog(catalog or [])
     study = load_study(
         catalogue,
@@ -145,7 +153,7 @@ def trade_command(
         table_format(out, fmt)
     grid = build_grid(catalogue, study)
     # the rows stream to --out unless the whole table is needed in memory (wide layout, a figure, JSON)
-    stream = out is not None and layout == "long" and plot is None and not as_json
+    stream = out is not None and layout == "long" and plot is None and not as_json and fidelity == "law"
     constants = so.load_model_with(model, gravity_model, gravity_exponent)
     meta = {"touchdown": "trade", "model": constants.name, "samples": study.samples, "seed": study.seed}
     bar = _progress_bar(len(grid))
@@ -165,6 +173,10 @@ def trade_command(
             max_evaluations=max_evaluations,
             max_memory=parse_quantity(max_memory, u.byte, "--max-memory").to_value(u.byte),
         )
+    if fidelity == "auto":
+        from ..workflows.dem.fidelity import trade_fidelity
+
+        result = trade_fidelity(result, catalogue, constants)
     if out is not None:
         rows = result.rows
         if not stream:
@@ -184,5 +196,7 @@ def trade_command(
     elif out is None:
         typer.echo(result.report() if layout == "long" else result.wide(value).to_string(index=False))
     else:
+        for line in result._fidelity_lines() if result.fidelity is not None else []:
+            typer.echo(line, err=True)
         for note in result.notes:
             typer.echo(f"note: {note}", err=True)

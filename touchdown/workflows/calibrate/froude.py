@@ -182,3 +182,23 @@ def series_depths(catalog, model, table=None):
         out["bracket_holds"] = bool(out["bracket_low"] <= out["dem_z_low"] and out["dem_z_high"] <= out["bracket_high"])
         rows.append(out)
     return pd.DataFrame(rows)
+
+
+def froude_markdown(fit: FroudeFit, depths) -> str:
+    """The fit and the series' depths under each model case as a markdown table (docs/validation.md)."""
+    cases = [c.removeprefix("ratio_") for c in depths.columns if c.startswith("ratio_")]
+    lines = [
+        f"Froude-aware law: a = {fit.d1_rise.value:.3g} +- {fit.d1_rise.sigma:.2g}, beta = "
+        f"{fit.k_exponent.value:.3g} +- {fit.k_exponent.sigma:.2g} (bootstrap over the impact points)",
+        "",
+        "| g [m/s2] | v0 [m/s] | Fr | series z_max [mm] (points) | "
+        + " | ".join(f"{c} / series" for c in cases) + " | bracket holds |",
+        "|---" * (5 + len(cases)) + "|",
+    ]
+    for _, row in depths.iterrows():
+        lines.append(
+            f"| {row['gravity']:g} | {row['contact_speed']:g} | {row['froude']:.3g} | {1e3 * row['dem_z_max']:.3g} "
+            f"({1e3 * row['dem_z_low']:.3g}-{1e3 * row['dem_z_high']:.3g}) | "
+            + " | ".join(f"{row[f'ratio_{c}']:.2f}" for c in cases)
+            + f" | {'yes' if row['bracket_holds'] else 'no'} |")
+    return "\n".join(lines)

@@ -11,7 +11,7 @@ tier, and why.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ...exceptions import InputError
 from .result import DemResult
@@ -113,3 +113,46 @@ def choose_fidelity(prediction, catalog, model, fidelity: str = "law", *, seed: 
         return Fidelity(fidelity, "law", reasons, setup.grains, seconds)
     result = dem(scene, catalog, model, seed=seed, processes=processes, budget=budget, cache=cache)
     return Fidelity(fidelity, "dem", reasons, result.grains, seconds, result=result)
+
+
+#: The columns of a trade that name a row's scene, and the reasons a trade row's flags give.
+TRADE_KEYS = ("body", "gravity_case", "probe", "regolith", "contact_speed [m/s]", "gravity [m/s2]")
+_TRADE_REASONS = {"outside_domain": "outside the calibrated domain (x10)",
+                  "extrapolated_froude": "the Froude number outside the calibrated range"}
+
+
+def trade_fidelity(result, catalog, model, *, seed: int = 0):
+    """``result`` (a :class:`~touchdown.workflows.trade.result.TradeResult`) with its ``fidelity`` table: each row
+    the law is not trusted on (a calibrated-domain flag, or not robust over the gravity options), why, and the
+    discrete-element run that would settle it (grains and estimated wall time on one core) or why none can be set
+    up. A trade does not make the runs (``touchdown dem`` or ``predict --fidelity dem`` makes one).
+    :class:`InputError` for a streamed trade, whose rows are not in memory."""
+    import pandas as pd
+
+    from ..common.scene import build_scene
+
+    if result.streamed:
+        raise InputError("`fidelity` auto needs the trade's rows in memory: it cannot be given with `out`")
+    rows = []
+    for _, row in result.table.iterrows():
+        reasons = [text for flag, text in _TRADE_REASONS.items() if bool(row.get(flag, False))]
+        if row.get("model_robustness") not in (None, "robust"):
+            reasons.append(f"{row['model_robustness']} over the gravity options")
+        if not reasons:
+            continue
+        out = {key: row[key] for key in TRADE_KEYS if key in row} | {"reasons": "; ".join(reasons)}
+        grains, seconds, blocked = None, None, ""
+        try:
+            if not isinstance(row.get("probe"), str) or not isinstance(row.get("regolith"), str):
+                raise InputError("the row's probe or regolith is not a catalogue name")
+            scene = build_scene(catalog, probe=row["probe"], regolith=row["regolith"],
+                                contact_speed=f"{row['contact_speed [m/s]']!r} m/s", gravity=f"{row['gravity [m/s2]']!r} m/s2")
+            z_max, t_stop = float(row["z_max [m]"]), float(row["t_stop [s]"])
+            if not (math.isfinite(z_max) and math.isfinite(t_stop)):
+                raise InputError("the law's probe never stops, so it cannot size the box")
+            setup = dem_setup(scene, catalog.get("regolith", row["regolith"]), z_max, t_stop, seed=seed)
+            grains, seconds = setup.grains, setup.estimated_seconds(1)
+        except InputError as error:
+            blocked = str(error)
+        rows.append(out | {"dem_grains": grains, "dem_estimated_seconds": seconds, "dem_blocked": blocked})
+    return replace(result, fidelity=pd.DataFrame(rows))

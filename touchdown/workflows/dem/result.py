@@ -19,7 +19,8 @@ CONTACT_FORCE_SHARE = 1e-3
 
 @dataclass(frozen=True)
 class DemResult:
-    """A discrete-element impact: the probe's trace from its release above the bed (``time`` [s] from contact,
+    """A discrete-element impact, in the scene asked (a similar scene's run scaled back, ``setup.length_scale``):
+    the probe's trace from its release above the bed (``time`` [s] from contact,
     ``depth`` [m] below its height at contact, ``velocity`` [m/s] downward, ``deceleration`` [m/s2] upward:
     the grains' force over the mass), and what it gives: ``z_max`` [m], ``t_stop`` [s] (the speed's first zero after
     contact; NaN when the run ends first), the peak deceleration [m/s2], the ``rebound_speed`` [m/s] (the largest
@@ -79,7 +80,8 @@ class DemResult:
     def report(self) -> str:
         s = self.setup
         lines = [
-            f"touchdown dem: {s.probe_mass:.4g} kg, {s.probe_diameter:.4g} m probe at {s.contact_speed:.4g} m/s, "
+            f"touchdown dem: {s.probe_mass * s.length_scale**3:.4g} kg, {s.probe_diameter * s.length_scale:.4g} m probe "
+            f"at {s.contact_speed * math.sqrt(s.length_scale):.4g} m/s, "
             f"g = {s.gravity:.4g} m/s2",
             f"  bed                {self.grains} grains of {s.grain_diameter:.3g} m (x{s.grain_ratio:.2g} size range), "
             f"{s.width:.3g} m wide, {s.depth:.3g} m deep, friction {s.friction:.3g}",
@@ -124,7 +126,9 @@ def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: floa
     # contact between the last free sample and the first touching one: the free fall extrapolated to the surface
     t_contact = t[first - 1] if first > 0 else t[0]
     z_contact = z[first - 1] if first > 0 else z[0]
-    time, depth, velocity = t - t_contact, z_contact - z, -vz
+    # back to the scene asked from a similar scene's run (lengths x lambda, times and speeds x lambda^1/2, g kept)
+    scale = setup.length_scale
+    time, depth, velocity = (t - t_contact) * math.sqrt(scale), (z_contact - z) * scale, -vz * math.sqrt(scale)
     deceleration = contact_force / m
     after = time >= 0
     z_max = float(np.max(depth[after]))
@@ -137,6 +141,6 @@ def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: floa
     else:
         t_stop, rebound = math.nan, 0.0
         notes.append("the run ended before the probe stopped: lengthen it (the law's stopping time sets it)")
-    energy_left = float(velocity[-1] ** 2 / setup.contact_speed**2) if setup.contact_speed > 0 else 0.0
+    energy_left = float(velocity[-1] ** 2 / (setup.contact_speed**2 * scale)) if setup.contact_speed > 0 else 0.0
     return DemResult(setup, time, depth, velocity, deceleration, z_max, t_stop, float(np.max(deceleration[after])),
                      rebound, energy_left, grains, lammps_version, wall_time, cached, tuple(notes))

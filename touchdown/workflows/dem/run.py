@@ -119,7 +119,7 @@ def dem(scene, catalog, model, *, seed: int = 0, impacts: int = 1, processes: in
         cache: str | Path | None = None, refresh: bool = False, **sizes) -> DemResult:
     """The discrete-element run of ``scene`` (a :class:`~touchdown.workflows.common.scene.Scene` with a catalogue
     regolith) on its regolith's bed: the law's prediction (``model``) sizes the box and the run, then
-    :func:`run_dem` (``impacts`` points on one bed). ``sizes``: ``width_diameters``, ``depth_penetrations`` and ``youngs_modulus`` of
+    :func:`run_dem` (``impacts`` points on one bed). ``sizes``: ``width_diameters``, ``depth_penetrations``, ``youngs_modulus``, ``impact_stops`` and ``similar`` of
     :func:`~touchdown.workflows.dem.setup.dem_setup`."""
     from ..predict import predict
 

@@ -31,6 +31,10 @@ from .setup import DemSetup, bed_grain_sizes, dem_setup
 SERIES_GRAVITIES = (9.81, 1.0, 0.1, 0.01, 0.001)
 SERIES_SPEEDS = (0.1, 0.2)
 SERIES_IMPACTS = 3
+#: Scenes of the ladder above this Froude number are left out: a scene's cost grows with Fr (its depth and its
+#: duration in grain collision times), and the 0.001 m/s2, 0.2 m/s scene (Fr 4,000) alone would cost as much as the
+#: rest of the series on two cores. The law beyond it is an extrapolation, said so (docs/model.md).
+SERIES_MAX_FROUDE = 1500.0
 #: The probe: a steel sphere (7,800 kg/m3) this many mean grain diameters across (the tier's smallest continuum
 #: probe, 5: docs/model.md), in a box this many probe diameters wide (narrower than a single run's 8, reported) and
 #: this many of the law's depths deep (plus one diameter), run for at least this many law stopping times.
@@ -44,7 +48,7 @@ SERIES_IMPACT_STOPS = 1.5
 @dataclass(frozen=True)
 class SeriesPlan:
     """What a series runs: the regolith (a catalogue name with a grain size), the gravities [m/s2] and contact speeds
-    [m/s] (every pair), the impact points per scene, the probe (density [kg/m3] and size in grains), the box, the
+    [m/s] (every pair whose Froude number is at most ``max_froude``), the impact points per scene, the probe (density [kg/m3] and size in grains), the box, the
     impact's shortest duration in law stopping times, and the bed's seed."""
 
     regolith: str = "glass_beads"
@@ -57,15 +61,17 @@ class SeriesPlan:
     depth_penetrations: float = SERIES_DEPTH_PENETRATIONS
     impact_stops: float = SERIES_IMPACT_STOPS
     seed: int = 0
+    max_froude: float = SERIES_MAX_FROUDE
 
     def __post_init__(self):
         for name in ("gravities", "speeds"):
             values = getattr(self, name)
             if not values or not all(isinstance(v, (int, float)) and math.isfinite(v) and v > 0 for v in values):
                 raise InputError(f"`{name}` of a series must be positive finite numbers, got {values!r}")
-        for name in ("probe_density", "grains_across", "width_diameters", "depth_penetrations", "impact_stops"):
+        for name in ("probe_density", "grains_across", "width_diameters", "depth_penetrations", "impact_stops",
+                     "max_froude"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
+            if not (value > 0 and (math.isfinite(value) or name == "max_froude")):
                 raise InputError(f"`{name}` of a series must be a positive number, got {value!r}")
         if isinstance(self.impacts, bool) or not isinstance(self.impacts, int) or self.impacts < 1:
             raise InputError(f"`impacts` must be a whole number >= 1, got {self.impacts!r}")
@@ -138,6 +144,8 @@ def series_setups(plan: SeriesPlan, catalog, model) -> list[tuple[DemSetup, floa
     setups = []
     for gravity in plan.gravities:
         for speed in plan.speeds:
+            if speed**2 / (gravity * diameter) > plan.max_froude:
+                continue
             scene = build_scene(catalog, mass=f"{mass!r} kg", diameter=f"{diameter!r} m", gravity=f"{gravity!r} m/s2",
                                 regolith=plan.regolith, contact_speed=f"{speed!r} m/s")
             with warnings.catch_warnings():  # the law only sizes the box here: its domain warnings are the point
@@ -146,7 +154,7 @@ def series_setups(plan: SeriesPlan, catalog, model) -> list[tuple[DemSetup, floa
             setup = dem_setup(scene, regolith, float(law.z_max.to_value("m")), float(law.t_stop.to_value("s")),
                               seed=plan.seed, width_diameters=plan.width_diameters,
                               depth_penetrations=plan.depth_penetrations, youngs_modulus="matched",
-                              impact_stops=plan.impact_stops)
+                              impact_stops=plan.impact_stops, similar=False)
             setups.append((setup, float(law.d1.to_value("m")), float(law.k.to_value("N/m"))))
     return setups
 
@@ -284,7 +292,7 @@ def _meta(series: Series, description: str) -> dict:
         "description": description,
         "regenerate": (f"touchdown dem series --regolith {plan.regolith} --gravities "
                        f"{','.join(f'{g:g}' for g in plan.gravities)} --speeds {','.join(f'{v:g}' for v in plan.speeds)} "
-                       f"--impacts {plan.impacts} --seed {plan.seed}"),
+                       f"--impacts {plan.impacts} --seed {plan.seed} --max-froude {plan.max_froude:g}"),
         "plan": {name: list(value) if isinstance(value, tuple) else value for name, value in asdict(plan).items()},
         "provenance": series.provenance,
         "bed": {"contact": "Hertz-Mindlin (hertz/material, tangential mindlin, rolling sds, twisting marshall)",

@@ -58,6 +58,8 @@ POUR_GRAVITY = 9.81
 #: The stiffness number E / (rho_s max(v0^2, g D_p)) of the run whose depth was checked against a stiffer one (1e7 Pa
 #: glass grains at 0.5 m/s; tripling E moved z_max by 4 %): a similar scene keeps it (matched_youngs_modulus).
 STIFFNESS_NUMBER = 1.6e4
+#: A similar scene's probe, in mean grain diameters (at least 5 for a continuum drag: docs/model.md, Similar scenes).
+SIMILAR_GRAINS_ACROSS = 6.0
 #: Atom-steps a LAMMPS granular run takes per second on one core (measured on the CI machine: 1-2e6; the lower
 #: rounded down), for the cost estimate before a run.
 ATOM_STEPS_PER_SECOND = 1e6
@@ -71,7 +73,9 @@ class DemSetup:
 
     ``grain_diameter`` is the mean, ``grain_ratio`` the largest over the smallest diameter; ``width`` and ``depth`` the
     box's side and the bed's settled depth; ``time_step`` [s]; ``relax_steps`` per relaxation chunk; ``impact_steps``;
-    ``record_every`` steps between two samples of the probe's trace; ``pour_gravity`` the gravity the bed settled
+    ``record_every`` steps between two samples of the probe's trace; ``predicted_depth`` and ``predicted_stop`` the
+    law's for the scene asked; ``length_scale`` the scene's probe diameter over the run's (1, or a similar scene's
+    lambda: the run's lengths are the scene's / lambda, its times and speeds / lambda^1/2); ``pour_gravity`` the gravity the bed settled
     under before it was relaxed at ``gravity`` (the same where the scene's gravity is POUR_GRAVITY or more)."""
 
     probe_mass: float
@@ -96,14 +100,14 @@ class DemSetup:
     seed: int
     predicted_depth: float
     predicted_stop: float
+    length_scale: float = 1.0
     assumptions: tuple[str, ...] = ()
     notes: tuple[str, ...] = field(default=(), compare=False)
 
     @property
     def grains(self) -> int:
         """Grains in the bed (its volume at the packing fraction over a mean grain's volume)."""
-        volume = self.width**2 * self.depth * DEFAULT_PACKING
-        return int(volume / (math.pi / 6 * self.grain_diameter**3))
+        return _grains(self.width, self.depth, self.grain_diameter)
 
     @property
     def cost(self) -> float:
@@ -129,6 +133,11 @@ class DemSetup:
 
     def to_dict(self) -> dict:
         return asdict(self) | {"grains": self.grains}
+
+
+def _grains(width: float, depth: float, grain_diameter: float) -> int:
+    """Grains in a bed ``width`` wide and ``depth`` deep [m] of grains of mean diameter ``grain_diameter`` [m]."""
+    return int(width**2 * depth * DEFAULT_PACKING / (math.pi / 6 * grain_diameter**3))
 
 
 def collision_time(diameter: float, density: float, youngs_modulus: float, poisson_ratio: float, speed: float) -> float:
@@ -186,11 +195,15 @@ def bed_grain_sizes(regolith) -> tuple[float, float, list[str], list[str]]:
 
 def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *, seed: int = 0,
               width_diameters: float = WIDTH_DIAMETERS, depth_penetrations: float = DEPTH_PENETRATIONS,
-              youngs_modulus: float | str = YOUNGS_MODULUS, impact_stops: float = IMPACT_DURATION_STOPS) -> DemSetup:
+              youngs_modulus: float | str = YOUNGS_MODULUS, impact_stops: float = IMPACT_DURATION_STOPS,
+              similar: bool | None = None) -> DemSetup:
     """The run of ``scene`` (a :class:`~touchdown.workflows.common.scene.Scene`) on the bed of ``regolith`` (its
     catalogue entry), with the box sized from the law's ``predicted_depth`` [m] and ``predicted_stop`` [s].
     ``youngs_modulus`` [Pa], or "matched" for :func:`matched_youngs_modulus`; ``impact_stops`` the impact's shortest
-    duration in law stopping times (it runs on until the probe rests).
+    duration in law stopping times (it runs on until the probe rests). ``similar``: run a similar scene
+    (docs/model.md, Similar scenes) with the probe SIMILAR_GRAINS_ACROSS grains across, always (True), never (False), or where
+    the scene's own bed would hold more than MAX_GRAINS grains (None); the setup's probe and speed are then the
+    similar scene's, ``length_scale`` says by how much, and the results scale back (:mod:`.result`).
 
     Raises :class:`InputError` when the regolith has no grain size, or the box holds more than MAX_GRAINS grains."""
     if not (math.isfinite(width_diameters) and width_diameters > 0 and math.isfinite(depth_penetrations)
@@ -199,22 +212,37 @@ def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *,
     check_count("seed", seed)  # LAMMPS's random() needs a positive seed (seed + 1 and up)
     if not (math.isfinite(impact_stops) and impact_stops > 0):
         raise InputError(f"`impact_stops` must be a positive number of law stopping times, got {impact_stops}")
-    density = float(scene.bulk_density) / DEFAULT_PACKING
-    if youngs_modulus == "matched":
-        youngs_modulus = matched_youngs_modulus(density, float(scene.contact_speed), float(scene.gravity),
-                                                float(scene.diameter))
-    elif isinstance(youngs_modulus, str):
+    if isinstance(youngs_modulus, str) and youngs_modulus != "matched":
         raise InputError(f"`youngs_modulus` must be a number of Pa or 'matched', got {youngs_modulus!r}")
-    if not (math.isfinite(youngs_modulus) and youngs_modulus > 0):
-        raise InputError(f"`youngs_modulus` must be > 0 Pa, got {youngs_modulus:g}")
     smallest, ratio, notes, assumptions = bed_grain_sizes(regolith)
     mean = smallest * (1 + ratio) / 2
+    full_grains = _grains(width_diameters * scene.diameter,
+                          max(depth_penetrations * predicted_depth + scene.diameter, 6 * mean), mean)
+    scale = 1.0
+    if similar or (similar is None and full_grains > MAX_GRAINS):
+        scale = max(1.0, float(scene.diameter) / (SIMILAR_GRAINS_ACROSS * mean))
+    # the run's probe, speed and law depths: the scene's, or its similar scene's (lengths / scale, times and speeds
+    # / scale^1/2, g kept: docs/model.md, Similar scenes)
+    mass, diameter = float(scene.mass) / scale**3, float(scene.diameter) / scale
+    speed, law_depth, law_stop = (float(scene.contact_speed) / math.sqrt(scale), float(predicted_depth) / scale,
+                                  float(predicted_stop) / math.sqrt(scale))
+    density = float(scene.bulk_density) / DEFAULT_PACKING
+    if youngs_modulus == "matched":
+        youngs_modulus = matched_youngs_modulus(density, speed, float(scene.gravity), diameter)
+    if not (math.isfinite(youngs_modulus) and youngs_modulus > 0):
+        raise InputError(f"`youngs_modulus` must be > 0 Pa, got {youngs_modulus:g}")
+    if scale > 1:
+        notes.append(
+            f"a similar scene: the probe {diameter:.3g} m ({SIMILAR_GRAINS_ACROSS:g} grains across, not "
+            f"{scene.diameter / mean:.3g}), {mass:.3g} kg, at {speed:.3g} m/s; the same Froude number, density ratio, "
+            f"friction and gravity; depths scaled back by {scale:.4g}, times and speeds by {math.sqrt(scale):.4g}. Not "
+            "kept: the probe-to-grain ratio, the grain strength (the strength number), cohesion (its Bond number)")
     # a grain of the bed is the catalogue's grain (an agglomerate where the regolith is hierarchical): the spheres pack
     # at about DEFAULT_PACKING, so each holds rho_g / DEFAULT_PACKING (the catalogue's packing fraction counts the pores
     # inside agglomerates too)
     assumptions.append(f"grain density rho_g / {DEFAULT_PACKING} = {density:.4g} kg/m3 (spheres packed at "
                        f"{DEFAULT_PACKING})")
-    stiffness = youngs_modulus / (density * max(float(scene.contact_speed) ** 2, float(scene.gravity * scene.diameter)))
+    stiffness = youngs_modulus / (density * max(speed**2, float(scene.gravity) * diameter))
     assumptions += [
         f"Young's modulus {youngs_modulus:.3g} Pa (softened; stiffness number E / (rho_s max(v0^2, g D_p)) = "
         f"{stiffness:.3g}; at 1.6e4, z_max is within 4 % of a run three times stiffer, t_stop and the peak "
@@ -227,11 +255,11 @@ def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *,
     if pour_gravity > scene.gravity:
         assumptions.append(f"the bed poured and settled at {pour_gravity:g} m/s2, then relaxed at {scene.gravity:.3g} "
                            "m/s2 (a cohesionless packing does not depend on the gravity it settled in)")
-    ratio_probe = scene.diameter / mean
+    ratio_probe = diameter / mean
     if ratio_probe < 5:
         notes.append(f"the probe is {ratio_probe:.3g} grains across (fewer than 5): grain-scale, not a continuum drag")
-    width = width_diameters * scene.diameter
-    depth = max(depth_penetrations * predicted_depth + scene.diameter, 6 * mean)
+    width = width_diameters * diameter
+    depth = max(depth_penetrations * law_depth + diameter, 6 * mean)
     if width_diameters < WIDTH_DIAMETERS:
         notes.append(f"the box is {width_diameters:g} probe diameters wide (fewer than {WIDTH_DIAMETERS:g}): its "
                      "periodic sides may be felt")
@@ -239,24 +267,25 @@ def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *,
         notes.append(f"the bed is {depth_penetrations:g} predicted depths deep (fewer than {DEPTH_PENETRATIONS:g}): "
                      "its floor may be felt")
     step = STEP_SHARE * collision_time(smallest, density, youngs_modulus, POISSON_RATIO,
-                                       max(scene.contact_speed, math.sqrt(scene.gravity * mean)))
+                                       max(speed, math.sqrt(scene.gravity * mean)))
     collision = step / STEP_SHARE
-    duration = max(impact_stops * predicted_stop, MIN_IMPACT_DURATION_DIAMETERS * scene.diameter
-                   / max(scene.contact_speed, 1e-9))
+    duration = max(impact_stops * law_stop, MIN_IMPACT_DURATION_DIAMETERS * diameter / max(speed, 1e-9))
     impact_steps = int(math.ceil(duration / step))
-    record_every = max(1, int(predicted_stop / RECORD_POINTS_PER_STOP / step))
+    record_every = max(1, int(law_stop / RECORD_POINTS_PER_STOP / step))
     setup = DemSetup(
-        probe_mass=float(scene.mass), probe_diameter=float(scene.diameter), gravity=float(scene.gravity),
-        pour_gravity=pour_gravity, contact_speed=float(scene.contact_speed), grain_diameter=mean, grain_ratio=ratio, grain_density=density,
+        probe_mass=mass, probe_diameter=diameter, gravity=float(scene.gravity), pour_gravity=pour_gravity,
+        contact_speed=speed, grain_diameter=mean, grain_ratio=ratio, grain_density=density,
         friction=float(scene.friction), youngs_modulus=float(youngs_modulus), poisson_ratio=POISSON_RATIO,
         restitution=RESTITUTION, rolling_friction=ROLLING_FRICTION, width=width, depth=depth, time_step=step,
         relax_steps=int(math.ceil(RELAX_CHUNK_COLLISIONS * collision / step)), impact_steps=impact_steps,
         record_every=record_every, seed=int(seed), predicted_depth=float(predicted_depth),
-        predicted_stop=float(predicted_stop), assumptions=tuple(assumptions), notes=tuple(notes),
+        predicted_stop=float(predicted_stop), length_scale=scale, assumptions=tuple(assumptions), notes=tuple(notes),
     )
     if setup.grains > MAX_GRAINS:
         raise InputError(
             f"the bed holds {setup.grains:.3g} grains (more than {MAX_GRAINS:.0e}): the probe is "
-            f"{ratio_probe:.3g} grains across; a similar, smaller scene is needed (same Froude number and density ratio)"
+            f"{ratio_probe:.3g} grains across"
+            + ("; a similar, smaller scene is needed (same Froude number and density ratio): allow `similar`"
+               if similar is False else "; a smaller box (`width`, `depth`) or a coarser regolith is needed")
         )
     return setup

@@ -84,6 +84,9 @@ class TradeResult:
     rows: int = 0
     flag_counts: dict[str, int] = field(default_factory=dict)
     streamed: bool = False  # the rows went to a file as they were evaluated; ``table`` keeps the first ones
+    #: With ``fidelity="auto"``: the rows the law is not trusted on, why, and the discrete-element run of each
+    #: (grains, estimated wall time on one core, or why none can be set up); None otherwise.
+    fidelity: pd.DataFrame | None = None
 
     def wide(self, value: str = "z_max") -> pd.DataFrame:
         """A pivot for people: ``value`` by the swept quantity (columns) for each body, gravity case, regolith
@@ -133,8 +136,22 @@ class TradeResult:
         if self.envelope is not None:
             lines.append("design envelope:")
             lines.append(self.envelope.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+        if self.fidelity is not None:
+            lines += self._fidelity_lines()
         lines += [f"note: {note}" for note in self.notes]
         return "\n".join(lines)
+
+    def _fidelity_lines(self) -> list[str]:
+        table = self.fidelity
+        if table is None or table.empty:
+            return ["fidelity auto: the law answers every row (inside its calibrated domain, robust)"]
+        costed = table["dem_estimated_seconds"].notna()
+        lines = [f"fidelity auto: the law answers, but is not trusted on {len(table)} of {self.rows} rows; "
+                 f"{int(costed.sum())} can be settled by a discrete-element run, about "
+                 f"{table.loc[costed, 'dem_estimated_seconds'].sum():.3g} s on one core in all"
+                 + (f"; {int((~costed).sum())} cannot be set up here" if (~costed).any() else "")]
+        lines.append(table.head(20).to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+        return lines
 
     def to_dict(self) -> dict:
         """JSON-ready: the table (and envelope) as column units plus row records, with the study's settings."""
@@ -152,4 +169,6 @@ class TradeResult:
             out["table_note"] = f"the first {len(self.table)} of {self.rows} rows; all of them are in the output file"
         if self.envelope is not None:
             out["envelope"] = records(self.envelope)
+        if self.fidelity is not None:
+            out["fidelity"] = self.fidelity.to_dict(orient="records")
         return out
