@@ -12,7 +12,6 @@ Layers, each importing only those below it:
 -> ``workflows`` (predict, ...) -> ``plots`` -> ``cli``.
 """
 
-from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # a type checker sees the API's signatures; at run time it is imported on first use
@@ -24,10 +23,7 @@ if TYPE_CHECKING:  # a type checker sees the API's signatures; at run time it is
     from .api import simulate as simulate
     from .api import trade as trade
 
-try:
-    __version__ = version("touchdown")
-except PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0.0.0+unknown"
+from ._version import __version__
 
 _API = ("predict", "invert", "invert_joint", "requirement", "simulate", "trade", "dem")
 __all__ = ["__version__", *_API]

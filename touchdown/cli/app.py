@@ -13,7 +13,7 @@ import warnings
 import typer
 from typer.exceptions import TyperException
 
-from .. import __version__
+from .._version import __version__
 from ..exceptions import QuantityFormatError, TouchdownError
 
 app = typer.Typer(

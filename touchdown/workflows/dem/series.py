@@ -20,7 +20,7 @@ from datetime import UTC, datetime
 
 import numpy as np
 
-from ... import __version__
+from ..._version import __version__
 from ...exceptions import DomainWarning, InputError
 from ..common.scene import build_scene
 from .drag_fit import fit_drag
