@@ -1,6 +1,8 @@
 """Check the built documentation site as a reader sees it: headless Chromium (Debian's) screenshots the index, the API
 reference and one gallery page, and each must be a real page: the text a reader looks for is in it, and its
-screenshot is not blank (enough of it differs from the background, in more than one shade).
+screenshot is not blank (enough of it differs from the background, in more than one shade). The pages with
+equations must have them typeset by the bundled MathJax (no network is needed): the rendered DOM holds MathJax's
+containers and no raw TeX delimiters.
 
 Usage: python .ci/check_site.py SITE_DIR SCREENSHOT_DIR
 """
@@ -12,6 +14,8 @@ from pathlib import Path
 
 from PIL import Image
 
+#: Pages whose equations must be typeset, and the least number of typeset equations each holds.
+MATH_PAGES = {"api.html": 5}
 #: Each page, the text it must hold, and the least share of its screenshot that must differ from the background.
 #: A rendered page measured 3.6 % (index), 6.0 % (API) and 4.9 % (gallery, with its figure); a blank one is near 0.
 PAGES = {
@@ -64,7 +68,28 @@ def check(site: Path, shots: Path) -> list[str]:
             problems.append(f"{page}: looks blank ({differs:.1%} of the screenshot differs from the background)")
         else:
             print(f"{page}: {differs:.1%} of the screenshot is content, {shades} shades ({shot})")
+    for page, least in MATH_PAGES.items():
+        problems += _math(site / page, page, least)
     return problems
+
+
+def _math(html: Path, page: str, least: int) -> list[str]:
+    """Problems with the typeset math of ``page``: its DOM after MathJax has run, read with network access off."""
+    with tempfile.TemporaryDirectory() as profile:
+        dom = subprocess.run(
+            ["chromium", *FLAGS, "--proxy-server=127.0.0.1:9", f"--user-data-dir={profile}", "--dump-dom",
+             html.resolve().as_uri()],
+            check=False, capture_output=True, text=True, timeout=120,
+        ).stdout
+    typeset = dom.count("<mjx-container")
+    if typeset < least:
+        return [f"{page}: {typeset} equations typeset (at least {least} expected): MathJax did not render offline"]
+    body = dom.split("<body", 1)[-1]
+    raw = [mark for mark in ("\\(", "\\[", "$$") if mark in body.replace("<mjx-container", "")]
+    if raw:
+        return [f"{page}: raw TeX delimiters {raw} left in the rendered page"]
+    print(f"{page}: {typeset} equations typeset offline")
+    return []
 
 
 if __name__ == "__main__":
