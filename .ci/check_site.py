@@ -22,6 +22,7 @@ PAGES = {
     "index.html": ("which command or function answers which question", 0.02),
     "api.html": ("touchdown.kernels.stopping.penetration", 0.02),
     "auto_examples/plot_predict.html": ("sphx_glr_plot_predict_001.png", 0.03),  # the example's own figure
+    "auto_tutorial/plot_first_steps.html": ("sphx_glr_plot_first_steps_001.png", 0.03),  # the tutorial's figure
 }
 FLAGS = [
     "--headless",

@@ -21,16 +21,19 @@ extensions = [
     "sphinx_gallery.gen_gallery",
 ]
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
-exclude_patterns = ["_build", "auto_examples/*.md", "examples/*", "figure_scraper.py"]
+exclude_patterns = ["_build", "auto_examples/*.md", "auto_tutorial/*.md", "examples/*", "tutorial/*",
+                    "figure_scraper.py"]
 html_theme = "pydata_sphinx_theme"
 html_theme_options = {"navigation_with_keys": False}
+html_static_path = ["_static"]
+html_css_files = ["touchdown.css"]  # reports and code wrap in the column
 myst_heading_anchors = 3
 numpydoc_show_class_members = False
 
 
 sphinx_gallery_conf = {
-    "examples_dirs": str(Path(__file__).parent / "examples"),
-    "gallery_dirs": str(Path(__file__).parent / "auto_examples"),
+    "examples_dirs": [str(Path(__file__).parent / "tutorial"), str(Path(__file__).parent / "examples")],
+    "gallery_dirs": [str(Path(__file__).parent / "auto_tutorial"), str(Path(__file__).parent / "auto_examples")],
     "filename_pattern": r"plot_",
     "image_scrapers": ("figure_scraper.figures",),
     "download_all_examples": False,
