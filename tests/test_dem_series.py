@@ -184,3 +184,27 @@ def test_a_similar_scene_keeps_the_froude_number_and_its_trace_scales_back_to_th
     inside = result.time >= 0
     assert np.allclose(result.depth[inside], full_depth[inside], rtol=1e-6, atol=1e-9)
     assert np.allclose(result.velocity[inside], full_velocity[inside], rtol=1e-6, atol=1e-9)
+
+
+def test_the_laboratory_comparison_runs_each_glass_bead_drop_at_1_g(monkeypatch):
+    """laboratory_drops with the engine faked (the real runs are docs/validation.md's): one row per glass-bead drop
+    of Table 2, the measured depth and its error beside the tier's and the law's."""
+    from touchdown.workflows.dem import laboratory
+    from touchdown.workflows.dem.setup import dem_setup as real_setup
+
+    calls = []
+
+    def fake_dem(scene, catalog, model, **options):
+        calls.append((scene.contact_speed, options))
+        setup = real_setup(scene, catalog.get("regolith", "glass_beads"), 0.005, 0.02,
+                           width_diameters=options["width_diameters"], youngs_modulus=options["youngs_modulus"],
+                           similar=options["similar"])
+        return DemResult(setup, np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), 0.004, 0.02, 100.0, 0.0, 0.0,
+                         1000, "fake", 1.0, points=((0, 0, 0.004, 0.02, 100.0, 0.0), (0, 0, 0.005, 0.02, 100.0, 0.0)))
+
+    monkeypatch.setattr(laboratory, "dem", fake_dem)
+    table = laboratory.laboratory_drops(load_catalog(), load_model(), speeds=[0.48, 2.4])
+    assert list(table["contact_speed"]) == [0.48, 2.4] and all(o["similar"] is False for _, o in calls)
+    assert all(o["youngs_modulus"] == "matched" and o["width_diameters"] == 4.0 for _, o in calls)
+    assert table["measured_z_max"].iloc[0] == pytest.approx(0.00264) and table["measured_z_max_err"].iloc[0] > 0
+    assert table["dem_z_max"].iloc[0] == pytest.approx(0.0045) and table["dem_z_spread"].iloc[0] > 0

@@ -37,7 +37,8 @@ def laboratory_drops(catalog, model, *, width_diameters: float = LAB_WIDTH_DIAME
     import pandas as pd
 
     drops = load_experiments(catalog)
-    errors = Table.read(catalog_dir() / "experiments" / DEFAULT_EXPERIMENTS, format="ascii.ecsv")["z_max_err"].to_value("m")
+    table = Table.read(catalog_dir() / "experiments" / DEFAULT_EXPERIMENTS, format="ascii.ecsv")
+    errors = table["z_max_err"].quantity.to_value("m")
     rows = []
     chosen = np.flatnonzero(drops.target == LAB_TARGET)
     if speeds is not None:

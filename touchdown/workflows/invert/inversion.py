@@ -21,6 +21,7 @@ from .identifiability import DepthDragSignal, depth_drag_signal
 from .instrument import correct, specific_force
 from .method import choose_method, refit_at_contact
 from .noise import Noise, quiet_noise, residual_noise
+from .rebound import Rebound, cut_at_stop, find_rebound
 from .strength import StrengthEstimate, invert_strength
 from .telemetry import Record
 
@@ -47,6 +48,7 @@ class Inversion:
     depth_drag: DepthDragSignal | None = None  # how far the depth drag stands out of the record's noise
     noise: Noise | None = None  # the record's noise, and where it was measured
     goodness: Goodness | None = None  # whether the law describes the record (its residual against the noise)
+    rebound: Rebound | None = None  # a rebound after the stop, cut from the fit (its exit speed and e_n)
 
     def to_dict(self) -> dict:
         unit = {"depth": "m", "velocity": "m / s", "acceleration": "m / s2"}[self.record.quantity]
@@ -79,6 +81,7 @@ class Inversion:
             "free_fall_acceleration": None if self.free_fall is None else self.free_fall.to_dict(),
             "noise": None if self.noise is None else self.noise.to_dict(unit),
             "goodness_of_fit": None if self.goodness is None else self.goodness.to_dict(),
+            "rebound": None if self.rebound is None else self.rebound.to_dict(),
             "warnings": list(self.warnings),
         }
         out["grain_strength"].pop("regime", None)
@@ -142,6 +145,8 @@ class Inversion:
             lines.append(f"  grain strength     unidentifiable: {s.reason}")
         if self.d1_consistency is not None:
             lines.append(f"  d1 consistency     mu rho_g implied by d1 / catalogue value = {self.d1_consistency:.3g}")
+        if self.rebound is not None:
+            lines.append(f"  rebound            {self.rebound.note()}")
         lines += [f"  warning: {w}" for w in self.warnings]
         return "\n".join(lines)
 
@@ -210,6 +215,11 @@ def invert(
         reason = f"{hidden} (the contact speed or time was given)"
         return Inversion(None, "", None, StrengthEstimate("unidentifiable", reason=reason), None, record,
                          tuple(notes), scene, bool(accelerometer), model=model.label)
+    rebound = find_rebound(record, contact, noise.sigma if noise is not None else _first_noise(record), scene.gravity)
+    if rebound is not None:  # the law ends at rest: fit the penetration only, and read the rebound
+        record = cut_at_stop(record, rebound)
+        contact, noise = _contact_and_noise(record, scene.gravity, accelerometer, impact_time_found, impact_speed,
+                                            checked)
     check_free_fall(free_fall(record, contact.time, accelerometer), scene, record)
     if contact.bias or contact.drift:  # the sensor's zero, found at the rest after the stop
         record = replace(record, values=record.values - contact.zero(record.time))
@@ -246,7 +256,7 @@ def invert(
     if not np.isfinite(fit.k) or fit.k <= 0:
         warnings.append("the fitted k is not positive: the depth drag is not resolved")
     return Inversion(fit, reason, contact, strength, consistency, record, tuple(warnings), scene, accelerometer,
-                     resampled, fall, terms, model.label, signal, noise, goodness)
+                     resampled, fall, terms, model.label, signal, noise, goodness, rebound)
 
 
 def _first_noise(record: Record) -> float:
