@@ -11,6 +11,7 @@ import typer
 from ..catalogue import load_catalog
 from ..physics.quantities import parse_quantity
 from ..workflows.common.files import check_target, write_text_atomically
+from ..workflows.common.hops import choose_restitution
 from ..workflows.common.scene import SceneRequest, build_scene
 from ..workflows.invert.simulate import QUANTITIES, simulate
 from ..workflows.predict import predict
@@ -29,6 +30,9 @@ def simulate_command(
     bias: Annotated[str | None, typer.Option(help="Constant offset in the quantity's unit.")] = None,
     pre_contact: Annotated[str, typer.Option(help="Free-fall record before contact, e.g. '5 ms' (bare: s).")] = "0 s",
     seed: Annotated[int | None, typer.Option(min=0, help="Seed of the noise.")] = None,
+    restitution: Annotated[str | None, typer.Option(
+        help="Record the rebound and the contacts after it: e_n, or a case of `touchdown catalog list restitution` "
+             "(default: none, one contact to rest).")] = None,
     out: Annotated[Path | None, typer.Option(help="Write the CSV here (default: standard output).")] = None,
     force: Annotated[bool, typer.Option(help="Overwrite --out if it exists.")] = False,
     model: so.Model = None,
@@ -42,8 +46,11 @@ def simulate_command(
     unit = u.Unit(QUANTITIES[quantity])
     if out is not None:
         check_target(out, force)
+    constants = so.load_model_with(model, gravity_model, gravity_exponent, scene.bulk_strength)
+    truth = predict(build_scene(load_catalog(catalog or []), scene), constants,
+                    restitution=choose_restitution(restitution))
     record = simulate(
-        predict(build_scene(load_catalog(catalog or []), scene), so.load_model_with(model, gravity_model, gravity_exponent, scene.bulk_strength)),
+        truth,
         quantity=quantity,
         accelerometer=accelerometer,
         rate=parse_quantity(rate, u.Hz, "--rate").value,

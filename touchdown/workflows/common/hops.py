@@ -40,6 +40,8 @@ class Hops:
     escape_speed: float | None  #: [m/s]
     ends: str  #: how the sequence ends, in words
     notes: tuple[str, ...] = ()
+    d1: np.ndarray | None = None  #: [m] the law's d1 at each contact (its own speed)
+    k: np.ndarray | None = None  #: [kg/s2] the law's k at each contact
 
     @property
     def contacts(self) -> int:
@@ -125,7 +127,7 @@ def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution) 
     e, g = restitution.value, scene.gravity
     if e > 0 and g == 0:
         raise InputError("`restitution` at zero gravity: a rebound never returns (give a gravity > 0)")
-    speeds, depths, times = [], [], []
+    speeds, depths, times, d1s, ks = [], [], [], [], []
     start = 0
     while True:
         block = scene.contact_speed * e ** np.arange(start, start + CONTACT_BLOCK, dtype=float)
@@ -138,18 +140,18 @@ def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution) 
         last = np.flatnonzero(out | escape)
         if last.size:
             n = int(last[0]) + 1
-            speeds.append(block[:n])
-            depths.append(z[:n])
-            times.append(t[:n])
+            for kept, values in zip((speeds, depths, times, d1s, ks), (block, z, t, row["d1"], row["k"]), strict=True):
+                kept.append(np.broadcast_to(values, block.shape)[:n])
             escaped = bool(escape[n - 1])
             break
-        speeds.append(block), depths.append(z), times.append(t)
+        for kept, values in zip((speeds, depths, times, d1s, ks), (block, z, t, row["d1"], row["k"]), strict=True):
+            kept.append(np.broadcast_to(values, block.shape))
         start += CONTACT_BLOCK
         if start >= MAX_CONTACTS:
             raise ConvergenceError(
                 f"the rebounds at e_n = {e:g} do not settle within {MAX_CONTACTS} contacts: give a smaller e_n"
             )
-    speeds, depths, times = (np.concatenate(a) for a in (speeds, depths, times))
+    speeds, depths, times, d1s, ks = (np.concatenate(a) for a in (speeds, depths, times, d1s, ks))
     leaving = speeds[:-1] * e if not escaped else speeds * e
     flights, heights = hop_time(leaving, g), hop_height(leaving, g)
     if escaped:
@@ -170,7 +172,7 @@ def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution) 
             )
     escapes = True if escaped else (None if scene.escape_speed is None else False)
     return Hops(restitution, speeds, depths, times, leaving, flights, heights, escapes, scene.escape_speed, ends,
-                tuple(notes))
+                tuple(notes), d1s, ks)
 
 
 def _contacts(scene: Scene, model: ModelConstants, speeds: np.ndarray) -> dict[str, np.ndarray]:

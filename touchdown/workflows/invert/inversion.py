@@ -216,6 +216,7 @@ def invert(
         return Inversion(None, "", None, StrengthEstimate("unidentifiable", reason=reason), None, record,
                          tuple(notes), scene, bool(accelerometer), model=model.label)
     rebound = find_rebound(record, contact, noise.sigma if noise is not None else _first_noise(record), scene.gravity)
+    whole = record
     if rebound is not None:  # the law ends at rest: fit the penetration only, and read the rebound
         record = cut_at_stop(record, rebound)
         contact, noise = _contact_and_noise(record, scene.gravity, accelerometer, impact_time_found, impact_speed,
@@ -228,6 +229,9 @@ def invert(
     constraint = ContactConstraint(impact_time, impact_time_error, impact_speed, impact_speed_error)
     weight = noise.sigma if noise is not None else _first_noise(record)
     fit, contact = fit_with_contact(record, contact, scene.mass, scene.gravity, accelerometer, weight, constraint, terms)
+    if rebound is not None:  # read again from the contact the fit found (its time sets a velocity record's depth)
+        again = find_rebound(whole, contact, noise.sigma if noise is not None else weight, scene.gravity)
+        rebound = replace(again or rebound, contact_speed=contact.speed)
     if noise is None:  # no quiet segment: the noise is the fit's residual, and the fit cannot be judged against it
         noise = residual_noise(fit.residuals, fit.parameters)
         fit = replace(_rescaled(fit, noise.sigma / weight, noise.sigma), widened=fit.widened)  # a rescale, not a widening

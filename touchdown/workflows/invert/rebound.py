@@ -2,7 +2,8 @@
 penetration it describes, and read for its exit speed and restitution (docs/model.md, After the stop).
 
 The seed's law ends at rest at z_max; a probe that comes back up is outside it. Fitted through the rise, the law
-misfits by tens of times the noise and the strength is lost (tests/test_rebound_record.py). The rise is a rebound
+misfits (56 times the noise on the seed's sphere into its wet target, rebounding at 0.3 m/s) and the strength is
+lost; fitted up to the stop, it is the record's. The rise is a rebound
 when, after the deepest sample, the depth comes back up by more than REBOUND_SIGMAS of the noise and REBOUND_SHARE of
 z_max on REBOUND_SAMPLES samples in a row: a probe at rest stays at z_max within its noise, and the elastic recoil
 of a bed is a few per cent of it. Depth and velocity records are read (a velocity record is integrated from the
@@ -37,7 +38,14 @@ class Rebound:
     cut_samples: int
     exit_speed: float | None
     exit_speed_stderr: float | None
-    restitution: float | None
+    contact_speed: float | None = None
+
+    @property
+    def restitution(self) -> float | None:
+        """e_n = exit speed / contact speed (None without either)."""
+        if self.exit_speed is None or not self.contact_speed:
+            return None
+        return self.exit_speed / self.contact_speed
 
     def note(self) -> str:
         exit_text = (f"it leaves the surface at {self.exit_speed:.3g} +- {self.exit_speed_stderr:.2g} m/s, a "
@@ -48,6 +56,8 @@ class Rebound:
 
     def to_dict(self) -> dict:
         return {"time": {"value": self.time, "unit": "s"}, "cut_samples": self.cut_samples,
+                "contact_speed": None if self.contact_speed is None else {"value": self.contact_speed,
+                                                                          "unit": "m / s"},
                 "exit_speed": None if self.exit_speed is None else {"value": self.exit_speed, "unit": "m / s",
                                                                     "stderr": self.exit_speed_stderr},
                 "restitution": self.restitution}
@@ -85,19 +95,23 @@ def find_rebound(record: Record, contact: Contact, sigma: float, gravity: float)
         return None
     later = np.arange(deepest + 1, depth.size)
     crossing = later[depth[later] <= 0]
-    exit_speed = exit_err = restitution = None
+    exit_speed = exit_err = None
     if crossing.size:
-        # the flight above the surface: depth = -v (t - t_c) + g (t - t_c)^2 / 2, so depth - g (t - t_c)^2 / 2 is a
-        # straight line of slope -v
+        # the flight above the surface, every sample of it: a velocity record reads -v_out + g tau directly, a depth
+        # record -(v_out tau - g tau^2 / 2), so in both the exit speed is a straight line's fit
         i = int(crossing[0])
         landed = np.flatnonzero(depth[i:] > 0)  # the flight ends where the probe comes back to the surface
         window = np.arange(i, i + (int(landed[0]) if landed.size else depth.size - i))
         if window.size >= EXIT_SAMPLES:
-            dt = record.time[window] - record.time[i]
-            coefficients, covariance = np.polyfit(dt, depth[window] - 0.5 * gravity * dt**2, 1, cov=True)
-            exit_speed, exit_err = float(-coefficients[0]), float(math.sqrt(max(covariance[0, 0], 0.0)))
-            restitution = exit_speed / contact.speed if contact.speed > 0 else None
-    return Rebound(float(record.time[deepest]), int(depth.size - deepest - 1), exit_speed, exit_err, restitution)
+            tau = record.time[window] - record.time[i]
+            if record.quantity == "velocity":
+                level = record.values[window] - gravity * tau  # -v_out at every sample
+                exit_speed = float(-level.mean())
+                exit_err = float(level.std(ddof=1) / math.sqrt(window.size))
+            else:
+                line, covariance = np.polyfit(tau, depth[window] - 0.5 * gravity * tau**2, 1, cov=True)
+                exit_speed, exit_err = float(-line[0]), float(math.sqrt(max(covariance[0, 0], 0.0)))
+    return Rebound(float(record.time[deepest]), int(depth.size - deepest - 1), exit_speed, exit_err, contact.speed)
 
 
 def cut_at_stop(record: Record, rebound: Rebound) -> Record:
