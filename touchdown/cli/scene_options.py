@@ -38,8 +38,9 @@ GravityModel = Annotated[
     str | None,
     typer.Option(
         help="How the drag depends on gravity: lithostatic (k ~ g, the seed's; the default), exponent (k ~ g^n, with "
-        "--gravity-exponent) or bulk-strength (k ~ g plus the regolith's bulk pressure on the contact section, "
-        "which gravity does not load; --bulk-strength or the catalogue's)."
+        "--gravity-exponent), bulk-strength (k ~ g plus the regolith's bulk pressure on the contact section, "
+        "which gravity does not load; --bulk-strength or the catalogue's) or froude (d1 and k carried beyond the "
+        "seed's Froude range on touchdown's discrete-element gravity series)."
     ),
 ]
 GravityExponent = Annotated[

@@ -13,6 +13,7 @@ from .laws import (
     GRAVITY_MODELS,
     BulkStrength,
     DragLaw,
+    FroudeAware,
     GravityExponent,
     check_gravity_exponent,
     gravity_law,
@@ -181,7 +182,7 @@ def load_model(path: str | Path | None = None) -> ModelConstants:
             raise InputError(f"model file {source}: constants.gravity_exponent needs a numeric 'value'") from None
         check_gravity_exponent(exponent, sigma, f"model file {source}: constants.gravity_exponent")
         exponent = Constant(exponent, sigma, str(entry.get("source", "")))
-    law = _law(source, data.get("model", {}).get("gravity_model"), exponent)
+    law = _law(source, data.get("model", {}).get("gravity_model"), exponent, table)
     return ModelConstants(
         **constants,
         domain=domain,
@@ -191,7 +192,7 @@ def load_model(path: str | Path | None = None) -> ModelConstants:
     )
 
 
-def _law(source: Path, gravity_model: str | None, exponent: Constant | None) -> DragLaw:
+def _law(source: Path, gravity_model: str | None, exponent: Constant | None, table: dict) -> DragLaw:
     """The model file's law: its ``model.gravity_model`` (default: lithostatic, or exponent when the file gives
     constants.gravity_exponent), with the gravity exponent only where the law takes one."""
     if gravity_model is None:
@@ -213,4 +214,25 @@ def _law(source: Path, gravity_model: str | None, exponent: Constant | None) -> 
         )
     if gravity_model == BulkStrength.name and scaled:
         raise InputError(f"model file {source}: the bulk-strength gravity model takes the lithostatic k (gravity exponent 1)")
+    if gravity_model == FroudeAware.name:
+        if scaled:
+            raise InputError(f"model file {source}: the froude gravity model sets k itself (gravity exponent 1)")
+        return _froude_law(source, table)
     return GRAVITY_MODELS[gravity_model]()
+
+
+def _froude_law(source: Path, table: dict) -> FroudeAware:
+    """The Froude-aware law, with the model file's constants.froude_d1_rise and froude_k_exponent where it gives
+    them (else the law's own, fitted on the discrete-element series)."""
+    default = FroudeAware()
+    given = {}
+    for name, constant in default.constants().items():
+        entry = table.get(name)
+        if entry is None:
+            given[name] = constant
+            continue
+        try:
+            given[name] = Constant(float(entry["value"]), float(entry.get("sigma", 0.0)), str(entry.get("source", "")))
+        except (KeyError, TypeError, ValueError):
+            raise InputError(f"model file {source}: constants.{name} needs a numeric 'value'") from None
+    return FroudeAware(given["froude_d1_rise"], given["froude_k_exponent"])

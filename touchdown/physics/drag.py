@@ -104,7 +104,7 @@ def outside_by_quantity(model: ModelConstants, factor: float | None = None, **va
     """For each domain key given (:data:`DOMAIN_KEYS`), True where the value lies more than ``factor`` (default: the
     domain's ``outside_factor``, "far outside") beyond the calibration experiments' range; ``factor=1`` marks any
     value outside the range (extrapolated). NaN and keys without a range are never outside."""
-    domain = model.domain
+    domain = model.law.domain(model.domain)  # the law's own calibrated range (the Froude-aware law's is wider)
     factor = float(domain.get("outside_factor", 10.0)) if factor is None else float(factor)
     out = {}
     for key, value in values.items():

@@ -94,6 +94,14 @@ class DragLaw:
     def check(self, scene: Mapping[str, object]) -> None:
         """:class:`InputError` naming what the scene lacks for this law; nothing for the seed's."""
 
+    #: The experiments the law's calibrated domain comes from, as a warning names them.
+    calibrated_on: ClassVar[str] = "Okubo & Katsuragi 2022"
+
+    def domain(self, domain: Mapping[str, object]) -> dict[str, object]:
+        """The calibrated domain under this law, from the model file's ``[domain]`` (the seed's experiments): the
+        ranges a scene is warned outside of. The seed's law: the file's, unchanged."""
+        return dict(domain)
+
 
 Lithostatic = DragLaw
 
@@ -182,6 +190,10 @@ class BulkStrength(DragLaw):
 #: The upper edge of the Froude numbers the seed's law was calibrated on (its drops at 9.8 m/s2 with the 12.7 mm
 #: sphere, Table 2: 0.98-50.2); the Froude-aware law is the seed's below it.
 SEED_FROUDE_MAX = 50.2
+SEED_FROUDE_MIN = 0.984
+#: The largest Froude number of touchdown's discrete-element gravity series (catalogs/experiments/
+#: dem_gravity_series.ecsv; tests/test_froude_law.py holds the two the same): the Froude-aware law's calibrated range.
+SERIES_FROUDE_MAX = 1000.0
 
 
 def froude_factors(froude, d1_rise, k_exponent, knee=SEED_FROUDE_MAX):
@@ -227,6 +239,12 @@ class FroudeAware(DragLaw):
     d1_rise: Constant
     k_exponent: Constant
     name: ClassVar[str] = "froude"
+    calibrated_on: ClassVar[str] = "Okubo & Katsuragi 2022, and touchdown's discrete-element series beyond Fr 50"
+
+    def domain(self, domain: Mapping[str, object]) -> dict[str, object]:
+        """The seed's domain with its Froude range carried to the series' largest Froude number."""
+        low, high = domain.get("froude", (SEED_FROUDE_MIN, SEED_FROUDE_MAX))
+        return dict(domain) | {"froude": (low, max(float(high), SERIES_FROUDE_MAX))}
 
     def __post_init__(self):
         for name in ("d1_rise", "k_exponent"):

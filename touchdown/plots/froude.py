@@ -6,13 +6,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..physics.laws import SEED_FROUDE_MAX, froude_factors
+from ..physics.laws import SEED_FROUDE_MAX, SEED_FROUDE_MIN, froude_factors
 from ._figure import subplots
 
 FROUDE_FIGURES = ("froude_law.png", "froude_series.png")
 #: Mission scenes' Froude numbers, as the issues and validation.md state them (v0^2 / (g D_p) at their contact).
 MISSION_FROUDE = {"MASCOT": 250.0, "OSIRIS-REx TAG": 700.0, "Philae": 4000.0}
-SEED_FROUDE_MIN = 0.984
 
 
 def plot_froude(fit, depths) -> dict:

@@ -9,7 +9,7 @@ are the factors Phi_d and Phi_k of :func:`~touchdown.physics.laws.froude_factors
 - ``a`` (``froude_d1_rise``) by least squares of 1/Phi_d = (1 + a sqrt(Fr_c/Fr)) / (1 + a) on the scenes beyond Fr_c;
 - ``beta`` (``froude_k_exponent``) by least squares of ln Phi_k = -beta ln(Fr/Fr_c) on the same scenes.
 
-Their spreads come from a bootstrap over the impact points of every scene (the scatter between two points on one bed
+The scenes inside the seed's range [SEED_FROUDE_MIN, Fr_c] set the series' reference level. Their spreads come from a bootstrap over the impact points of every scene (the scatter between two points on one bed
 is the series' real error; each fit's own standard error is far smaller), seeded.
 """
 
@@ -23,10 +23,8 @@ from scipy.optimize import least_squares
 
 from ...exceptions import CatalogError, ConvergenceError
 from ...physics.constant import Constant
-from ...physics.laws import SEED_FROUDE_MAX, FroudeAware, froude_factors
+from ...physics.laws import SEED_FROUDE_MAX, SEED_FROUDE_MIN, FroudeAware, froude_factors
 
-#: The seed's Froude range [Fr_min, Fr_c]: the scenes there set the series' reference level.
-SEED_FROUDE_MIN = 0.984
 #: Bootstrap resamples of the impact points, and their seed.
 BOOTSTRAP_SAMPLES = 2000
 BOOTSTRAP_SEED = 20261218

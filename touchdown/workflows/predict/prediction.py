@@ -349,19 +349,17 @@ _DOMAIN_LABELS = {
 def _warnings(scene: Scene, model: ModelConstants, row: dict) -> list[str]:
     """The scene's notes and the warnings its flags raise (:data:`~touchdown.workflows.common.rows.FLAGS`)."""
     out = list(scene.notes)
+    domain, source = model.law.domain(model.domain), model.law.calibrated_on
     for key, (name, unit, column) in _DOMAIN_LABELS.items():
         if row[f"outside_{key}"]:
-            low, high = model.domain[key]
+            low, high = domain[key]
             value = float(row[column]) if column else scene.contact_speed
-            out.append(
-                f"{name} = {value:.3g}{unit} is far outside the calibrated range {low:g}-{high:g}{unit} "
-                f"(Okubo & Katsuragi 2022)"
-            )
+            out.append(f"{name} = {value:.3g}{unit} is far outside the calibrated range {low:g}-{high:g}{unit} ({source})")
     if row["extrapolated_froude"] and not row["outside_froude"]:
-        low, high = model.domain["froude"]
+        low, high = domain["froude"]
         out.append(
             f"Froude number v0^2/(g D_p) = {float(row['froude']):.3g} is outside the calibrated range {low:g}-{high:g} "
-            "(Okubo & Katsuragi 2022): the law is extrapolated in Fr, where its d1 and k/g are not known to hold"
+            f"({source}): the law is extrapolated in Fr, where its d1 and k/g are not known to hold"
         )
     z_max = float(row["z_max"])
     if row["never_stops"]:
