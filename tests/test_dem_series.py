@@ -100,8 +100,12 @@ def test_the_series_probe_is_five_grains_across_and_the_ladder_spans_the_mission
     assert diameter == pytest.approx(5 * 2e-3) and mass == pytest.approx(7800 * math.pi / 6 * 0.01**3)
     setups = series_setups(plan, catalog, model)
     froude = sorted(s.contact_speed**2 / (s.gravity * s.probe_diameter) for s, _, _ in setups)
-    assert len(setups) == 9 and froude[0] < 1 and froude[-1] == pytest.approx(1000)  # to the mission range (MASCOT ~250)
-    assert len(series_setups(SeriesPlan(max_froude=math.inf), catalog, model)) == 10  # Fr 4,000 left out by default
+    # nine ladder scenes to the mission range (MASCOT ~250), and the collapse scene at the Fr = 10 of another gravity
+    assert len(setups) == 10 and froude[0] < 1 and froude[-1] == pytest.approx(1000)
+    matched = [s for s, _, _ in setups if math.isclose(s.contact_speed**2 / (s.gravity * s.probe_diameter), 10.0)]
+    assert sorted(s.gravity for s in matched) == [0.1, 1.0]
+    assert len(series_setups(SeriesPlan(max_froude=math.inf), catalog, model)) == 11  # Fr 4,000 left out by default
+    assert len(series_setups(SeriesPlan(gravities=(9.81,)), catalog, model)) == 2  # no match: no collapse scene
     with pytest.raises(InputError, match="regolith ryugu has no grain size"):
         SeriesPlan(regolith="ryugu").probe(catalog)
 

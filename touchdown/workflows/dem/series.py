@@ -35,6 +35,9 @@ SERIES_IMPACTS = 3
 #: duration in grain collision times), and the 0.001 m/s2, 0.2 m/s scene (Fr 4,000) alone would cost as much as the
 #: rest of the series on two cores. The law beyond it is an extrapolation, said so (docs/model.md).
 SERIES_MAX_FROUDE = 1500.0
+#: Scenes added to the ladder to test its Froude collapse: (gravity [m/s2], speed [m/s]) at the Froude number of a
+#: ladder scene at another gravity (g = 1 m/s2 at 0.1 sqrt(10) m/s is the Fr = 10 of g = 0.1 m/s2 at 0.1 m/s).
+SERIES_COLLAPSE = ((1.0, 0.1 * math.sqrt(10.0)),)
 #: The probe: a steel sphere (7,800 kg/m3) this many mean grain diameters across (the tier's smallest continuum
 #: probe, 5: docs/model.md), in a box this many probe diameters wide (narrower than a single run's 8, reported) and
 #: this many of the law's depths deep (plus one diameter), run for at least this many law stopping times.
@@ -48,7 +51,8 @@ SERIES_IMPACT_STOPS = 1.5
 @dataclass(frozen=True)
 class SeriesPlan:
     """What a series runs: the regolith (a catalogue name with a grain size), the gravities [m/s2] and contact speeds
-    [m/s] (every pair whose Froude number is at most ``max_froude``), the impact points per scene, the probe (density [kg/m3] and size in grains), the box, the
+    [m/s] (every pair whose Froude number is at most ``max_froude``), the ``collapse`` scenes (gravity, speed),
+    each run where the ladder holds its Froude number at another gravity, the impact points per scene, the probe (density [kg/m3] and size in grains), the box, the
     impact's shortest duration in law stopping times, and the bed's seed."""
 
     regolith: str = "glass_beads"
@@ -62,6 +66,7 @@ class SeriesPlan:
     impact_stops: float = SERIES_IMPACT_STOPS
     seed: int = 0
     max_froude: float = SERIES_MAX_FROUDE
+    collapse: tuple[tuple[float, float], ...] = SERIES_COLLAPSE
 
     def __post_init__(self):
         for name in ("gravities", "speeds"):
@@ -75,6 +80,8 @@ class SeriesPlan:
                 raise InputError(f"`{name}` of a series must be a positive number, got {value!r}")
         if isinstance(self.impacts, bool) or not isinstance(self.impacts, int) or self.impacts < 1:
             raise InputError(f"`impacts` must be a whole number >= 1, got {self.impacts!r}")
+        if not all(len(pair) == 2 and all(math.isfinite(x) and x > 0 for x in pair) for pair in self.collapse):
+            raise InputError(f"`collapse` scenes are (gravity, speed) pairs of positive numbers, got {self.collapse!r}")
 
     def probe(self, catalog) -> tuple[float, float]:
         """The probe's mass [kg] and diameter [m]: ``grains_across`` of the regolith's mean grain diameter (as the
@@ -142,20 +149,24 @@ def series_setups(plan: SeriesPlan, catalog, model) -> list[tuple[DemSetup, floa
     mass, diameter = plan.probe(catalog)
     regolith = catalog.get("regolith", plan.regolith)
     setups = []
-    for gravity in plan.gravities:
-        for speed in plan.speeds:
-            if speed**2 / (gravity * diameter) > plan.max_froude:
-                continue
-            scene = build_scene(catalog, mass=f"{mass!r} kg", diameter=f"{diameter!r} m", gravity=f"{gravity!r} m/s2",
-                                regolith=plan.regolith, contact_speed=f"{speed!r} m/s")
-            with warnings.catch_warnings():  # the law only sizes the box here: its domain warnings are the point
-                warnings.simplefilter("ignore", DomainWarning)
-                law = predict(scene, model)
-            setup = dem_setup(scene, regolith, float(law.z_max.to_value("m")), float(law.t_stop.to_value("s")),
-                              seed=plan.seed, width_diameters=plan.width_diameters,
-                              depth_penetrations=plan.depth_penetrations, youngs_modulus="matched",
-                              impact_stops=plan.impact_stops, similar=False)
-            setups.append((setup, float(law.d1.to_value("m")), float(law.k.to_value("N/m"))))
+    ladder = [(g, v) for g in plan.gravities for v in plan.speeds if v**2 / (g * diameter) <= plan.max_froude]
+
+    def matches(pair) -> bool:  # a collapse scene runs where the ladder has its Froude number at another gravity
+        froude = pair[1] ** 2 / (pair[0] * diameter)
+        return pair not in ladder and any(math.isclose(v**2 / (g * diameter), froude, rel_tol=1e-9) and g != pair[0]
+                                          for g, v in ladder)
+
+    for gravity, speed in [*ladder, *filter(matches, plan.collapse)]:
+        scene = build_scene(catalog, mass=f"{mass!r} kg", diameter=f"{diameter!r} m", gravity=f"{gravity!r} m/s2",
+                            regolith=plan.regolith, contact_speed=f"{speed!r} m/s")
+        with warnings.catch_warnings():  # the law only sizes the box here: its domain warnings are the point
+            warnings.simplefilter("ignore", DomainWarning)
+            law = predict(scene, model)
+        setup = dem_setup(scene, regolith, float(law.z_max.to_value("m")), float(law.t_stop.to_value("s")),
+                          seed=plan.seed, width_diameters=plan.width_diameters,
+                          depth_penetrations=plan.depth_penetrations, youngs_modulus="matched",
+                          impact_stops=plan.impact_stops, similar=False)
+        setups.append((setup, float(law.d1.to_value("m")), float(law.k.to_value("N/m"))))
     return setups
 
 
@@ -286,6 +297,11 @@ def traces_table(series: Series):
     return table
 
 
+def _listed(value):
+    """Tuples as lists (nested too), for the table's YAML header."""
+    return [_listed(v) for v in value] if isinstance(value, (tuple, list)) else value
+
+
 def _meta(series: Series, description: str) -> dict:
     plan = series.plan
     return {
@@ -293,7 +309,7 @@ def _meta(series: Series, description: str) -> dict:
         "regenerate": (f"touchdown dem series --regolith {plan.regolith} --gravities "
                        f"{','.join(f'{g:g}' for g in plan.gravities)} --speeds {','.join(f'{v:g}' for v in plan.speeds)} "
                        f"--impacts {plan.impacts} --seed {plan.seed} --max-froude {plan.max_froude:g}"),
-        "plan": {name: list(value) if isinstance(value, tuple) else value for name, value in asdict(plan).items()},
+        "plan": {name: _listed(value) for name, value in asdict(plan).items()},
         "provenance": series.provenance,
         "bed": {"contact": "Hertz-Mindlin (hertz/material, tangential mindlin, rolling sds, twisting marshall)",
                 "assumptions": list(series.scenes[0].setup.assumptions) if series.scenes else []},
