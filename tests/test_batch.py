@@ -148,5 +148,5 @@ def test_a_model_file_may_choose_the_bulk_strength_model(tmp_path):
     path.write_text(text.replace('[model]\n', '[model]\ngravity_model = "bulk-strength"\n', 1))
     assert load_model(path).gravity_model == "bulk-strength"
     path.write_text(text.replace('[model]\n', '[model]\ngravity_model = "cohesive"\n', 1))
-    with pytest.raises(InputError, match="must be lithostatic, exponent or bulk-strength"):
+    with pytest.raises(InputError, match="must be lithostatic, exponent, bulk-strength or froude"):
         load_model(path)

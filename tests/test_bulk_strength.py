@@ -193,8 +193,8 @@ def test_model_cases_include_the_bulk_strength_where_the_regolith_has_one():
         warnings.simplefilter("ignore")
         philae = touchdown.predict(probe="philae")
         mascot = touchdown.predict(probe="mascot")
-    assert set(philae.model_cases) == {"lithostatic", "n0", "bulk_strength"}
-    assert set(mascot.model_cases) == {"lithostatic", "n0"}  # Ryugu's analogue has no bulk strength
+    assert set(philae.model_cases) == {"lithostatic", "n0", "bulk_strength", "froude"}
+    assert set(mascot.model_cases) == {"lithostatic", "n0", "froude"}  # Ryugu's analogue has no bulk strength
     bulk = philae.model_cases["bulk_strength"]["z_max"]
     assert bulk < philae.model_cases["lithostatic"]["z_max"]
 

@@ -137,7 +137,7 @@ def test_a_simulated_record_of_a_new_law_inverts_under_it(models):
 def test_the_shipped_laws_say_what_they_need_once():
     assert own_fields(BulkStrength) == ("bulk_strength",) and own_fields(DragLaw) == ()
     assert laws_reading("bulk_strength") == ["bulk-strength"] and laws_reading("diameter") == []
-    assert set(GRAVITY_MODELS) == {"lithostatic", "exponent", "bulk-strength"}
+    assert set(GRAVITY_MODELS) == {"lithostatic", "exponent", "bulk-strength", "froude"}
     with pytest.raises(InputError, match="needs the regolith's `bulk_strength`"):
         BulkStrength().terms({"diameter": 0.3})
     with pytest.raises(InputError, match="needs the regolith's `bulk_strength`"):

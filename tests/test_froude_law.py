@@ -96,3 +96,17 @@ def test_a_series_without_scenes_on_both_sides_of_the_knee_is_refused():
     table = _series(3.0, 0.4)
     with pytest.raises(CatalogError, match="inside the seed's Froude range .* and beyond it; it has 4 and 0"):
         fit_froude_law(table[table["froude"] <= SEED_FROUDE_MAX], samples=10)
+
+
+def test_the_shipped_constants_are_the_fit_of_the_shipped_series():
+    """The law's defaults are fit_froude_law on catalogs/experiments/dem_gravity_series.ecsv (to the digits they are
+    written with), and its calibrated Froude range ends at the series' largest Froude number."""
+    from touchdown.catalogue.evidence import read_reference
+    from touchdown.physics.laws import SERIES_FROUDE_MAX
+
+    fit = fit_froude_law()
+    law = FroudeAware()
+    for fitted, shipped in ((fit.d1_rise, law.d1_rise), (fit.k_exponent, law.k_exponent)):
+        assert shipped.value == pytest.approx(fitted.value, rel=1e-3, abs=1e-6)
+        assert shipped.sigma == pytest.approx(fitted.sigma, rel=1e-2, abs=1e-6)
+    assert float(np.max(read_reference("dem_series")["froude"])) == pytest.approx(SERIES_FROUDE_MAX)

@@ -264,7 +264,8 @@ CASES = [
     (["predict", "--k", "0", "--d1", "1 cm", "--trajectory", "{folder}/never.csv"], 1, "the probe never stops"),
     # --- dem (refused before LAMMPS runs)
     (["dem", "--probe", "mascot"], 1, "regolith ryugu has no grain size in the catalogue"),
-    (["dem", "--probe", "mascot", "--regolith", "glass_beads"], 1, "a similar, smaller scene is needed"),
+    (["dem", "--probe", "mascot", "--regolith", "glass_beads", "--no-similar"], 1, "a similar, smaller scene is needed"),
+    (["dem", "--probe", "mascot", "--regolith", "glass_beads"], 1, "the budget is 900 s"),  # its similar scene's cost
     (["dem", *LAB, "--speed", "1 m/s", "--width", "0"], 1, "--width and --depth of the box must be positive multiples"),
     (["dem", *LAB, "--speed", "1 m/s", "--youngs-modulus", "-1"], 1, "--youngs-modulus must be > 0 Pa"),
     (["dem", *LAB, "--speed", "1 m/s", "--budget", "0"], 1, "--budget must be a positive number of seconds"),

@@ -110,14 +110,15 @@ def test_the_shipped_scatter_is_what_table_2_gives():
 
 
 def test_a_record_the_law_does_not_describe_is_a_misfit_with_wider_errors():
-    """A probe that rebounds by a fifth of its depth after the stop (the law has no rebound): the residual stands far
-    out of the noise, the report says the law does not describe the record, and the errors widen by the rms ratio."""
+    """A layered bed: the depth wobbles by 5 % of z_max during the penetration, which no d1 and k give: the residual
+    stands far out of the noise, the report says the law does not describe the record, and the errors widen by the
+    rms ratio. (A rebound after the stop is read as one: tests/test_rebound_record.py.)"""
     truth = _quiet(touchdown.predict, probe="okubo2022_sphere", regolith="wet", speed="1.77 m/s")
     m, d1, k, g, v0 = truth.kernel_inputs
     t = np.arange(-36, 200) / 12e3
     z = sample_motion(m, d1, k, g, v0, t)[0]
-    after = t > truth.t_stop.value
-    z[after] -= 0.2 * truth.z_max.value * (1 - np.exp(-(t[after] - truth.t_stop.value) / 1e-3))
+    inside = (t > 0) & (t < truth.t_stop.value)
+    z[inside] += 0.05 * truth.z_max.value * np.sin(4 * np.pi * t[inside] / truth.t_stop.value)
     z = z + np.random.default_rng(5).normal(0.0, 1e-5, t.size)
     result = _quiet(touchdown.invert, Record("rebound", "depth", t, z, 0), probe="okubo2022_sphere", body="earth_lab",
                     regolith="wet", seed=1)

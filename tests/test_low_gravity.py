@@ -140,7 +140,7 @@ def test_model_cases_say_when_the_answer_depends_on_the_gravity_scaling(catalog,
     assert mascot.model_robustness == "limited" and any("model-limited" in w and "Murdoch" in w for w in mascot.warnings)
     cases = mascot.model_cases
     assert cases["lithostatic"]["z_max"] == mascot.z_max and cases["n0"]["z_max"] == free.z_max
-    assert set(mascot.to_dict()["model_cases"]) == {"lithostatic", "n0"}
+    assert set(mascot.to_dict()["model_cases"]) == {"lithostatic", "n0", "froude"}
     table = run_trade(build_grid(catalog, load_study(catalog, probe="mascot", speed="0.11")), model).table
     assert table["z_max_n0 [m]"].iloc[0] == pytest.approx(free.z_max.value, rel=1e-12)
     assert list(table["model_robustness"]) == ["limited"] and table["model_spread"].iloc[0] > 2

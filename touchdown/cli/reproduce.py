@@ -76,7 +76,7 @@ def reproduce_command(
         + ", ".join(f"{option} {agrees[option]} of {total[option]}" for option in OPTIONS if option in total),
         f"  Froude-aware law   a = {froude.d1_rise.value:.3g} +- {froude.d1_rise.sigma:.2g}, beta = "
         f"{froude.k_exponent.value:.3g} +- {froude.k_exponent.sigma:.2g} on {len(froude.scenes)} series scenes; the "
-        f"bracket holds {int(depths['bracket_holds'].sum())} of {len(depths)}",
+        f"bracket holds the mean of {int(depths['bracket_holds_mean'].sum())} of {len(depths)}",
         "  (details: table.md, lowg_trends.md, lowg_touchdowns.md, rebound_cases.md, froude_series.md; --json for the "
         "numbers)",
     ]

@@ -229,6 +229,11 @@ def froude_factors(froude, d1_rise, k_exponent, knee=SEED_FROUDE_MAX):
     return (1 + a) / (1 + a * np.sqrt(ratio)), ratio**beta
 
 
+#: Where the Froude-aware law's constants come from (tests/test_froude_law.py holds them to the fit).
+SERIES_FIT = ("fit_froude_law on touchdown's discrete-element gravity series (catalogs/experiments/"
+              "dem_gravity_series.ecsv): the larger of the fit's standard error and a bootstrap over its impact points")
+
+
 @dataclass(frozen=True)
 class FroudeAware(DragLaw):
     r"""The seed's law with d1 and k carried beyond its Froude range on touchdown's discrete-element gravity
@@ -236,8 +241,8 @@ class FroudeAware(DragLaw):
     the seed's own below Fr_c = 50.2. Within a scene it is still the seed's equation with its own d1 and k (the exact
     kernel serves). docs/model.md, The Froude-aware law."""
 
-    d1_rise: Constant
-    k_exponent: Constant
+    d1_rise: Constant = Constant(0, 0.599593, SERIES_FIT)
+    k_exponent: Constant = Constant(0.566523, 0.0801284, SERIES_FIT)
     name: ClassVar[str] = "froude"
     calibrated_on: ClassVar[str] = "Okubo & Katsuragi 2022, and touchdown's discrete-element series beyond Fr 50"
 
@@ -277,10 +282,12 @@ class FroudeAware(DragLaw):
 
 
 #: The laws each prediction is compared under (its model cases), in the order the reports list them.
-MODEL_CASES: tuple[DragLaw, ...] = (DragLaw(), GravityExponent(), BulkStrength())
+MODEL_CASES: tuple[DragLaw, ...] = (DragLaw(), GravityExponent(), BulkStrength(), FroudeAware())
 
 #: The laws a model file or ``--gravity-model`` names.
-GRAVITY_MODELS: dict[str, type[DragLaw]] = {law.name: law for law in (DragLaw, GravityExponent, BulkStrength)}
+GRAVITY_MODELS: dict[str, type[DragLaw]] = {
+    law.name: law for law in (DragLaw, GravityExponent, BulkStrength, FroudeAware)
+}
 
 #: The scene fields of the seed's law (probe, gravity, speed and regolith).
 SEED_FIELDS = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength")

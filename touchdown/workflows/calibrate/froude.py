@@ -9,8 +9,9 @@ are the factors Phi_d and Phi_k of :func:`~touchdown.physics.laws.froude_factors
 - ``a`` (``froude_d1_rise``) by least squares of 1/Phi_d = (1 + a sqrt(Fr_c/Fr)) / (1 + a) on the scenes beyond Fr_c;
 - ``beta`` (``froude_k_exponent``) by least squares of ln Phi_k = -beta ln(Fr/Fr_c) on the same scenes.
 
-The scenes inside the seed's range [SEED_FROUDE_MIN, Fr_c] set the series' reference level. Their spreads come from a bootstrap over the impact points of every scene (the scatter between two points on one bed
-is the series' real error; each fit's own standard error is far smaller), seeded.
+The scenes inside the seed's range [SEED_FROUDE_MIN, Fr_c] set the series' reference level. Their spreads are the larger of two: the fit's standard error from the scenes' scatter about the form (n - 1 degrees
+of freedom), and a bootstrap over the impact points of every scene (the scatter between two points on one bed),
+seeded. Each trace's own fit error is far smaller than either.
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ BOOTSTRAP_SAMPLES = 2000
 BOOTSTRAP_SEED = 20261218
 #: Tolerances of the fit of a.
 FIT_XTOL = 1e-12
+#: A fitted d1 rise below this is at its bound 0 (the solver stops a hair inside it).
+AT_BOUND = 1e-9
 #: The largest d1 rise the fit may return (d1 a thousand times the seed's in microgravity is not a drag law).
 MAX_D1_RISE = 1e3
 
@@ -82,6 +85,12 @@ def _scenes(table) -> list[dict]:
 
 def _fit(froude: np.ndarray, inverse_d1: np.ndarray, log_k: np.ndarray) -> tuple[float, float]:
     """(a, beta) from the normalized 1/Phi_d and ln Phi_k of the scenes beyond the knee."""
+    return _fit_with_errors(froude, inverse_d1, log_k)[:2]
+
+
+def _fit_with_errors(froude: np.ndarray, inverse_d1: np.ndarray, log_k: np.ndarray):
+    """(a, beta, sigma_a, sigma_beta): the fits, and their standard errors from their residuals (n - 1 degrees of
+    freedom each: the scatter of the scenes about the form, which the bootstrap over points does not see)."""
     ratio = np.sqrt(SEED_FROUDE_MAX / froude)
 
     def residual(x):
@@ -90,9 +99,14 @@ def _fit(froude: np.ndarray, inverse_d1: np.ndarray, log_k: np.ndarray) -> tuple
     solution = least_squares(residual, [1.0], bounds=([0.0], [MAX_D1_RISE]), xtol=FIT_XTOL)
     if solution.status <= 0:
         raise ConvergenceError(f"the fit of the d1 rise did not converge: {solution.message}")
+    a = float(solution.x[0]) if solution.x[0] > AT_BOUND else 0.0  # at its bound: d1 does not rise
     x = np.log(froude / SEED_FROUDE_MAX)
     beta = max(0.0, float(-(x @ log_k) / (x @ x)))
-    return float(solution.x[0]), beta
+    dof = max(froude.size - 1, 1)
+    slope = (ratio - 1) / (1 + a) ** 2  # d(1/Phi_d)/da
+    sigma_a = float(np.sqrt(np.sum(solution.fun**2) / dof / max(slope @ slope, 1e-300)))
+    sigma_beta = float(np.sqrt(np.sum((log_k + beta * x) ** 2) / dof / (x @ x)))
+    return a, beta, sigma_a, sigma_beta
 
 
 def _levels(scenes: list[dict], pick) -> list[tuple[float, float, float]]:
@@ -125,7 +139,7 @@ def fit_froude_law(table=None, *, samples: int = BOOTSTRAP_SAMPLES, seed: int = 
         raise CatalogError(f"the series needs scenes inside the seed's Froude range ({SEED_FROUDE_MIN}-"
                            f"{SEED_FROUDE_MAX}) and beyond it; it has {inside} and {beyond}")
     levels = _levels(scenes, lambda s, name: s[name])
-    a, beta = _fit(*_beyond(levels))
+    a, beta, sigma_a, sigma_beta = _fit_with_errors(*_beyond(levels))
     rng = np.random.default_rng(seed)
     draws = []
     for _ in range(samples):
@@ -139,16 +153,18 @@ def fit_froude_law(table=None, *, samples: int = BOOTSTRAP_SAMPLES, seed: int = 
                      "phi_k": float(np.exp(log_k)), "phi_d_fit": float(fd), "phi_k_fit": float(fk),
                      "points": int(scene["k"].size)})
     source = (f"fitted on touchdown's discrete-element gravity series (catalogs/experiments/dem_gravity_series.ecsv, "
-              f"{len(scenes)} scenes, Fr {scenes[0]['froude']:.2g}-{scenes[-1]['froude']:.2g}); sigma: bootstrap over "
-              f"the impact points ({samples} resamples)")
-    return FroudeFit(Constant(a, float(draws[:, 0].std()), source), Constant(beta, float(draws[:, 1].std()), source),
-                     tuple(rows), inside)
+              f"{len(scenes)} scenes, Fr {scenes[0]['froude']:.2g}-{scenes[-1]['froude']:.2g}); sigma: the larger of "
+              f"the fit's standard error from the scenes' scatter about the form and a bootstrap over the impact "
+              f"points ({samples} resamples)")
+    return FroudeFit(Constant(a, max(sigma_a, float(draws[:, 0].std())), source),
+                     Constant(beta, max(sigma_beta, float(draws[:, 1].std())), source), tuple(rows), inside)
 
 
 def series_depths(catalog, model, table=None):
     """Each scene of the discrete-element series beside each model case's law: the series' z_max (mean, and the
     smallest and largest of its points), each case's z_max and its ratio to the series' mean, and whether the
-    cases' bracket (their smallest to largest z_max) holds the series' range of points. A pandas DataFrame, one row
+    cases' bracket (their smallest to largest z_max) holds the series' mean (``bracket_holds_mean``) and every one of
+    its points (``bracket_holds``). A pandas DataFrame, one row
     per scene. Cases whose law needs what the bed has not (a bulk strength) are left out."""
     import pandas as pd
 
@@ -171,12 +187,14 @@ def series_depths(catalog, model, table=None):
             if own_fields(law):  # the bed has no bulk strength: not a case of this scene
                 continue
             drag = drag_parameters(model.with_law(law), scene["mass"], scene["diameter"], scene["gravity"],
-                                   scene["contact_speed"], float(regolith.friction.value),
-                                   float(regolith.bulk_density.si.value), float(regolith.grain_strength.si.value))
+                                   scene["contact_speed"], float(regolith.friction.quantity.value),
+                                   float(regolith.bulk_density.quantity.si.value),
+                                   float(regolith.grain_strength.quantity.si.value))
             z = float(penetration(scene["mass"], drag.d1, drag.k, scene["gravity"], scene["contact_speed"]).z_max)
             out[f"z_max_{law.case}"], out[f"ratio_{law.case}"] = z, z / out["dem_z_max"]
             cases.append(z)
         out["bracket_low"], out["bracket_high"] = min(cases), max(cases)
+        out["bracket_holds_mean"] = bool(out["bracket_low"] <= out["dem_z_max"] <= out["bracket_high"])
         out["bracket_holds"] = bool(out["bracket_low"] <= out["dem_z_low"] and out["dem_z_high"] <= out["bracket_high"])
         rows.append(out)
     return pd.DataFrame(rows)
@@ -190,13 +208,13 @@ def froude_markdown(fit: FroudeFit, depths) -> str:
         f"{fit.k_exponent.value:.3g} +- {fit.k_exponent.sigma:.2g} (bootstrap over the impact points)",
         "",
         "| g [m/s2] | v0 [m/s] | Fr | series z_max [mm] (points) | "
-        + " | ".join(f"{c} / series" for c in cases) + " | bracket holds |",
-        "|---" * (5 + len(cases)) + "|",
+        + " | ".join(f"{c} / series" for c in cases) + " | bracket holds the mean | and every point |",
+        "|---" * (6 + len(cases)) + "|",
     ]
     for _, row in depths.iterrows():
         lines.append(
             f"| {row['gravity']:g} | {row['contact_speed']:g} | {row['froude']:.3g} | {1e3 * row['dem_z_max']:.3g} "
             f"({1e3 * row['dem_z_low']:.3g}-{1e3 * row['dem_z_high']:.3g}) | "
             + " | ".join(f"{row[f'ratio_{c}']:.2f}" for c in cases)
-            + f" | {'yes' if row['bracket_holds'] else 'no'} |")
+            + f" | {'yes' if row['bracket_holds_mean'] else 'no'} | {'yes' if row['bracket_holds'] else 'no'} |")
     return "\n".join(lines)
