@@ -71,7 +71,7 @@ def _series(a: float, beta: float, scatter: float = 0.0, seed: int = 0) -> Table
             for point in range(3):
                 noise = np.exp(scatter * rng.standard_normal(2))
                 rows.append({"regolith": "glass_beads", "gravity": gravity, "contact_speed": speed, "froude": froude,
-                             "point": point, "probe_mass": 4.08e-3, "probe_diameter": 0.01, "z_max": 0.01,
+                             "point": point, "probe_mass": 4.08e-3, "probe_diameter": 0.01, "z_max": 0.01, "t_stop": 0.1,
                              "law_d1": 0.02, "law_k": 0.5 * gravity,
                              "inverse_d1": 0.7 / (0.02 * phi_d) * noise[0], "k": 1.3 * 0.5 * gravity * phi_k * noise[1]})
     return Table(rows=rows)

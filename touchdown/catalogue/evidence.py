@@ -5,8 +5,9 @@ project's own discrete-element gravity series (``dem_series``, written by ``touc
 set of the Froude-aware law).
 
 Read on demand from ``catalogs/experiments/`` (ECSV with units, a status and a source per value), checked for the
-columns and units they must have. They are bounds and trends, never fitting targets; only a restitution case named
-by the user enters a scene (as its e_n).
+columns and units they must have. The published studies and the touchdowns are bounds and trends, never fitting
+targets; only a restitution case named by the user enters a scene (as its e_n); the discrete-element series is the
+project's own simulation, the one table a law (the Froude-aware one) is fitted on.
 """
 
 from __future__ import annotations

@@ -33,18 +33,25 @@ def _factors(fit):
     froude = np.array([s["froude"] for s in fit.scenes])
     curve = np.geomspace(min(froude.min(), 0.1), 1e4, 300)
     phi_d, phi_k = froude_factors(curve, fit.d1_rise.value, fit.k_exponent.value)
-    for ax, name, law, label in ((top, "phi_d", phi_d, "d1 / d1_seed"), (bottom, "phi_k", phi_k, "k / k_seed")):
+    upper_d, upper_k = froude_factors(curve, fit.d1_rise.value + fit.d1_rise.sigma,
+                                      max(fit.k_exponent.value - fit.k_exponent.sigma, 0.0))
+    lower_d, lower_k = froude_factors(curve, max(fit.d1_rise.value - fit.d1_rise.sigma, 0.0),
+                                      fit.k_exponent.value + fit.k_exponent.sigma)
+    for ax, name, law, band, label in ((top, "phi_d", phi_d, (lower_d, upper_d), "d1 / d1_seed"),
+                                       (bottom, "phi_k", phi_k, (lower_k, upper_k), "k / k_seed")):
         _marks(ax)
         values = np.array([s[name] for s in fit.scenes])
-        shown = np.isfinite(values) & (values > 0)
+        # below the seed's range a slow drop shows no inertial drag (d1 infinite): no d1 to plot
+        shown = np.isfinite(values) & (values > 0) & ((froude >= SEED_FROUDE_MIN) | (name != "phi_d"))
         ax.loglog(froude[shown], values[shown], "o", color="#1b6ca8", label="discrete-element series (mean of 3 points)")
+        ax.fill_between(curve, *band, color="#d95f02", alpha=0.15, lw=0, label="the law's one-sigma band")
         ax.loglog(curve, law, "-", color="#d95f02", label="Froude-aware law (fitted)")
         ax.axhline(1.0, color="k", lw=1, ls="--", label="lithostatic (the seed's)")
         ax.set(ylabel=label)
     top.set_title(f"Froude-aware law: a = {fit.d1_rise.value:.3g} +- {fit.d1_rise.sigma:.2g}, "
                   f"beta = {fit.k_exponent.value:.3g} +- {fit.k_exponent.sigma:.2g}", fontsize=10)
     bottom.set_xlabel("Froude number v0^2 / (g D_p)")
-    top.legend(fontsize=7, loc="upper left")
+    top.legend(fontsize=7, loc="lower left", framealpha=0.9)
     return fig
 
 

@@ -65,20 +65,21 @@ class FroudeFit:
 
 def _scenes(table) -> list[dict]:
     """The series' scenes in order of Froude number: gravity, speed, Fr, regolith, probe mass and diameter, and per
-    impact point z_max, d1_law/d1 (``inverse_d1``) and k/k_law (``k``)."""
+    impact point z_max, t_stop, d1_law/d1 (``inverse_d1``) and k/k_law (``k``)."""
     grouped: dict[tuple[float, float], dict] = {}
     for row in table:
         key = (float(row["gravity"]), float(row["contact_speed"]))
         scene = grouped.setdefault(key, {
             "gravity": key[0], "contact_speed": key[1], "froude": float(row["froude"]), "regolith": str(row["regolith"]),
-            "mass": float(row["probe_mass"]), "diameter": float(row["probe_diameter"]), "z_max": [], "inverse_d1": [],
-            "k": []})
+            "mass": float(row["probe_mass"]), "diameter": float(row["probe_diameter"]), "z_max": [], "t_stop": [],
+            "inverse_d1": [], "k": []})
         scene["z_max"].append(float(row["z_max"]))
+        scene["t_stop"].append(float(row["t_stop"]))
         scene["inverse_d1"].append(float(row["inverse_d1"]) * float(row["law_d1"]))
         scene["k"].append(float(row["k"]) / float(row["law_k"]))
     scenes = sorted(grouped.values(), key=lambda s: s["froude"])
     for scene in scenes:
-        for name in ("z_max", "inverse_d1", "k"):
+        for name in ("z_max", "t_stop", "inverse_d1", "k"):
             scene[name] = np.array(scene[name])
     return scenes
 
@@ -162,7 +163,8 @@ def fit_froude_law(table=None, *, samples: int = BOOTSTRAP_SAMPLES, seed: int = 
 
 def series_depths(catalog, model, table=None):
     """Each scene of the discrete-element series beside each model case's law: the series' z_max (mean, and the
-    smallest and largest of its points), each case's z_max and its ratio to the series' mean, and whether the
+    smallest and largest of its points) and mean t_stop, each case's z_max and its ratio to the series' mean (and
+    its t_stop's, ``t_stop_ratio_<case>``), and whether the
     cases' bracket (their smallest to largest z_max) holds the series' mean (``bracket_holds_mean``) and every one of
     its points (``bracket_holds``). A pandas DataFrame, one row
     per scene. Cases whose law needs what the bed has not (a bulk strength) are left out."""
@@ -181,7 +183,8 @@ def series_depths(catalog, model, table=None):
         regolith = catalog.get("regolith", scene["regolith"])
         out = {key: scene[key] for key in ("gravity", "contact_speed", "froude")}
         out |= {"dem_z_max": scene["z_max"].mean(), "dem_z_low": scene["z_max"].min(),
-                "dem_z_high": scene["z_max"].max(), "points": scene["z_max"].size}
+                "dem_z_high": scene["z_max"].max(), "dem_t_stop": float(np.nanmean(scene["t_stop"])),
+                "points": scene["z_max"].size}
         cases = []
         for law in MODEL_CASES:
             if own_fields(law):  # the bed has no bulk strength: not a case of this scene
@@ -190,8 +193,10 @@ def series_depths(catalog, model, table=None):
                                    scene["contact_speed"], float(regolith.friction.quantity.value),
                                    float(regolith.bulk_density.quantity.si.value),
                                    float(regolith.grain_strength.quantity.si.value))
-            z = float(penetration(scene["mass"], drag.d1, drag.k, scene["gravity"], scene["contact_speed"]).z_max)
+            result = penetration(scene["mass"], drag.d1, drag.k, scene["gravity"], scene["contact_speed"])
+            z, t = float(result.z_max), float(result.t_stop)
             out[f"z_max_{law.case}"], out[f"ratio_{law.case}"] = z, z / out["dem_z_max"]
+            out[f"t_stop_ratio_{law.case}"] = t / out["dem_t_stop"]
             cases.append(z)
         out["bracket_low"], out["bracket_high"] = min(cases), max(cases)
         out["bracket_holds_mean"] = bool(out["bracket_low"] <= out["dem_z_max"] <= out["bracket_high"])
@@ -205,7 +210,8 @@ def froude_markdown(fit: FroudeFit, depths) -> str:
     cases = [c.removeprefix("ratio_") for c in depths.columns if c.startswith("ratio_")]
     lines = [
         f"Froude-aware law: a = {fit.d1_rise.value:.3g} +- {fit.d1_rise.sigma:.2g}, beta = "
-        f"{fit.k_exponent.value:.3g} +- {fit.k_exponent.sigma:.2g} (bootstrap over the impact points)",
+        f"{fit.k_exponent.value:.3g} +- {fit.k_exponent.sigma:.2g} (one sigma: the larger of the fit's residual error "
+        "and a bootstrap over the impact points)",
         "",
         "| g [m/s2] | v0 [m/s] | Fr | series z_max [mm] (points) | "
         + " | ".join(f"{c} / series" for c in cases) + " | bracket holds the mean | and every point |",
