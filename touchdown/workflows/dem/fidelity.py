@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass, replace
 
 from ...exceptions import InputError
+from ..common.scene import build_scene
 from .result import DemResult
 from .run import DEFAULT_BUDGET, dem
 from .setup import dem_setup
@@ -129,11 +130,9 @@ def trade_fidelity(result, catalog, model, *, seed: int = 0):
     :class:`InputError` for a streamed trade, whose rows are not in memory."""
     import pandas as pd
 
-    from ..common.scene import build_scene
-
     if result.streamed:
         raise InputError("`fidelity` auto needs the trade's rows in memory: it cannot be given with `out`")
-    rows = []
+    rows, costed = [], {}  # a scene's run is costed once, however many rows (gravity cases, bodies) share it
     for _, row in result.table.iterrows():
         reasons = [text for flag, text in _TRADE_REASONS.items() if bool(row.get(flag, False))]
         if row.get("model_robustness") not in (None, "robust"):
@@ -141,18 +140,27 @@ def trade_fidelity(result, catalog, model, *, seed: int = 0):
         if not reasons:
             continue
         out = {key: row[key] for key in TRADE_KEYS if key in row} | {"reasons": "; ".join(reasons)}
-        grains, seconds, blocked = None, None, ""
-        try:
-            if not isinstance(row.get("probe"), str) or not isinstance(row.get("regolith"), str):
-                raise InputError("the row's probe or regolith is not a catalogue name")
-            scene = build_scene(catalog, probe=row["probe"], regolith=row["regolith"],
-                                contact_speed=f"{row['contact_speed [m/s]']!r} m/s", gravity=f"{row['gravity [m/s2]']!r} m/s2")
-            z_max, t_stop = float(row["z_max [m]"]), float(row["t_stop [s]"])
-            if not (math.isfinite(z_max) and math.isfinite(t_stop)):
-                raise InputError("the law's probe never stops, so it cannot size the box")
-            setup = dem_setup(scene, catalog.get("regolith", row["regolith"]), z_max, t_stop, seed=seed)
-            grains, seconds = setup.grains, setup.estimated_seconds(1)
-        except InputError as error:
-            blocked = str(error)
+        key = tuple(row.get(name) for name in ("probe", "regolith", "contact_speed [m/s]", "gravity [m/s2]"))
+        if key not in costed:
+            costed[key] = _row_cost(row, catalog, seed)
+        grains, seconds, blocked = costed[key]
         rows.append(out | {"dem_grains": grains, "dem_estimated_seconds": seconds, "dem_blocked": blocked})
     return replace(result, fidelity=pd.DataFrame(rows))
+
+
+def _row_cost(row, catalog, seed: int) -> tuple[int | None, float | None, str]:
+    """The grains and estimated wall time [s] of the run that would settle a trade row, or why none can be set up."""
+    grains, seconds, blocked = None, None, ""
+    try:
+        if not isinstance(row.get("probe"), str) or not isinstance(row.get("regolith"), str):
+            raise InputError("the row's probe or regolith is not a catalogue name")
+        scene = build_scene(catalog, probe=row["probe"], regolith=row["regolith"],
+                            contact_speed=f"{row['contact_speed [m/s]']!r} m/s", gravity=f"{row['gravity [m/s2]']!r} m/s2")
+        z_max, t_stop = float(row["z_max [m]"]), float(row["t_stop [s]"])
+        if not (math.isfinite(z_max) and math.isfinite(t_stop)):
+            raise InputError("the law's probe never stops, so it cannot size the box")
+        setup = dem_setup(scene, catalog.get("regolith", row["regolith"]), z_max, t_stop, seed=seed)
+        grains, seconds = setup.grains, setup.estimated_seconds(1)
+    except InputError as error:
+        blocked = str(error)
+    return grains, seconds, blocked

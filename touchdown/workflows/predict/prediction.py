@@ -388,8 +388,9 @@ def _warnings(scene: Scene, model: ModelConstants, row: dict) -> list[str]:
         out.append(
             f"model-limited: z_max is {', '.join(depths)} (z_max, t_stop and the peak deceleration differ by up to a "
             f"factor {float(row['model_spread']):.3g}); the low-gravity evidence is split (Sunday et al. 2022 support "
-            "k ~ g, Murdoch et al. 2017 k independent of g, and real touchdowns a strength that gravity does not "
-            "load: touchdown catalog list evidence)"
+            "k ~ g, Murdoch et al. 2017 k independent of g, touchdown's discrete-element series a k/g that falls "
+            "beyond Fr 50, and real touchdowns a strength that gravity does not load: touchdown catalog list "
+            "evidence, dem_series)"
         )
     return out
 
