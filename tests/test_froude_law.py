@@ -96,6 +96,8 @@ def test_a_series_without_scenes_on_both_sides_of_the_knee_is_refused():
     table = _series(3.0, 0.4)
     with pytest.raises(CatalogError, match="inside the seed's Froude range .* and beyond it; it has 4 and 0"):
         fit_froude_law(table[table["froude"] <= SEED_FROUDE_MAX], samples=10)
+    with pytest.raises(InputError, match="`samples` must be a whole number >= 1, got 0"):
+        fit_froude_law(table, samples=0)
 
 
 def test_the_shipped_constants_are_the_fit_of_the_shipped_series():

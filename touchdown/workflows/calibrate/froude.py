@@ -9,9 +9,10 @@ are the factors Phi_d and Phi_k of :func:`~touchdown.physics.laws.froude_factors
 - ``a`` (``froude_d1_rise``) by least squares of 1/Phi_d = (1 + a sqrt(Fr_c/Fr)) / (1 + a) on the scenes beyond Fr_c;
 - ``beta`` (``froude_k_exponent``) by least squares of ln Phi_k = -beta ln(Fr/Fr_c) on the same scenes.
 
-The scenes inside the seed's range [SEED_FROUDE_MIN, Fr_c] set the series' reference level. Their spreads are the larger of two: the fit's standard error from the scenes' scatter about the form (n - 1 degrees
-of freedom), and a bootstrap over the impact points of every scene (the scatter between two points on one bed),
-seeded. Each trace's own fit error is far smaller than either.
+The scenes inside the seed's range [SEED_FROUDE_MIN, Fr_c] set the series' reference level. The constants' spreads
+are the larger of two: the fit's standard error from the scenes' scatter about the form (n - 1 degrees of freedom),
+and a bootstrap over the impact points of every scene (the scatter between two points on one bed), seeded. Each
+trace's own fit error is far smaller than either.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from ...exceptions import CatalogError, ConvergenceError
+from ...exceptions import CatalogError, ConvergenceError, InputError
 from ...physics.constant import Constant
 from ...physics.laws import SEED_FROUDE_MAX, SEED_FROUDE_MIN, FroudeAware, froude_factors
 
@@ -39,8 +40,9 @@ MAX_D1_RISE = 1e3
 
 @dataclass(frozen=True)
 class FroudeFit:
-    """The fitted constants (value and bootstrap sigma), and per scene of the series: its Froude number and the
-    factors Phi_d and Phi_k the series gives (mean over its points) and the fit gives."""
+    """The fitted constants (value and one-sigma spread: the larger of the fit's residual error and the point
+    bootstrap), and per scene of the series: its Froude number and the factors Phi_d and Phi_k the series gives
+    (mean over its points) and the fit gives."""
 
     d1_rise: Constant
     k_exponent: Constant
@@ -127,8 +129,11 @@ def _beyond(levels: list[tuple[float, float, float]]) -> tuple[np.ndarray, np.nd
 
 def fit_froude_law(table=None, *, samples: int = BOOTSTRAP_SAMPLES, seed: int = BOOTSTRAP_SEED) -> FroudeFit:
     """Fit the Froude-aware law's a and beta on the discrete-element series ``table`` (an astropy Table of the
-    series' columns; default the shipped catalogs/experiments/dem_gravity_series.ecsv), with bootstrap sigmas.
-    :class:`CatalogError` when the series has no scene inside the seed's Froude range or none beyond it."""
+    series' columns; default the shipped catalogs/experiments/dem_gravity_series.ecsv), with their spreads (``samples``
+    bootstrap resamples, at least 1, seeded by ``seed``). :class:`CatalogError` when the series has no scene inside
+    the seed's Froude range or none beyond it."""
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
+        raise InputError(f"`samples` must be a whole number >= 1, got {samples!r}")
     if table is None:
         from ...catalogue.evidence import read_reference
 
