@@ -121,10 +121,10 @@ def test_refusals_are_one_clear_line(tiny, monkeypatch, capsys):
     with pytest.raises(InputError, match="regolith ryugu has no grain size"):
         dem(ryugu, catalog, model, cache=cache)
     monkeypatch.setattr(shutil, "which", lambda *args, **kwargs: None)
-    with pytest.raises(InputError, match=r"pip install 'touchdown\[dem\]'"):
+    with pytest.raises(InputError, match=r"pip install 'touchdown-regolith\[dem\]'"):
         engine.version()
     assert main(["dem", "--probe", "mascot", "--regolith", "glass_beads", "--cache", str(cache)]) == 1
-    assert "pip install 'touchdown[dem]'" in capsys.readouterr().err
+    assert "pip install 'touchdown-regolith[dem]'" in capsys.readouterr().err
 
 
 def test_the_time_step_follows_the_hertz_collision_time():

@@ -50,7 +50,7 @@ def bench(
     try:
         result = run(quick=quick, seed=seed)
     except ModuleNotFoundError as exc:
-        raise InputError(f"touchdown bench needs {exc.name} (pip install 'touchdown[test]')") from None
+        raise InputError(f"touchdown bench needs {exc.name} (pip install 'touchdown-regolith[test]')") from None
     out.mkdir(exist_ok=True)
     paths = [write_figure(figure, out / name, force) for name, figure in plot_bench(result).items()]
     machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"

@@ -65,7 +65,7 @@ def dem(
     catalogs=(),
 ) -> DemResult:
     """Run a scene grain by grain in LAMMPS beside the drag law: ``touchdown dem`` as a function (``pip install
-    'touchdown[dem]'``). The scene is given as for :func:`predict` (its regolith must be a catalogue entry with a grain
+    'touchdown-regolith[dem]'``). The scene is given as for :func:`predict` (its regolith must be a catalogue entry with a grain
     size); ``width`` and ``depth`` size the box in probe diameters and the law's predicted depths, ``youngs_modulus``
     [Pa] is the grains' softened modulus (or "matched": the checked stiffness number, E = 1.6e4 rho_s max(v0^2,
     g D_p), for a similar scene), ``similar`` runs a similar scene (the probe 6 grains across, the same Froude

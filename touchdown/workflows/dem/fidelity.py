@@ -5,7 +5,7 @@ tier, and why.
 - ``auto``: the law answers where the scene is inside its calibrated domain and robust over the gravity options; where
   it is not, the report says why and names the discrete-element run that would settle it, with its cost (grains and
   the estimated wall time of :class:`~touchdown.workflows.dem.setup.DemSetup`), or why none can be set up here;
-- ``dem``: that run is made (LAMMPS, ``pip install 'touchdown[dem]'``), and its numbers stand beside the law's.
+- ``dem``: that run is made (LAMMPS, ``pip install 'touchdown-regolith[dem]'``), and its numbers stand beside the law's.
 """
 
 from __future__ import annotations

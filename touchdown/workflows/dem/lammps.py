@@ -28,7 +28,7 @@ from .setup import (
     DemSetup,
 )
 
-INSTALL_HINT = "pip install 'touchdown[dem]' (LAMMPS with its GRANULAR package, and mpich)"
+INSTALL_HINT = "pip install 'touchdown-regolith[dem]' (LAMMPS with its GRANULAR package, and mpich)"
 #: The grains start on a cubic lattice of this spacing (in largest diameters), each moved by up to JITTER of it.
 LATTICE_SPACING = 1.15
 JITTER = 0.05

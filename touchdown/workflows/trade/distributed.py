@@ -1,4 +1,4 @@
-"""Optional Dask backend for trade studies larger than one machine (``pip install 'touchdown[dask]'``).
+"""Optional Dask backend for trade studies larger than one machine (``pip install 'touchdown-regolith[dask]'``).
 
 :class:`DaskExecutor` has the one method :func:`touchdown.workflows.trade.run_trade` needs, ``submit``: chunks go
 to the cluster's workers and are gathered in order, so the table is the one the serial path gives.
@@ -21,7 +21,7 @@ class DaskExecutor:
             from distributed import Client, LocalCluster
         except ImportError:
             raise InputError(
-                "the Dask backend needs dask.distributed: pip install 'touchdown[dask]' (or run without `scheduler`)"
+                "the Dask backend needs dask.distributed: pip install 'touchdown-regolith[dask]' (or run without `scheduler`)"
             ) from None
         self._cluster = None
         if scheduler == "local":
