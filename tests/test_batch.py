@@ -150,3 +150,50 @@ def test_a_model_file_may_choose_the_bulk_strength_model(tmp_path):
     path.write_text(text.replace('[model]\n', '[model]\ngravity_model = "cohesive"\n', 1))
     with pytest.raises(InputError, match="must be lithostatic, exponent, bulk-strength or froude"):
         load_model(path)
+
+
+NAMED = """probe,body,regolith,speed [cm/s],mass [kg]
+mascot,,,,
+philae,ryugu,,100,50
+nope,,,10,
+,,,10,
+mascot,,glass_beads,,
+"""
+
+
+def test_rows_may_name_catalogue_entries_like_the_command_line(catalog, model):
+    """A row naming a probe, body or regolith is the scene `touchdown predict --probe ...` would build, its own
+    cells overriding the catalogue's; the values it took are written into the table."""
+    result = predict_scenarios(_frame(NAMED), model, catalog=catalog)
+    table = result.table
+    cases = {0: {"probe": "mascot"}, 1: {"probe": "philae", "body": "ryugu", "contact_speed": "1 m/s", "mass": 50},
+             4: {"probe": "mascot", "regolith": "glass_beads"}}
+    for i, request in cases.items():
+        single = predict(build_scene(catalog, **request), model)
+        assert table["z_max [m]"].iloc[i] == pytest.approx(single.z_max.value, rel=1e-12)
+        assert table["t_stop [s]"].iloc[i] == pytest.approx(single.t_stop.value, rel=1e-12)
+    assert float(table["gravity [m/s2]"].iloc[1]) == pytest.approx(catalog.get("bodies", "ryugu").gravity.quantity.si.value)
+    assert float(table["speed [cm/s]"].iloc[0]) == pytest.approx(11.0)  # MASCOT's nominal, in the column's unit
+    rows = {p.row: p for p in result.problems}
+    assert rows[3].column == "probe" and "unknown probe 'nope'" in rows[3].message
+    assert "empty (give a value, or name a probe" in rows[4].message
+    assert table["regime"].tolist()[2:4] == ["invalid input"] * 2
+    assert "exceeds the regolith layer thickness" in table["warnings"].iloc[4]  # as predict warns
+
+
+def test_named_rows_need_a_catalogue(model):
+    with pytest.raises(InputError, match="name catalogue entries"):
+        predict_scenarios(_frame(NAMED), model)
+
+
+def test_cli_batch_names_a_probe(tmp_path, capsys):
+    source = tmp_path / "named.csv"
+    source.write_text("probe,speed [m/s]\nphilae,1\nminerva_ii_1,\n")
+    assert main(["predict", "--scenarios", str(source)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith("probe,speed [m/s],mass [kg]") and len(lines) == 3
+
+
+def test_named_rows_carry_the_catalogues_notes(catalog, model):
+    table = predict_scenarios(_frame("probe,speed [m/s]\nmascot,0.1\n"), model, catalog=catalog).table
+    assert "regolith ryugu: friction is an assumption" in table["warnings"].iloc[0]

@@ -35,11 +35,44 @@ def bench(
     trade: bool = False,
     force: bool = False,
 ) -> BenchReport:
-    """Benchmark the forward methods (the kernel, a naive closed form, brentq, solve_ivp: speed against accuracy, and
-    where each fails) and the inverse fits: ``touchdown bench`` as a function. ``quick`` takes small samples (about a
-    minute); ``throughput`` adds 10^6 mission-like scenes against solve_ivp and an inversion, ``trade`` (with it) the
-    trade-table and streaming benchmarks. Ratios measured in one run are the numbers to compare. The charts and
-    bench.md go into the folder ``out`` (files of an earlier run refused unless ``force``)."""
+    """Benchmark the forward methods and the inverse fits, speed against accuracy and where each fails: ``touchdown
+    bench`` as a function.
+
+    The forward methods are the compiled kernel, a naive closed form, brentq and solve_ivp, each against the mpmath
+    oracle; ratios measured in one run are the numbers to compare, since machines are noisy.
+
+    Parameters
+    ----------
+    out : str or Path, default "bench"
+        Folder for the charts and bench.md (created).
+    quick : bool, default False
+        Small samples (about a minute) instead of the full suite.
+    seed : int, default 0
+        Seed of the sampled scenes.
+    throughput : bool, default False
+        Add 10^6 mission-like scenes against solve_ivp and an inversion (minutes).
+    trade : bool, default False
+        With ``throughput``, add the trade-table and streaming benchmarks.
+    force : bool, default False
+        Overwrite the files of an earlier run in ``out``.
+
+    Returns
+    -------
+    BenchReport
+        ``text`` (the markdown of bench.md) and ``files`` (the paths written).
+
+    Raises
+    ------
+    InputError
+        ``trade`` without ``throughput``, files of an earlier run in ``out`` without ``force``, or a missing test
+        dependency (the suite needs the ``test`` extra: mpmath).
+
+    Examples
+    --------
+    >>> import touchdown
+    >>> report = touchdown.bench("bench", quick=True)  # doctest: +SKIP
+    >>> print(report.text)  # doctest: +SKIP
+    """
     from ..plots.bench import FIGURES, plot_bench
     from ..workflows.bench.suite import run
 

@@ -31,10 +31,54 @@ def calibrate(
     model: str | Path | ModelConstants | None = None,
     catalogs=(),
 ) -> Calibration:
-    """Refit C, alpha, the rigid plateau R and the d1 factor on a drop table (default: the seed's Table 2), with
-    bootstrap intervals and a leave-one-material-out score: ``touchdown calibrate`` as a function. ``out`` writes
-    the refitted model-constants TOML (``predict(model=out)`` uses it; checked before the fit, refused if it exists
-    unless ``force``); ``model`` supplies p_ref and the domain factor; ``catalogs`` the targets' grains."""
+    """Refit the model's constants on a drop table, with bootstrap intervals and a leave-one-material-out score:
+    ``touchdown calibrate`` as a function.
+
+    The constants refitted are C and alpha of the fracture branch, the rigid plateau R and the d1 factor (docs/model.md,
+    Calibration).
+
+    Parameters
+    ----------
+    data : str or Path, optional
+        A drop table (ECSV or CSV with the columns of catalogs/experiments/okubo2022_table2.ecsv); None (the default)
+        uses the seed's Table 2.
+    bootstrap : int, default 1000
+        Bootstrap resamples of the drops for the constants' intervals (>= 1).
+    seed : int, default 0
+        Seed of the resampling.
+    fracture_below : float, default 1.0
+        Drops with a dimensionless strength Pi' below this are fitted to the fracture branch, the others to the plateau.
+    out : str or Path, optional
+        Write the refitted model-constants TOML here (``predict(model=out)`` then uses it). Checked before the fit.
+    force : bool, default False
+        Overwrite ``out`` if it exists.
+    model : str, Path or ModelConstants, optional
+        The model whose reference pressure p_ref and domain factor the fit keeps (default: the shipped okubo2022).
+    catalogs : sequence of str or Path, default ()
+        Extra catalogues supplying the targets' grain properties.
+
+    Returns
+    -------
+    Calibration
+        ``constants`` (the refitted values by name), ``sigmas`` and ``intervals`` (bootstrap), ``in_sample_rms`` and
+    ``cross_validated_rms`` (log10), ``warnings``, and ``to_toml()``.
+
+    Raises
+    ------
+    InputError
+        ``out`` exists without ``force``, or names the same file as ``data`` or ``model``; a malformed drop table.
+
+    See Also
+    --------
+    reproduce : the seed's figures and Table 2 comparison, and the low-gravity validation.
+
+    Examples
+    --------
+    >>> import touchdown
+    >>> fit = touchdown.calibrate(bootstrap=20)
+    >>> fit.constants.name
+    'okubo2022-refit'
+    """
     check_distinct(data=data, out=out, model=model if not isinstance(model, ModelConstants) else None)
     if out is not None:
         check_target(out, force)  # before the fit, which takes seconds
@@ -105,11 +149,45 @@ def reproduce(
     force: bool = False,
     model: str | Path | ModelConstants | None = None,
 ) -> Reproduction:
-    """Regenerate the seed's Figures 5, 7, 8 and its Table 2 comparison, the low-gravity validation (each study's
-    trends and each real touchdown under each gravity option), each real rebound under each restitution option, and
-    the Froude-aware law's fit on the discrete-element series with the series' depths under each model case:
-    ``touchdown reproduce`` as a function. The figures and tables go into the folder ``out`` (files of an earlier
-    run are refused before any work unless ``force``)."""
+    """Regenerate the project's validation figures and tables: ``touchdown reproduce`` as a function.
+
+    They are the seed's Figures 5, 7 and 8 and its Table 2 comparison; the low-gravity validation (each study's trends
+    and each real touchdown under each gravity option); each real rebound under each restitution option; and the
+    Froude-aware law's fit on the discrete-element series, with the series' depths under each model case.
+
+    Parameters
+    ----------
+    out : str or Path, default "reproduce"
+        Folder for the figures and tables (created).
+    bootstrap : int, default 1000
+        Bootstrap resamples of the Table 2 refit.
+    seed : int, default 0
+        Seed of the resampling.
+    force : bool, default False
+        Overwrite the files of an earlier run; without it they are refused before any work.
+    model : str, Path or ModelConstants, optional
+        Model constants (default: the shipped okubo2022).
+
+    Returns
+    -------
+    Reproduction
+        ``table`` (the Table 2 comparison and refit), ``low_gravity``, ``froude`` and ``depths``, and ``files``.
+
+    Raises
+    ------
+    InputError
+        Files of an earlier run in ``out`` without ``force``.
+
+    See Also
+    --------
+    calibrate : the refit alone, on any drop table.
+
+    Examples
+    --------
+    >>> import touchdown
+    >>> result = touchdown.reproduce("reproduce", bootstrap=200)  # doctest: +SKIP
+    >>> print(result.report())  # doctest: +SKIP
+    """
     from ..plots.froude import FROUDE_FIGURES, plot_froude
     from ..plots.low_gravity import LOW_GRAVITY_FIGURES, plot_low_gravity
     from ..plots.reproduce import FIGURES, plot_reproduction

@@ -172,10 +172,70 @@ def invert_joint(
     gravity_exponent: float | None = None,
     catalogs=(),
 ) -> JointInversion:
-    """Several records of one probe, body and regolith, each fitted as :func:`invert` fits one, combined into one
-    grain strength: ``touchdown invert A B C --joint`` as a function. ``records`` are files or
-    :class:`~touchdown.workflows.invert.Record` objects; ``impact_speeds`` one speed per record ("0.5 m/s", ...), or
-    None to detect each (depth records only)."""
+    """Several records of one probe, body and regolith combined into one grain strength: ``touchdown invert A B C
+    --joint`` as a function.
+
+    Each record is fitted as :func:`invert` fits one (its own contact, stop and method); the strengths they imply are
+    then combined, with the scatter between records kept in the interval (docs/model.md, Joint inversion).
+
+    Parameters
+    ----------
+    records : sequence of str, Path or Record
+        Telemetry files (the formats :func:`invert` reads) or :class:`~touchdown.workflows.invert.Record` objects;
+        at least two.
+    probe, body, regolith : str, optional
+        Catalogue probe, body and regolith, as for :func:`predict`.
+    mass, diameter, gravity, friction, bulk_density : str or Quantity, optional
+        Overrides of the catalogue's values, with the units and ranges of :func:`predict`.
+    bulk_strength : str or Quantity, optional
+        Bearing pressure p_b [Pa], >= 0; implies the bulk-strength gravity model.
+    impact_speeds : str, Quantity or sequence of them, optional
+        The contact speed of each record ("0.5 m/s"; one value serves all), or None (the default) to detect each
+        (depth records only).
+    accelerometer : bool, optional
+        Whether acceleration records are accelerometer readings (a - g); None takes it from each record's header.
+    method : {"auto", "closed", "ode"}, default "auto"
+        The fit of each record, as for :func:`invert`.
+    samples : int, default 4000
+        Draws over the regolith's and the model's uncertainties for the combined interval.
+    seed : int, optional
+        Seed of the draws.
+    model, gravity_model, gravity_exponent : optional
+        The model constants and gravity option, as for :func:`predict`.
+    catalogs : sequence of str or Path, default ()
+        Extra ECSV catalogues.
+
+    Returns
+    -------
+    JointInversion
+        ``inversions`` (each record's :class:`~touchdown.workflows.invert.Inversion`) and ``strength`` (the combined
+        Y_g with its interval).
+
+    Raises
+    ------
+    InputError
+        Fewer than two records, a number of ``impact_speeds`` other than one or one per record, a record without a
+        contact, or a scene input out of range.
+
+    Warns
+    -----
+    DomainWarning
+        A record or the combined strength outside the law's calibrated domain.
+
+    See Also
+    --------
+    invert : one record.
+    simulate : records of a known scene, to check the combination against the truth.
+
+    Examples
+    --------
+    >>> import touchdown
+    >>> truth = touchdown.predict(probe="mascot", speed="0.2 m/s")
+    >>> records = [touchdown.simulate(truth, noise="20 um", seed=s).record() for s in (1, 2)]
+    >>> joint = touchdown.invert_joint(records, probe="mascot", body="ryugu", impact_speeds="0.2 m/s", seed=0)
+    >>> len(joint.inversions)
+    2
+    """
     loaded = [record if isinstance(record, Record) else read_telemetry(record) for record in records]
     speeds = None
     if impact_speeds is not None:
@@ -219,9 +279,59 @@ def requirement(
     catalogs=(),
 ) -> Requirement:
     """Can this sensor tell the regolith's grain strength, and what sensor would: ``touchdown requirement`` as a
-    function. ``sensor`` is 'camera' (``noise`` a length, "30 um") or 'accelerometer' (an acceleration,
-    "0.5 m/s2"); ``bias`` an unknown constant offset fitted with d1 and k; ``duration`` and ``pre_contact`` the
-    record after and before contact; ``target`` the 95 % factor on Y_g to reach. The scene as for :func:`predict`."""
+    function.
+
+    The scene's record is simulated with the sensor's rate and noise and inverted many times; the 95 % factor on Y_g
+    that results is set against ``target``, and the rate and noise that would reach it are found (docs/model.md,
+    Sensor requirements).
+
+    Parameters
+    ----------
+    probe : str, optional
+        Catalogue probe; the scene (``speed``, ``mass``, ``diameter``, ``body``, ``gravity``, ``regolith``,
+        ``friction``, ``bulk_density``, ``grain_strength``, ``bulk_strength``, ``d1``, ``k``) as for :func:`predict`.
+    sensor : {"camera", "accelerometer"}, default "camera"
+        What records the touchdown: depth, or acceleration.
+    rate : str or Quantity, default "1000 Hz"
+        Sampling rate [Hz], > 0.
+    noise : str or Quantity
+        One-sigma white noise, required: a length for a camera ("30 um"), an acceleration for an accelerometer
+        ("0.5 m/s2").
+    bias : bool, default False
+        Fit an unknown constant offset along with d1 and k.
+    duration, pre_contact : str or Quantity, optional
+        Record after contact (default: to the stop and beyond) and before it [s].
+    target : float, default 2.0
+        The 95 % factor on Y_g to reach (> 1).
+    seed : int, default 0
+        Seed of the simulated noise.
+    model, gravity_model, gravity_exponent : optional
+        The model constants and gravity option, as for :func:`predict`.
+    catalogs : sequence of str or Path, default ()
+        Extra ECSV catalogues.
+
+    Returns
+    -------
+    Requirement
+        ``factor`` (the 95 % factor reached, with ``sensor_factor`` and ``model_factor`` its parts), ``verdict``,
+        ``rate_needed`` and ``noise_allowed``, ``regime`` and ``notes``.
+
+    Raises
+    ------
+    InputError
+        An unknown ``sensor``, no ``noise``, a noise in the wrong kind of unit, or a scene input out of range.
+
+    See Also
+    --------
+    simulate, invert : one record of the scene, and its inversion.
+
+    Examples
+    --------
+    >>> import touchdown
+    >>> need = touchdown.requirement("philae", sensor="camera", noise="30 um")
+    >>> need.regime, need.factor > need.target  # Philae's grains fracture; the model, not the camera, limits Y_g
+    ('fracture', True)
+    """
     if sensor not in SENSORS:
         raise InputError(f"`sensor` must be one of {', '.join(SENSORS)}, got '{sensor}'")
     if noise is None:

@@ -177,12 +177,54 @@ def predict_batch(
     gravity_model: str | None = None,
     gravity_exponent: float | None = None,
     bulk_strength=None,
+    catalogs=(),
 ) -> BatchResult:
-    """Predict every scenario of a CSV file ('name [unit]' headers, one row per scene; docs/usage.md, Batch):
-    ``touchdown predict --scenarios FILE`` as a function. A bad cell is reported in ``result.problems`` (row,
-    column) and its row flagged, the others computed; ``result.table`` is the inputs and outputs, ``to_csv()`` the
-    file the command writes. ``bulk_strength`` given implies the bulk-strength model, as for :func:`predict`."""
+    """Predict every scene of a CSV file: ``touchdown predict --scenarios FILE`` as a function.
+
+    The file has 'name [unit]' headers and one row per scene (docs/usage.md, Batch); a cell may name a catalogue
+    probe, body or regolith as on the command line. A bad cell is reported and its row flagged; the other rows are
+    computed.
+
+    Parameters
+    ----------
+    scenarios : str or Path
+        The CSV file.
+    model : str, Path or ModelConstants, optional
+        Model constants (default: the shipped okubo2022).
+    gravity_model : str, optional
+        The gravity option, as for :func:`predict`.
+    gravity_exponent : float, optional
+        The exponent n of the power-law gravity option.
+    bulk_strength : str or Quantity, optional
+        Bearing pressure p_b [Pa] for every row; implies the bulk-strength model.
+    catalogs : sequence of str or Path, default ()
+        Extra ECSV catalogues for the rows that name a probe, body or regolith.
+
+    Returns
+    -------
+    BatchResult
+        ``table`` (a DataFrame of the inputs and outputs), ``problems`` (row, column and message of each bad cell),
+        and ``to_csv()``, the file the command writes.
+
+    Raises
+    ------
+    InputError
+        An unreadable file, an unknown column, or no rows.
+
+    See Also
+    --------
+    predict : one scene.
+
+    Examples
+    --------
+    >>> import touchdown, pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "scenes.csv"
+    >>> _ = path.write_text("probe,speed [m/s]\\nmascot,0.1\\nphilae,1.0\\n")
+    >>> batch = touchdown.predict_batch(path)
+    >>> len(batch.table), batch.problems
+    (2, ())
+    """
     from ..workflows.predict.batch import predict_scenarios, read_scenarios
 
     constants = load_model_with(model, gravity_model, gravity_exponent, bulk_strength)
-    return predict_scenarios(read_scenarios(scenarios), constants, source=str(scenarios))
+    return predict_scenarios(read_scenarios(scenarios), constants, source=str(scenarios), catalog=load_catalog(catalogs))

@@ -14,6 +14,7 @@ from ..api._dem import (
     DEFAULT_BUDGET,
     DEPTH_PENETRATIONS,
     SERIES_BUDGET,
+    SERIES_DEPTH_PENETRATIONS,
     SERIES_GRAVITIES,
     SERIES_IMPACTS,
     SERIES_MAX_FROUDE,
@@ -137,6 +138,8 @@ def series_command(
     impacts: Annotated[int, typer.Option(min=1, help="Impact points per scene.")] = SERIES_IMPACTS,
     max_froude: Annotated[float, typer.Option(help="Leave out the scenes above this Froude number (inf: none).")] = (
         SERIES_MAX_FROUDE),
+    depth: Annotated[float, typer.Option(help="Bed depth in the law's predicted depths (plus one probe diameter); "
+                                         "deepen it for a bed softer than the law.")] = SERIES_DEPTH_PENETRATIONS,
     seed: Annotated[int, typer.Option(min=0, help="Seed of the beds' grains.")] = 0,
     np_: Annotated[int, typer.Option("--np", min=1, help="MPI processes (mpirun -np N).")] = 1,
     budget: Annotated[float, typer.Option(help="Refuse a series estimated above this wall time [s].")] = SERIES_BUDGET,
@@ -156,7 +159,7 @@ def series_command(
         if target is not None:
             check_target(target, force)
     series = dem_series(regolith, gravities=_numbers(gravities, "gravities"), speeds=_numbers(speeds, "speeds"),
-                        impacts=impacts, max_froude=max_froude, seed=seed, processes=np_, budget=budget, cache=cache,
+                        impacts=impacts, max_froude=max_froude, depth=depth, seed=seed, processes=np_, budget=budget, cache=cache,
                         refresh=refresh, progress=lambda line: typer.echo(line, err=True), model=model,
                         catalogs=catalog or [])
     for target, table in ((out, series_table), (traces, traces_table)):

@@ -76,7 +76,6 @@ def predict_command(
             "--seed": seed,
             "--plot": plot,
             "--trajectory": trajectory,
-            "--catalog": catalog or None,
             "--samples": samples or None,
             "--json": as_json or None,
             "--until": until,
@@ -90,11 +89,11 @@ def predict_command(
         if ignored:
             raise typer.BadParameter(
                 f"{', '.join(ignored)} cannot be used with --scenarios: every scene comes from the file's columns "
-                "(the results are CSV; only --model and --out apply)",
+                "(the results are CSV; only --model, --catalog and --out apply)",
                 param_hint="--scenarios",
             )
         batch = predict_batch(scenarios, model=model, gravity_model=gravity_model, gravity_exponent=gravity_exponent,
-                              bulk_strength=scene.bulk_strength)
+                              bulk_strength=scene.bulk_strength, catalogs=catalog or ())
         for problem in batch.problems:
             typer.echo(f"touchdown: warning: {scenarios}: {problem} (row flagged, not computed)", err=True)
         if out is None:

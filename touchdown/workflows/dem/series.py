@@ -197,7 +197,7 @@ def run_series(plan: SeriesPlan, catalog, model, *, processes: int = 1, budget: 
                 raise TouchdownError(
                     f"the series scene at g = {setup.gravity:g} m/s2, v0 = {setup.contact_speed:g} m/s (point {point}) "
                     f"came within {result.floor_clearance / setup.probe_diameter:.2g} probe diameters of its floor: "
-                    "give it a deeper bed")
+                    f"give it a deeper bed (`depth`, now {plan.depth_penetrations:g} law depths)")
             fit = fit_drag(result, law_d1, law_k)
             rows.append(_row(plan, setup, point, result, fit, law_d1, law_k))
         traces = tuple((r.time, r.depth, r.velocity) for r in results)
