@@ -16,8 +16,8 @@ from ..workflows.common.reporting import Reported
 class BenchReport(Reported):
     """What :func:`bench` measured: its markdown (``text``, the bench.md it wrote) and the files written."""
 
-    text: str
-    files: tuple[Path, ...]
+    text: str  #: the markdown of bench.md
+    files: tuple[Path, ...]  #: the charts and bench.md written
 
     def report(self) -> str:
         return self.text

@@ -95,12 +95,12 @@ class Reproduction(Reported):
     validation (``low_gravity``), the Froude-aware law's fit (``froude``) and the series' depths under each model
     case (``depths``, a DataFrame), and the files written."""
 
-    out: Path
-    table: TableReproduction
-    low_gravity: LowGravityValidation
-    froude: FroudeFit
-    depths: object
-    files: tuple[Path, ...]
+    out: Path  #: the folder written
+    table: TableReproduction  #: the seed's Table 2 comparison and refit
+    low_gravity: LowGravityValidation  #: each low-gravity study's trends and each real touchdown under each gravity option
+    froude: FroudeFit  #: the Froude-aware law's fit on the discrete-element series
+    depths: object  #: the series' depths under each model case (a DataFrame)
+    files: tuple[Path, ...]  #: the files written
 
     def summary(self) -> dict:
         """The headline numbers (the Table 2 comparison's, as ``table.summary()``)."""

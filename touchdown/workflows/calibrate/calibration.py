@@ -124,21 +124,21 @@ def depth_rms(data: Experiments, model: ModelConstants, constants: dict[str, flo
 class Calibration(Reported):
     """Refitted constants with their one-sigma errors and bootstrap 95 % intervals, and how well they predict."""
 
-    source: str
-    constants: dict[str, float]
-    sigmas: dict[str, float]
-    intervals: dict[str, tuple[float, float]]
-    fracture_rows: int
-    rigid_rows: int
-    fracture_below: float
-    in_sample_rms: float
-    cross_validated_rms: float
-    bootstrap: int
-    seed: int | None
-    reference_pressure: float
-    domain: dict = field(default_factory=dict)
-    warnings: tuple[str, ...] = field(default=())
-    scatter: tuple[float, float] = (0.0, 0.0)  # the law's scatter of ln k at the refit constants, and its error
+    source: str  #: the drop table fitted
+    constants: dict[str, float]  #: the refitted constants by name (strength_coefficient C, strength_exponent alpha, rigid_ratio R, d1_factor)
+    sigmas: dict[str, float]  #: their bootstrap standard deviations
+    intervals: dict[str, tuple[float, float]]  #: their bootstrap 2.5-97.5 % intervals
+    fracture_rows: int  #: drops fitted to the fracture branch
+    rigid_rows: int  #: drops fitted to the rigid plateau
+    fracture_below: float  #: the Pi' below which a drop is in the fracture branch
+    in_sample_rms: float  #: rms of log10 k over the drops, at the refit constants
+    cross_validated_rms: float  #: the same, each material left out of its own fit
+    bootstrap: int  #: bootstrap resamples
+    seed: int | None  #: seed of the resampling
+    reference_pressure: float  #: [Pa] p_ref of the strength law (kept from the model)
+    domain: dict = field(default_factory=dict)  #: the calibrated domain of the refit (its ranges of Pi', density ratio, speed)
+    warnings: tuple[str, ...] = field(default=())  #: what the fit could not settle
+    scatter: tuple[float, float] = (0.0, 0.0)  #: the law's scatter of ln k at the refit constants, and its error
 
     def to_dict(self) -> dict:
         return {

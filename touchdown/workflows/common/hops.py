@@ -29,7 +29,7 @@ class Hops:
     """The sequence of contacts of one scene under a restitution: each contact's speed in, depth and duration, each
     hop's exit speed, time and height (SI arrays), how it ends, and its totals."""
 
-    restitution: Restitution
+    restitution: Restitution  #: the restitution model and its e_n
     contact_speeds: np.ndarray  #: [m/s] speed at each contact, the first the scene's
     depths: np.ndarray  #: [m] z_max of each contact
     contact_times: np.ndarray  #: [s] t_stop of each contact
@@ -39,7 +39,7 @@ class Hops:
     escapes: bool | None  #: the first exit reaches the escape speed (None: the body's escape speed is not known)
     escape_speed: float | None  #: [m/s]
     ends: str  #: how the sequence ends, in words
-    notes: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()  #: caveats (spin, shape and slope are not modelled)
     d1: np.ndarray | None = None  #: [m] the law's d1 at each contact (its own speed)
     k: np.ndarray | None = None  #: [kg/s2] the law's k at each contact
 

@@ -81,23 +81,23 @@ class ObliqueContact:
     ``tangential_exits[i]``, ``exit_spins[i]``; ``rolling[i]`` the slip stopped; ``lift_numbers[i]`` the ricochet bound
     of its exit (>= 1: a ricochet is possible). Each hop covers ``hop_distances[i]`` along the slope."""
 
-    incidence: Incidence
+    incidence: Incidence  #: the incidence angle and slope
     speed: float  #: [m/s] the contact speed asked for
     gravity: float  #: [m/s2] the body's gravity
     normal_gravity: float  #: [m/s2] g cos(slope)
     downslope_gravity: float  #: [m/s2] g sin(slope)
     contact_friction: float  #: mu / FLUIDIZED_FRICTION_FACTOR
-    tangential_speeds: np.ndarray
-    spins: np.ndarray
-    tangential_exits: np.ndarray
-    exit_spins: np.ndarray
-    rolling: np.ndarray
-    lift_numbers: np.ndarray
-    hop_distances: np.ndarray
+    tangential_speeds: np.ndarray  #: [m/s] along the surface at each contact
+    spins: np.ndarray  #: [m/s] the rim speed omega R at each contact
+    tangential_exits: np.ndarray  #: [m/s] along the surface as each contact ends
+    exit_spins: np.ndarray  #: [m/s] the rim speed as each contact ends
+    rolling: np.ndarray  #: the slip stopped during the contact (the probe rolls out at 5/7)
+    lift_numbers: np.ndarray  #: the ricochet bound of each exit (>= 1: a ricochet is possible)
+    hop_distances: np.ndarray  #: [m] along the slope covered by each hop
     rolls_out: bool  #: the last contact's tangential motion climbs out of its crater
     escapes_along: bool  #: an exit's whole speed (normal and tangential) reaches the escape speed
-    ends: str
-    notes: tuple[str, ...] = ()
+    ends: str  #: how the sequence ends along the surface, in words
+    notes: tuple[str, ...] = ()  #: the thin evidence behind each part
 
     @property
     def distance(self) -> float:

@@ -36,13 +36,13 @@ class Fidelity:
     trusted there (``reasons``; empty: it is), and the discrete-element run: its grain count and estimated wall time
     [s] (None where none can be set up, ``blocked`` saying why), and its result when it was made."""
 
-    asked: str
-    answered_by: str
-    reasons: tuple[str, ...]
-    grains: int | None = None
-    estimated_seconds: float | None = None
-    blocked: str = ""
-    result: DemResult | None = None
+    asked: str  #: the fidelity asked for ('law', 'auto' or 'dem')
+    answered_by: str  #: the model that answered ('law' or 'dem')
+    reasons: tuple[str, ...]  #: why the law is not trusted here (empty: it is)
+    grains: int | None = None  #: grains of the discrete-element run that would settle it (None: none can be set up)
+    estimated_seconds: float | None = None  #: [s] its estimated wall time
+    blocked: str = ""  #: why no run can be set up (empty: one can)
+    result: DemResult | None = None  #: the run, when it was made
 
     def report_lines(self) -> list[str]:
         """The report's lines: which model answered and why."""

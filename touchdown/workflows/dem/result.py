@@ -34,21 +34,21 @@ class DemResult(Reported):
     upward speed after the stop, 0 without one), the share of the contact's kinetic energy left at the end, the bed's
     grain count, the LAMMPS release, the wall time [s] and the setup."""
 
-    setup: DemSetup
-    time: np.ndarray
-    depth: np.ndarray
-    velocity: np.ndarray
-    deceleration: np.ndarray
-    z_max: float
-    t_stop: float
-    peak_deceleration: float
-    rebound_speed: float
-    energy_left: float
-    grains: int
-    lammps_version: str
-    wall_time: float
-    cached: bool = False
-    notes: tuple[str, ...] = ()
+    setup: DemSetup  #: the run: probe, bed, contact, box and numerics
+    time: np.ndarray  #: [s] since contact (negative before it)
+    depth: np.ndarray  #: [m] below the probe's height at contact
+    velocity: np.ndarray  #: [m/s] downward
+    deceleration: np.ndarray  #: [m/s2] upward: the grains' force over the mass
+    z_max: float  #: [m] the deepest point
+    t_stop: float  #: [s] the speed's first zero after contact (NaN when the run ends first)
+    peak_deceleration: float  #: [m/s2] the largest deceleration after contact
+    rebound_speed: float  #: [m/s] the largest upward speed after the stop (0: none)
+    energy_left: float  #: share of the contact's kinetic energy left at the end
+    grains: int  #: grains in the bed
+    lammps_version: str  #: the LAMMPS release that ran it
+    wall_time: float  #: [s] of the run (0 when cached)
+    cached: bool = False  #: read from the cache instead of run
+    notes: tuple[str, ...] = ()  #: what the run kept and did not (similarity, box, floor)
     #: Every impact point on the bed: (x [m], y [m], z_max [m], t_stop [s], peak deceleration [m/s2], rebound [m/s]).
     points: tuple[tuple[float, ...], ...] = ()
 

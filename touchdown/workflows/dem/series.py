@@ -110,9 +110,9 @@ class Series(Reported):
     """A finished series: its plan, its scenes, and its provenance (LAMMPS release, touchdown version, date,
     machine, wall time [s])."""
 
-    plan: SeriesPlan
-    scenes: tuple[SeriesScene, ...]
-    provenance: dict
+    plan: SeriesPlan  #: what was run
+    scenes: tuple[SeriesScene, ...]  #: each scene's setup and, per impact point, its numbers and fitted law
+    provenance: dict  #: LAMMPS release, touchdown version, date, machine, wall time [s]
 
     @property
     def rows(self) -> list[dict]:

@@ -38,13 +38,12 @@ class Sensor:
     ``noise`` (one sigma, in its quantity's SI unit), whether it has an unknown constant ``bias``, and ``duration``
     [s] after contact (None: to the stop)."""
 
-    kind: str
-    rate: float
-    noise: float
-    bias: bool = False
-    duration: float | None = None
-    pre_contact: float | None = None  # free fall recorded before contact [s] (a camera's contact comes from it);
-    # None: PRE_CONTACT_FRAMES frames
+    kind: str  #: 'camera' (depth) or 'accelerometer'
+    rate: float  #: [Hz] sampling rate
+    noise: float  #: one-sigma white noise, in m (camera) or m/s2 (accelerometer)
+    bias: bool = False  #: an unknown constant offset is fitted
+    duration: float | None = None  #: [s] recorded after contact (None: to the stop and beyond)
+    pre_contact: float | None = None  #: [s] free fall recorded before contact (a camera's contact comes from it); None: PRE_CONTACT_FRAMES frames
 
     def __post_init__(self):
         if self.kind not in SENSORS:
@@ -75,14 +74,14 @@ class Precision:
     record's SI unit), and the variance of ln k split into the part that scales as noise^2/rate (``noise_part``)
     and the part set by the sampling interval alone (``timing_part``, as 1/rate^2: an accelerometer's contact)."""
 
-    sigma_ln_d1: float
-    sigma_ln_k: float
-    correlation: float
-    samples: int
-    d1_signal: float
-    k_signal: float
-    noise_part: float
-    timing_part: float
+    sigma_ln_d1: float  #: standard deviation of ln d1
+    sigma_ln_k: float  #: standard deviation of ln k
+    correlation: float  #: correlation of ln d1 and ln k
+    samples: int  #: samples of the penetration
+    d1_signal: float  #: rms change of the record when d1 is halved (the record's SI unit)
+    k_signal: float  #: rms change of the record when k is halved
+    noise_part: float  #: variance of ln k that scales as noise^2/rate
+    timing_part: float  #: variance of ln k set by the sampling interval alone (as 1/rate^2)
 
     def sigma_ln_k_at(self, rate_factor: float, noise_factor: float) -> float:
         """sigma of ln k with the rate and the noise scaled by these factors (white noise, even sampling)."""

@@ -33,23 +33,23 @@ class Inversion(Reported):
     None when the record's noise hides the contact (regime unidentifiable, with the signal and noise in the
     reason)."""
 
-    fit: Fit | None
-    method_reason: str
-    contact: Contact | None
-    strength: StrengthEstimate
-    d1_consistency: float | None  # (mu rho_g) implied by d1 over the regolith's, with the model's d1 factor
-    record: Record
-    warnings: tuple[str, ...]
-    scene: Scene
-    accelerometer: bool = False
-    bootstrap: Bootstrap | None = None
-    free_fall: FreeFall | None = None
-    terms: dict = field(default_factory=dict)  # the law's known extra terms (kernel keywords), subtracted in the fit
-    model: str = ""  # the model's label, with its gravity option: what the strength means depends on it
-    depth_drag: DepthDragSignal | None = None  # how far the depth drag stands out of the record's noise
-    noise: Noise | None = None  # the record's noise, and where it was measured
-    goodness: Goodness | None = None  # whether the law describes the record (its residual against the noise)
-    rebound: Rebound | None = None  # a rebound after the stop, cut from the fit (its exit speed and e_n)
+    fit: Fit | None  #: the fitted d1 and k with their covariance (None: the noise hides the contact)
+    method_reason: str  #: which fit was used (closed form or ODE) and why
+    contact: Contact | None  #: the contact and stop found in the record (None: not found)
+    strength: StrengthEstimate  #: the grain strength Y_g [Pa] with its interval and regime
+    d1_consistency: float | None  #: (mu rho_g) implied by the fitted d1 over the regolith's, with the model's d1 factor (1: consistent)
+    record: Record  #: the record that was read
+    warnings: tuple[str, ...]  #: what the reader must know before using the strength
+    scene: Scene  #: the probe, gravity and regolith the record was inverted with
+    accelerometer: bool = False  #: the record is accelerometer readings (a - g)
+    bootstrap: Bootstrap | None = None  #: the strength's residual-bootstrap interval, when asked
+    free_fall: FreeFall | None = None  #: the free fall before contact, where the record has one
+    terms: dict = field(default_factory=dict)  #: the law's known extra terms (kernel keywords), subtracted in the fit
+    model: str = ""  #: the model's label with its gravity option: what the strength means depends on it
+    depth_drag: DepthDragSignal | None = None  #: how far the depth drag stands out of the record's noise
+    noise: Noise | None = None  #: the record's noise, and where it was measured
+    goodness: Goodness | None = None  #: whether the law describes the record (its residual against the noise)
+    rebound: Rebound | None = None  #: a rebound after the stop, cut from the fit (its exit speed and e_n)
 
     def to_dict(self) -> dict:
         unit = {"depth": "m", "velocity": "m / s", "acceleration": "m / s2"}[self.record.quantity]

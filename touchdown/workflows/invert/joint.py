@@ -209,8 +209,8 @@ def joint_strength(
 class JointInversion(Reported):
     """Several records of one regolith: each record's own inversion, and the grain strength they give together."""
 
-    inversions: tuple[Inversion, ...]
-    strength: JointStrength
+    inversions: tuple[Inversion, ...]  #: each record's own inversion
+    strength: JointStrength  #: the combined grain strength with its interval and the scatter between records
 
     def to_dict(self) -> dict:
         return {"joint": self.strength.to_dict(), "records": [inversion.to_dict() for inversion in self.inversions]}

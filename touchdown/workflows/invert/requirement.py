@@ -36,22 +36,22 @@ class Requirement(Reported):
     """The expected 95 % intervals (as factors: the interval is value / f to value x f) of Y_g, d1 and k, the part
     the model alone leaves, and the sensor needed for ``target``; ``verdict`` says which limits the precision."""
 
-    scene: Scene
-    sensor: Sensor
-    precision: Precision
-    regime: str
-    grain_strength: float | None  # the scene's Y_g [Pa]
-    factor: float  # Y_g's 95 % factor with this sensor and the model's uncertainty (inf: unidentifiable)
-    sensor_factor: float  # Y_g's 95 % factor from the sensor alone
-    model_factor: float  # Y_g's 95 % factor from the model alone (k exact)
-    d1_factor: float
-    k_factor: float
-    target: float
-    rate_needed: float | None  # [Hz] at the given noise; None: no sensor reaches the target
-    noise_allowed: float | None  # in the sensor's unit, at the given rate; None: none does
-    verdict: str
-    strength_exponent: float = math.nan  # alpha of the strength law (ln Y_g moves by -ln k / alpha)
-    notes: tuple[str, ...] = ()
+    scene: Scene  #: the scene the sensor would record
+    sensor: Sensor  #: the sensor asked for
+    precision: Precision  #: the expected precision of ln d1 and ln k from its records
+    regime: str  #: the grains' regime (fracture or rigid): in the rigid one Y_g barely acts
+    grain_strength: float | None  #: the scene's Y_g [Pa]
+    factor: float  #: Y_g's 95 % factor with this sensor and the model's uncertainty (inf: unidentifiable)
+    sensor_factor: float  #: Y_g's 95 % factor from the sensor alone
+    model_factor: float  #: Y_g's 95 % factor from the model alone (k exact)
+    d1_factor: float  #: d1's 95 % factor from the sensor
+    k_factor: float  #: k's 95 % factor from the sensor
+    target: float  #: the 95 % factor asked for
+    rate_needed: float | None  #: [Hz] the rate that reaches the target at the given noise; None: no sensor does
+    noise_allowed: float | None  #: the noise (in the sensor's unit) that reaches it at the given rate; None: none does
+    verdict: str  #: the answer in a sentence
+    strength_exponent: float = math.nan  #: alpha of the strength law (ln Y_g moves by -ln k / alpha)
+    notes: tuple[str, ...] = ()  #: caveats
 
     def factor_at(self, rate_factor, noise_factor):
         """Y_g's 95 % factor with the sensor's rate and noise scaled by these factors (arrays broadcast)."""

@@ -67,8 +67,8 @@ class RowProblem:
 class BatchResult:
     """The input columns plus the outputs, one row per scenario; ``problems`` lists the bad rows."""
 
-    table: pd.DataFrame
-    problems: tuple[RowProblem, ...]
+    table: pd.DataFrame  #: the input columns, the values taken from the catalogue, and the outputs, one row per scene
+    problems: tuple[RowProblem, ...]  #: the bad cells (row, column, message); their rows are flagged, not computed
 
     def to_csv(self, path: str | Path | None = None) -> str | None:
         return self.table.to_csv(path, index=False)

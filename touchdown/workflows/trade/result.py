@@ -75,16 +75,16 @@ def header(name: str) -> str:
 class TradeResult(Reported):
     """A trade table (long layout: one row per scene, units in the headers), its envelope, and notes."""
 
-    table: pd.DataFrame
-    envelope: pd.DataFrame | None
-    variable: str
-    samples: int
-    seed: int
-    model: str
-    notes: tuple[str, ...] = ()
-    rows: int = 0
-    flag_counts: dict[str, int] = field(default_factory=dict)
-    streamed: bool = False  # the rows went to a file as they were evaluated; ``table`` keeps the first ones
+    table: pd.DataFrame  #: one row per scene (long layout), units in the headers
+    envelope: pd.DataFrame | None  #: the safe contact speeds per group under the study's limits (None: no limits)
+    variable: str  #: the swept quantity (the x axis of the table's figure)
+    samples: int  #: Monte Carlo draws per scene (0: nominal values only)
+    seed: int  #: seed of the draws
+    model: str  #: the model's label with its gravity option
+    notes: tuple[str, ...] = ()  #: what the reader must know (cut groups, assumed values, extrapolations)
+    rows: int = 0  #: rows evaluated (all of them, also when streamed)
+    flag_counts: dict[str, int] = field(default_factory=dict)  #: how many rows carry each flag (never_stops, buried, outside_domain, ...)
+    streamed: bool = False  #: the rows went to a file as they were evaluated; ``table`` keeps the first ones
     #: With ``fidelity="auto"``: the rows the law is not trusted on, why, and the discrete-element run of each
     #: (grains, estimated wall time on one core, or why none can be set up); None otherwise.
     fidelity: pd.DataFrame | None = None
