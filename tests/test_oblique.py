@@ -153,6 +153,15 @@ def test_an_oblique_contact_without_the_regolith_friction_is_refused(mascot):
         predict(given, model, incidence=Incidence(0.3, 0.0))
 
 
+def test_an_oblique_contact_that_never_stops_is_refused_not_said_to_stop(mascot):
+    """k = 0 (a scene built in Python with its friction and a given d1 and k): predict says the probe never stops, so
+    the contact along the surface cannot say it "stops in its crater"."""
+    scene, model = mascot
+    given = replace(scene, d1=0.05, k=0.0)
+    with pytest.raises(InputError, match="never stops"):
+        _quiet(given, model, incidence=Incidence(0.3, 0.0))
+
+
 def test_the_command_line_takes_the_angles_and_writes_them_to_json(capsys):
     assert main(["predict", "--incidence-angle", "30 deg", "--slope", "5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

@@ -167,10 +167,14 @@ def oblique_contact(scene: Scene, incidence: Incidence, normal_speeds, depths, c
     """The tangential part of each contact of ``scene`` (the scene asked for, before :meth:`Incidence.normal_scene`)
     over its normal sequence: per contact the normal speed [m/s], z_max [m], stopping time [s] and d1 [m]; per hop
     (one fewer, or as many if the last exit escapes) the normal exit speed [m/s] and flight time [s]. The first
-    contact starts without spin. :class:`InputError` without the regolith's friction (:func:`require_friction`)."""
+    contact starts without spin. :class:`InputError` without the regolith's friction (:func:`require_friction`), or
+    when a contact never stops (its stopping time or depth infinite)."""
     require_friction(scene)
     speeds, depths, times, d1s = (np.asarray(a, float) for a in (normal_speeds, depths, contact_times, d1s))
     exits, flights = np.asarray(exit_speeds, float), np.asarray(hop_times, float)
+    if not (np.isfinite(times).all() and np.isfinite(depths).all()):  # k = 0: the normal part never ends
+        raise InputError("an oblique contact whose normal part never stops (k = 0 in the law) has no end along the "
+                         "surface either: it is not computed")
     g_n, g_t = scene.gravity * math.cos(incidence.slope), scene.gravity * math.sin(incidence.slope)
     mu_c = scene.friction / FLUIDIZED_FRICTION_FACTOR
     n = speeds.size
