@@ -172,13 +172,48 @@ def test_a_bed_whose_probe_was_not_placed_is_refused(tmp_path):
     from touchdown.exceptions import TouchdownError
     from touchdown.workflows.dem.run import _check_relaxed
 
-    relaxed = "TOUCHDOWN relaxed chunks 1 energy_per_grain 1e-12 criterion 2e-10\n"
+    relaxed = "TOUCHDOWN relaxed chunks 1 energy_per_grain 1e-12 criterion 2e-10 hottest_grain 1e-11 limit 2e-9\n"
     (tmp_path / "bed.restart").write_text("x")
     _check_relaxed(relaxed + "group probe type 2\n1 atoms in group probe\n", tmp_path)
     assert (tmp_path / "bed.restart").exists()
     with pytest.raises(TouchdownError, match="the probe could not be placed above the bed"):
         _check_relaxed(relaxed + "Created 0 atoms\ngroup probe type 2\n0 atoms in group probe\n", tmp_path)
     assert not (tmp_path / "bed.restart").exists()
+
+
+def test_a_bed_with_grains_still_falling_onto_it_is_refused(tmp_path):
+    """A bed of 2-4 mm grains met the mean criterion with 6 % of its grains still falling onto it from up to 50 mm
+    above its surface; the probe placed above the highest fell through them at ten times its contact speed. The
+    hottest grain is now checked too, and such a bed refused by name."""
+    from touchdown.exceptions import TouchdownError
+    from touchdown.workflows.dem.run import _check_relaxed
+
+    (tmp_path / "bed.restart").write_text("x")
+    falling = "TOUCHDOWN relaxed chunks 43 energy_per_grain 8.5e-10 criterion 9.6e-10 hottest_grain 1.1e-7 limit 9.6e-9\n"
+    with pytest.raises(TouchdownError, match="hottest grain's 1.1e-7 J .* none may still be falling"):
+        _check_relaxed(falling + "1 atoms in group probe\n", tmp_path)
+    assert not (tmp_path / "bed.restart").exists()
+
+
+def test_a_probe_that_meets_the_bed_faster_than_asked_is_refused(tiny, tmp_path):
+    """The probe released above the box's highest grain fell 2 mm more to the surface under it and met the bed at
+    twice its contact speed (9.81 m/s2, 0.1 m/s). impact.in now lowers it to the first grain it would touch, and a
+    trace whose arrival is not the contact speed is refused rather than read."""
+    from touchdown.exceptions import TouchdownError
+    from touchdown.workflows.dem.result import read_trace
+
+    result = tiny[-1]
+    assert result.velocity[np.argmax(result.time >= 0)] == pytest.approx(result.setup.contact_speed, rel=0.01)
+    s = result.setup
+    t = np.arange(400) * 1e-4
+    fall = 0.002  # free fall before the first touch
+    speed = np.sqrt(s.contact_speed**2 + 2 * s.gravity * np.minimum(s.contact_speed * t + 0.5 * s.gravity * t**2, fall))
+    touching = s.contact_speed * t + 0.5 * s.gravity * t**2 >= fall
+    force = np.where(touching, 5 * s.probe_mass * s.gravity, 0.0) - s.probe_mass * s.gravity
+    trace = tmp_path / "trace.txt"
+    np.savetxt(trace, np.column_stack([t, 0.05 - np.cumsum(speed) * 1e-4, -speed, force]))
+    with pytest.raises(TouchdownError, match=r"met the bed at 0.\d+ m/s, not its contact speed 0.5 m/s"):
+        read_trace(trace, s, "test", 0.0, 1)
 
 
 def _bounced(tiny, up_speed):

@@ -182,3 +182,46 @@ def test_simulate_records_the_normal_part_of_an_oblique_contact(tmp_path):
 
         z_max = touchdown.predict(incidence_angle="40 deg", slope="10 deg").z_max.to_value("m")
     assert max(depths) == pytest.approx(z_max, rel=1e-3)
+
+
+def test_a_trade_takes_the_normal_part_as_predict_does(tmp_path):
+    """Every row of an oblique trade is predict's normal part (z_max, t_stop, the first hop), the envelope too, and
+    the notes say what the table leaves out."""
+    import touchdown
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = touchdown.trade("mascot", "ryugu", "ryugu", speed="0.05, 0.1 m/s", incidence_angle="45 deg", slope=10,
+                                 restitution=0.3, max_depth="15 cm")
+        for row in result.table.itertuples(index=False):
+            single = touchdown.predict(probe="mascot", speed=f"{row[4]} m/s", incidence_angle=45, slope=10,
+                                       restitution=0.3)
+            values = dict(zip(result.table.columns, row, strict=True))
+            assert values["z_max [m]"] == pytest.approx(single.z_max.value, rel=EXACT_RTOL)
+            assert values["t_stop [s]"] == pytest.approx(single.t_stop.value, rel=EXACT_RTOL)
+            assert values["first_hop_time [s]"] == pytest.approx(single.hops.hop_times[0], rel=EXACT_RTOL)
+        head_on = touchdown.trade("mascot", "ryugu", "ryugu", speed="0.05, 0.1 m/s", max_depth="15 cm")
+    assert any("oblique contact (45 deg from the normal on a 10 deg slope)" in note for note in result.notes)
+    # the normal part is slower: the oblique contact stays within the depth limit to a faster speed
+    assert (result.envelope["max_contact_speed [m/s]"].iloc[0]
+            == pytest.approx(head_on.envelope["max_contact_speed [m/s]"].iloc[0] / math.cos(math.radians(45)),
+                             rel=0.02))
+    study = tmp_path / "study.toml"
+    study.write_text('probe = "mascot"\nspeed = "0.1 m/s"\nincidence_angle = "30 deg"\nslope = 5\n')
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        from_file = touchdown.trade(file=study)
+        direct = touchdown.predict(probe="mascot", speed="0.1 m/s", incidence_angle=30, slope=5)
+    assert from_file.table["z_max [m]"].iloc[0] == pytest.approx(direct.z_max.value, rel=EXACT_RTOL)
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"incidence_angle": "90 deg"}, "`incidence_angle` must be above -90 deg"),
+    ({"slope": "-5 deg"}, "`slope` must be from 0 deg"),
+    ({"incidence_angle": "30 deg", "fidelity": "auto"}, "runs head-on contacts only"),
+])
+def test_a_trade_refuses_bad_angles_and_an_oblique_tier_by_name(options, message):
+    import touchdown
+
+    with pytest.raises(InputError, match=message):
+        touchdown.trade("mascot", "ryugu", "ryugu", speed="0.1 m/s", **options)

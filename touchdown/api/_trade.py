@@ -41,6 +41,8 @@ def trade(
     restitution=None,
     max_hop_time=None,
     no_escape: bool = False,
+    incidence_angle=None,
+    slope=None,
     file: str | Path | None = None,
     out: str | Path | None = None,
     fmt: str | None = None,
@@ -87,6 +89,10 @@ def trade(
         e_n as for :func:`predict`: adds the rebound columns (first exit speed and hop, settle time, contacts,
         escapes; with samples, the escape probability); the envelope then takes ``max_hop_time`` ("10 min") and
         ``no_escape`` (the first exit below the escape speed).
+    incidence_angle, slope : str or Quantity, optional
+        An oblique contact for every scene, as for :func:`predict` ("30 deg"; bare numbers in degrees): the columns
+        are the law's normal part (v cos theta, g cos s) beside the contact speed swept; the part along the surface
+        is predict's only, and an escape counts the normal exit (a lower bound), as the notes say.
     file : str or Path, optional
         A trade file (TOML) with the same keys; the arguments override it.
     out : str or Path, optional
@@ -139,8 +145,11 @@ def trade(
         separation_speed=as_text(separation_speed), gravity_case=gravity_case, samples=samples, seed=seed,
         max_depth=as_text(max_depth), max_deceleration=as_text(max_deceleration), percentile=percentile,
         envelope_resolution=envelope_resolution, restitution=restitution, max_hop_time=as_text(max_hop_time),
-        no_escape=no_escape or None,
+        no_escape=no_escape or None, incidence_angle=as_text(incidence_angle), slope=as_text(slope),
     )
+    if fidelity == "auto" and not study.incidence.head_on:
+        raise InputError("`fidelity` auto with an oblique contact: the discrete-element tier runs head-on contacts "
+                         "only (drop the angles, or use fidelity 'law')")
     beside = None if out is None or not study.limits else Path(out).with_name(f"{Path(out).stem}_envelope{Path(out).suffix}")
     check_distinct(out=out, envelope=beside, file=file)
     for target in (out, beside):  # refuse before any work, and before either file

@@ -40,15 +40,8 @@ def predict_command(
                      "cached) (default: none, the seed's law)."),
     ] = None,
     hops: Annotated[bool, typer.Option("--hops", help="List every contact of the rebound sequence.")] = False,
-    incidence_angle: Annotated[
-        str | None,
-        typer.Option(help="Oblique contact: the velocity's angle from the surface normal, e.g. '30 deg' (bare: deg; "
-                     "positive: moving down the slope). The law takes the normal part (default: a vertical descent, the "
-                     "slope's angle; head-on on level ground)."),
-    ] = None,
-    slope: Annotated[
-        str | None, typer.Option(help="The surface's slope from the horizontal, e.g. '10 deg' (bare: deg; default: level).")
-    ] = None,
+    incidence_angle: so.IncidenceAngle = None,
+    slope: so.Slope = None,
     fidelity: Annotated[
         str,
         typer.Option(help="Which model answers: law (the drag law), auto (the law, and where it is not trusted the "

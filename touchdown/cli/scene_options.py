@@ -42,6 +42,15 @@ def keywords(scene: SceneRequest) -> dict:
 
 
 Catalogs = Annotated[list[Path] | None, typer.Option("--catalog", help="Extra ECSV catalogue (repeatable).")]
+IncidenceAngle = Annotated[
+    str | None,
+    typer.Option(help="Oblique contact: the velocity's angle from the surface normal, e.g. '30 deg' (bare: deg; "
+                 "positive: moving down the slope). The law takes the normal part (default: a vertical descent, the "
+                 "slope's angle; head-on on level ground)."),
+]
+Slope = Annotated[
+    str | None, typer.Option(help="The surface's slope from the horizontal, e.g. '10 deg' (bare: deg; default: level).")
+]
 
 
 def scene_options(*fields: str, help: dict[str, str] | None = None):

@@ -95,6 +95,8 @@ def trade_command(
     no_escape: Annotated[
         bool, typer.Option("--no-escape", help="Envelope (with --restitution): the first exit below the escape speed.")
     ] = False,
+    incidence_angle: so.IncidenceAngle = None,
+    slope: so.Slope = None,
     out: Annotated[Path | None, typer.Option(help="Write the table here (the envelope beside it).")] = None,
     fmt: Annotated[str | None, typer.Option("--format", help=f"Table format: {', '.join(FORMATS)}.")] = None,
     layout: Annotated[str, typer.Option(help="long (one row per scene) or wide (a pivot for people).")] = "long",
@@ -141,7 +143,7 @@ def trade_command(
             probe, body, regolith, gravity_case=gravity_case, samples=samples, seed=seed, percentile=percentile,
             envelope_resolution=envelope_resolution, speed=speed, drop_height=drop_height,
             separation_speed=separation_speed, max_depth=max_depth, max_deceleration=max_deceleration,
-            restitution=restitution, max_hop_time=max_hop_time,
+            restitution=restitution, max_hop_time=max_hop_time, incidence_angle=incidence_angle, slope=slope,
             no_escape=no_escape, file=file, out=out, fmt=fmt, layout=layout, value=value,
             stream=False if plot is not None or as_json else None, force=force, chunk_size=chunk_size,
             workers=workers or os.cpu_count() or 1, scheduler=scheduler, progress=progress,

@@ -43,17 +43,28 @@ class Incidence:
     def head_on(self) -> bool:
         return self.incidence_angle == 0.0 and self.slope == 0.0
 
+    def normal(self, speed, gravity):
+        """The normal speed v cos(theta) [m/s] and the normal gravity g cos(s) [m/s2] the drag law sees, of a contact
+        speed and a gravity (floats or arrays; head-on on level ground they are unchanged to the bit)."""
+        return speed * math.cos(self.incidence_angle), gravity * math.cos(self.slope)
+
     def normal_scene(self, scene: Scene) -> Scene:
-        """The scene the drag law sees: the normal speed v cos(theta) and the normal gravity g cos(s) (its spread
-        scaled alike). Head-on on level ground it is ``scene`` itself."""
+        """The scene the drag law sees (:meth:`normal`; the gravity's spread scaled alike). Head-on on level ground it
+        is ``scene`` itself."""
         if self.head_on:
             return scene
-        along, down = math.cos(self.incidence_angle), math.cos(self.slope)
+        speed, gravity = self.normal(scene.contact_speed, scene.gravity)
         spreads = dict(scene.spreads)
         if "gravity" in spreads:
             spread = spreads["gravity"]
-            spreads["gravity"] = Spread(*(None if x is None else x * down for x in (spread.sigma, spread.low, spread.high)))
-        return replace(scene, contact_speed=scene.contact_speed * along, gravity=scene.gravity * down, spreads=spreads)
+            spreads["gravity"] = Spread(*(None if x is None else self.normal(0.0, x)[1]
+                                          for x in (spread.sigma, spread.low, spread.high)))
+        return replace(scene, contact_speed=speed, gravity=gravity, spreads=spreads)
+
+    def describe(self) -> str:
+        """The incidence in words, for reports and notes."""
+        return (f"{math.degrees(self.incidence_angle):.3g} deg from the normal on a {math.degrees(self.slope):.3g} deg "
+                "slope")
 
 
 HEAD_ON = Incidence()

@@ -4,7 +4,8 @@ writes input files and runs ``lmp`` (under ``mpirun -np N`` for N > 1).
 
 Two stages, each its own input file, so that a killed run resumes after the costly one: ``bed.in`` pours the bed on
 a lattice, relaxes it under the scene's gravity with a viscous damping until its kinetic energy per grain falls below
-RELAX_ENERGY_SHARE m_grain g d, and writes ``bed.restart``; ``impact.in`` reads it, places the probe above the highest
+RELAX_ENERGY_SHARE m_grain g d and no grain holds more than RELAX_HOTTEST_SHARE of it (none is still falling onto
+the bed), and writes ``bed.restart``; ``impact.in`` reads it, places the probe above the highest
 grain and records the probe's height, vertical speed and vertical force (gravity included) in ``trace.txt``.
 """
 
@@ -24,6 +25,7 @@ from .setup import (
     MAX_IMPACT_EXTENSIONS,
     MAX_RELAX_CHUNKS,
     RELAX_ENERGY_SHARE,
+    RELAX_HOTTEST_SHARE,
     STOP_HELD_CHECKS,
     DemSetup,
 )
@@ -98,7 +100,7 @@ def bed_script(setup: DemSetup) -> str:
     fill = s.depth * DEFAULT_PACKING / lattice_fraction  # the lattice is looser than the bed; it settles to its depth
     box_height = fill + 4 * s.probe_diameter + s.depth
     grain_mass = s.grain_density * math.pi / 6 * s.grain_diameter**3
-    gap = max(0.05 * s.grain_diameter, FREE_FALL_SAMPLES * s.record_every * s.time_step * s.contact_speed)
+    gap, _ = approach(s)
     probe_density = s.probe_mass / (math.pi / 6 * s.probe_diameter**3)
     damping = 2 * grain_mass * math.sqrt(s.pour_gravity / s.grain_diameter)  # a grain falls at half sqrt(g d)
     return "\n".join([
@@ -123,7 +125,10 @@ def bed_script(setup: DemSetup) -> str:
         *_common(s, s.pour_gravity),
         "compute kinetic bed ke",
         "variable energy_per_grain equal c_kinetic/count(bed)",
-        "thermo_style custom step atoms v_energy_per_grain",
+        "compute grain_energy bed ke/atom",
+        "compute hottest bed reduce max c_grain_energy",
+        "variable hottest_grain equal c_hottest",
+        "thermo_style custom step atoms v_energy_per_grain v_hottest_grain",
         f"thermo {s.relax_steps}",
         f"fix damp bed viscous {damping:.8g}",
         *_relaxation(s, grain_mass, s.pour_gravity, "relax"),
@@ -148,10 +153,23 @@ def bed_script(setup: DemSetup) -> str:
     ])
 
 
+def approach(setup: DemSetup) -> tuple[float, float]:
+    """Where the impact starts: the probe's height above the first grain it would touch [m] (FREE_FALL_SAMPLES of its
+    trace at the contact speed, at least 0.05 d) and its speed there [m/s], sqrt(v0^2 - 2 g gap), so that it meets
+    the bed at the contact speed v0 (the gap is kept below v0^2 / 4g, where the start speed is v0 / sqrt 2)."""
+    s = setup
+    gap = max(0.05 * s.grain_diameter, FREE_FALL_SAMPLES * s.record_every * s.time_step * s.contact_speed)
+    if s.gravity > 0:
+        gap = min(gap, 0.25 * s.contact_speed**2 / s.gravity)
+    return gap, math.sqrt(max(s.contact_speed**2 - 2.0 * s.gravity * gap, 0.0))
+
+
 def _relaxation(setup: DemSetup, grain_mass: float, gravity: float, label: str) -> list[str]:
-    """Chunks of relaxation under ``gravity`` until the kinetic energy per grain is below RELAX_ENERGY_SHARE m g d
-    (at most MAX_RELAX_CHUNKS), and the line :func:`~touchdown.workflows.dem.run.run_dem` checks."""
+    """Chunks of relaxation under ``gravity`` until the kinetic energy per grain is below RELAX_ENERGY_SHARE m g d and
+    the hottest grain's below RELAX_HOTTEST_SHARE m g d (at most MAX_RELAX_CHUNKS), and the line
+    :func:`~touchdown.workflows.dem.run.run_dem` checks."""
     criterion = RELAX_ENERGY_SHARE * grain_mass * gravity * setup.grain_diameter
+    hottest = RELAX_HOTTEST_SHARE * grain_mass * gravity * setup.grain_diameter
     # the chunks are counted apart from the loop variable, which LAMMPS deletes when the loop runs out: the line
     # printed after the last chunk then still says how far the bed got (and run.py refuses it)
     return [
@@ -160,12 +178,13 @@ def _relaxation(setup: DemSetup, grain_mass: float, gravity: float, label: str) 
         f"label {label}",
         f"run {setup.relax_steps}",
         f"variable {label}_chunks equal $(v_{label}_chunks+1)",
-        f'if "${{energy_per_grain}} < {criterion:.8g}" then "jump SELF {label}_done"',
+        f'if "${{energy_per_grain}} < {criterion:.8g} && ${{hottest_grain}} < {hottest:.8g}" then '
+        f'"jump SELF {label}_done"',
         f"next {label}_chunk",
         f"jump SELF {label}",
         f"label {label}_done",
         f'print "TOUCHDOWN relaxed chunks ${{{label}_chunks}} energy_per_grain ${{energy_per_grain}} criterion '
-        f'{criterion:.8g}"',
+        f'{criterion:.8g} hottest_grain ${{hottest_grain}} limit {hottest:.8g}"',
     ]
 
 
@@ -181,16 +200,35 @@ def impact_points(setup: DemSetup, impacts: int) -> list[tuple[float, float]]:
 
 def impact_script(setup: DemSetup, point: tuple[float, float] | None = None) -> str:
     """``impact.in``, run in a folder beside ``bed.restart``: the relaxed bed, the probe moved above ``point``
-    (default: the centre) and given its speed, the impact and its trace."""
+    (default: the centre), lowered to just above the first grain it would touch there and given the speed that meets
+    it at the contact speed (:func:`approach`), the impact and its trace.
+
+    The first touch is the highest probe-centre height at which the sphere of radius R meets a grain of radius a at
+    horizontal distance r (the periodic image nearest): z + sqrt((R + a)^2 - r^2) over the grains with r < R + a. The
+    bed's highest grain anywhere in the box can be a grain diameter or more above the surface under the probe, and a
+    probe released above it arrives faster than asked: twice as fast at 9.81 m/s2 and 0.1 m/s on 2 mm grains."""
     s = setup
     x, y = point if point is not None else (s.width / 2, s.width / 2)
+    gap, start_speed = approach(s)
+    radius, w = 0.5 * s.probe_diameter, s.width
     return "\n".join([
         "# touchdown dem: the impact (generated; see touchdown/workflows/dem/lammps.py)",
         "read_restart ../bed.restart",
         *_common(s),
         "group probe type 2",
+        "group bed type 1",
         f"set group probe x {x:.8g} y {y:.8g}",
-        f"velocity probe set 0 0 {-s.contact_speed:.10g} units box",
+        f"variable dx atom (x-{x:.8g})-{w:.8g}*round((x-{x:.8g})/{w:.8g})",
+        f"variable dy atom (y-{y:.8g})-{w:.8g}*round((y-{y:.8g})/{w:.8g})",
+        f"variable reach atom ({radius:.8g}+radius)^2-(v_dx^2+v_dy^2)",
+        "variable touch atom ternary(v_reach>0,z+sqrt(abs(v_reach)),-1)",
+        "compute first_touch bed reduce max v_touch",
+        "thermo_style custom step c_first_touch",
+        "run 0",
+        f"variable start equal ternary(c_first_touch>0,c_first_touch,bound(bed,zmax)+{radius:.8g})+{gap:.8g}",
+        'print "TOUCHDOWN first touch ${start}"',
+        "set group probe z ${start}",
+        f"velocity probe set 0 0 {-start_speed:.10g} units box",
         "reset_timestep 0",
         "variable t equal step*dt",
         "variable z equal xcm(probe,z)",

@@ -16,6 +16,9 @@ from .setup import DemSetup
 
 #: Contact is the first sample whose force (gravity taken off) exceeds this share of the trace's largest.
 CONTACT_FORCE_SHARE = 1e-3
+#: The probe must meet the bed within this share of its contact speed (impact.in starts it so that it does): one that
+#: arrives faster fell through the air to a surface lower than where it was placed, and the run is not the scene.
+ARRIVAL_TOLERANCE = 0.05
 
 
 #: A probe whose lowest point comes within this many probe diameters of the floor may have felt it (the grains it
@@ -145,6 +148,12 @@ def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: floa
     # contact between the last free sample and the first touching one: the free fall extrapolated to the surface
     t_contact = t[first - 1] if first > 0 else t[0]
     z_contact = z[first - 1] if first > 0 else z[0]
+    arrival = -vz[first - 1] if first > 0 else -vz[0]
+    if setup.contact_speed > 0 and abs(arrival / setup.contact_speed - 1.0) > ARRIVAL_TOLERANCE:
+        raise TouchdownError(
+            f"{path}: the probe met the bed at {arrival:.3g} m/s, not its contact speed {setup.contact_speed:.3g} m/s: "
+            f"it fell {1e3 * (z[0] - z_contact):.3g} mm before its first touch (a bed whose surface is not where the "
+            "probe was placed, or grains still falling onto it): the run is not the scene asked")
     # back to the scene asked from a similar scene's run (lengths x lambda, times and speeds x lambda^1/2, g kept)
     scale = setup.length_scale
     time, depth, velocity = (t - t_contact) * math.sqrt(scale), (z_contact - z) * scale, -vz * math.sqrt(scale)

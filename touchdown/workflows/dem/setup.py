@@ -35,6 +35,12 @@ DEPTH_PENETRATIONS = 3.0
 #: The bed is relaxed when its kinetic energy per grain falls below this share of m_grain g d (the energy of a grain
 #: lifted by its own diameter), checked every RELAX_CHUNK_COLLISIONS collision times, at most MAX_RELAX_CHUNKS times.
 RELAX_ENERGY_SHARE = 1e-3
+#: ... and when no grain holds more than this share of m_grain g d (the mean grain's): a bed whose mean has settled
+#: can still have grains falling onto it (6 % of a bed of 2-4 mm grains at 9.81 m/s2 were, 50 mm above its surface,
+#: when the mean alone was checked), and the probe placed above the highest grain then falls through the air to the
+#: bed. A grain falling at its damped terminal speed, half sqrt(g d), holds 0.125 m g d; one at rest in the bed holds
+#: far less than RELAX_ENERGY_SHARE.
+RELAX_HOTTEST_SHARE = 1e-2
 RELAX_CHUNK_COLLISIONS = 100
 MAX_RELAX_CHUNKS = 200
 #: The impact runs for at least this many of the law's stopping times (and MIN_IMPACT_DURATION_DIAMETERS D_p / v0),

@@ -115,11 +115,12 @@ def _metrics(study, model: ModelConstants, group, sample, constants, level):
         for start in range(0, values.size, block):
             part = slice(start, start + block)
             speed = contact_speed(study.variable, values[part, None], sample["gravity"], study.separation_speed)
+            speed, gravity = study.incidence.normal(speed, sample["gravity"])  # the law's part of an oblique contact
             result = evaluate_scenes(
                 model,
                 mass=group.mass,
                 diameter=group.diameter,
-                gravity=sample["gravity"],
+                gravity=gravity,
                 contact_speed=speed,
                 friction=sample["friction"],
                 bulk_density=sample["bulk_density"],
@@ -133,8 +134,7 @@ def _metrics(study, model: ModelConstants, group, sample, constants, level):
             for name, quantity in _QUANTITY.items():
                 out[name][part] = np.percentile(result[quantity], level, axis=1)
             if rebound is not None:  # the first hop, and the first exit over the escape speed (docs/model.md)
-                leaving = rebound * speed
-                g = sample["gravity"]
+                leaving, g = rebound * speed, gravity
                 away = leaving >= group.escape_speed
                 # an escape flies for ever: the largest float, which percentiles interpolate (inf - inf is NaN)
                 hop = np.where(away, np.finfo(float).max,

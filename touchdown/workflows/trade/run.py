@@ -56,13 +56,12 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
     evaluation every job shares (:func:`~touchdown.workflows.common.rows.evaluate_scenes`), and the percentiles."""
     c = columns
     speed = contact_speed(study.variable, c["value"], c["gravity"], study.separation_speed)
-    scene = {
-        name: c[name]
-        for name in ("mass", "diameter", "gravity", "friction", "bulk_density", "grain_strength", "bulk_strength")
-    }
+    normal_speed, normal_gravity = study.incidence.normal(speed, c["gravity"])  # the law's part of an oblique contact
+    scene = {name: c[name] for name in ("mass", "diameter", "friction", "bulk_density", "grain_strength",
+                                        "bulk_strength")} | {"gravity": normal_gravity}
     out = evaluate_scenes(
         model,
-        contact_speed=speed,
+        contact_speed=normal_speed,
         grain_size=c["grain_size"],
         layer_thickness=c["layer_thickness"],
         cases=True,
@@ -74,11 +73,12 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
     if draws is not None:
         rows, samples = draws["gravity"].shape
         sampled_speed = contact_speed(study.variable, c["value"][:, None], draws["gravity"], study.separation_speed)
+        sampled_speed, sampled_gravity = study.incidence.normal(sampled_speed, draws["gravity"])
         sampled = evaluate_scenes(
             model,
             mass=c["mass"][:, None],
             diameter=c["diameter"][:, None],
-            gravity=draws["gravity"],
+            gravity=sampled_gravity,
             contact_speed=np.broadcast_to(sampled_speed, (rows, samples)),
             friction=draws["friction"],
             bulk_density=draws["bulk_density"],
@@ -93,14 +93,14 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
             for level, row in zip(PERCENTILE_LEVELS, levels, strict=True):
                 out[f"{name}_p{level}"] = row
     if study.restitution.rebounds:
-        out |= _rebounds(c, model, study, speed, draws)
+        out |= _rebounds(c | {"gravity": normal_gravity}, model, study, normal_speed, draws)
     return out
 
 
 def _rebounds(c: dict, model: ModelConstants, study: TradeStudy, speed, draws) -> dict:
     """The rebound columns of a chunk at the nominal e_n (:func:`~touchdown.workflows.common.hops.hops_of_rows`),
     and with draws the escape probability: on level ground only the first exit can escape, so it is the share of
-    draws with e_n v0 at or above the escape speed."""
+    draws with e_n v0 at or above the escape speed. ``c`` and ``speed`` are the contact's normal part."""
     fields = {name: c[name] for name in ("mass", "diameter", "gravity", "friction", "bulk_density",
                                          "grain_strength", "bulk_strength")} | {"contact_speed": speed}
     hops = hops_of_rows(model, study.restitution.value, fields, c["escape_speed"])

@@ -27,6 +27,7 @@ from ...physics.rebound import MAX_DRAWN_RESTITUTION, NO_REBOUND, Restitution
 from ...physics.validation import check_representable
 from ..common.hops import choose_restitution
 from ..common.montecarlo import SHARED_CONSTANTS, check_draws, constant_draws, draw, law_draws
+from ..common.oblique import HEAD_ON, Incidence, incidence_of
 from ..common.scene import Spread, spread_of
 from .grid import ALL, HOME, parse_names, parse_values
 
@@ -55,6 +56,7 @@ class TradeStudy:
     percentile: float = 95.0
     envelope_resolution: float = 0.01
     restitution: Restitution = NO_REBOUND  # the rebound after each contact (docs/model.md, After the stop)
+    incidence: Incidence = HEAD_ON  # an oblique contact: the law takes its normal part (docs/model.md)
 
     def __post_init__(self):
         if self.speeds is not None and self.drop_heights is not None:
@@ -197,6 +199,11 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
     that cannot be made raise :class:`InputError`.
     """
     notes: list[str] = []
+    if not study.incidence.head_on:
+        notes.append(f"an oblique contact ({study.incidence.describe()}): every column is the law's normal part "
+                     "(v cos theta, g cos s) beside the contact speed; the part along the surface (distance, roll-out, "
+                     "ricochet bound) is predict's, not the table's, and an escape counts the normal exit only (a "
+                     "lower bound)")
     probes = [catalog.get("probes", name) for name in study.probes]
     if study.bodies == (HOME,):
         pairs = [(catalog.get("bodies", p.body), p) for p in probes]
@@ -326,6 +333,8 @@ STUDY_KEYS = (
     "percentile",
     "envelope_resolution",
     "restitution",
+    "incidence_angle",
+    "slope",
 )
 
 
@@ -349,6 +358,8 @@ _KEY_TYPES = {
     "percentile": _NUMBER,
     "envelope_resolution": _NUMBER,
     "restitution": _TEXT + _NUMBER,
+    "incidence_angle": _TEXT + _NUMBER,
+    "slope": _TEXT + _NUMBER,
 }
 _TYPE_NAMES = {bool: "true or false", str: "a string", numbers.Integral: "an integer", numbers.Real: "a number", list: "a list", tuple: "a list"}
 
@@ -402,7 +413,8 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
     probe's nominal speed) or ``drop_height`` with ``separation_speed``, ``gravity_case`` (nominal, min, max, a
     comma list, or all), ``samples``, ``seed``, ``max_depth``, ``max_deceleration`` (e.g. '5 g0'), ``percentile``,
     ``restitution`` (e_n: '0.33', '0.33 +- 0.1' or a case of the restitution catalogue; default none), and with it
-    ``max_hop_time`` (e.g. '10 min') and ``no_escape`` (true: the first exit below the escape speed).
+    ``max_hop_time`` (e.g. '10 min') and ``no_escape`` (true: the first exit below the escape speed);
+    ``incidence_angle`` and ``slope`` (e.g. '30 deg'; bare numbers in degrees) an oblique contact for every scene.
     """
     unknown = sorted(set(options) - set(STUDY_KEYS))
     if unknown:
@@ -436,6 +448,7 @@ def load_study(catalog: Catalog, file: str | Path | None = None, **options) -> T
         percentile=float(settings.get("percentile", 95.0)),
         envelope_resolution=float(settings.get("envelope_resolution", 0.01)),
         restitution=choose_restitution(settings.get("restitution")),
+        incidence=incidence_of(settings.get("incidence_angle"), settings.get("slope")),
     )
     given = [key for key in ("percentile", "envelope_resolution") if key in settings]
     if given and not study.limits:
