@@ -12,7 +12,8 @@ from touchdown.catalogue import load_catalog
 from touchdown.physics import load_model
 from touchdown.workflows.trade.envelope import ENVELOPE_SPEED_CAP
 from touchdown.workflows.trade.run import run_trade
-from touchdown.workflows.trade.study import build_grid, load_study
+from touchdown.workflows.trade.study import build_grid
+from touchdown.workflows.trade.study_file import load_study
 
 #: A crossing is refined to 1e-10; the intervals are printed to 6 significant digits (half a unit of the sixth
 #: digit is at most 5e-6 relative).

@@ -21,7 +21,8 @@ from touchdown.workflows.invert.simulate import simulate
 from touchdown.workflows.invert.telemetry import Record
 from touchdown.workflows.predict import predict
 from touchdown.workflows.trade.run import REPORT_ROWS, run_trade, trade_size
-from touchdown.workflows.trade.study import build_grid, load_study
+from touchdown.workflows.trade.study import build_grid
+from touchdown.workflows.trade.study_file import load_study
 
 SCENE_INPUTS = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength")
 

@@ -105,7 +105,8 @@ def test_the_readme_trade_runs_with_one_worker_per_core_on_16_cores(monkeypatch,
 def test_trade_memory_does_not_grow_with_idle_workers():
     from touchdown.catalogue import load_catalog
     from touchdown.workflows.trade.run import trade_size
-    from touchdown.workflows.trade.study import build_grid, load_study
+    from touchdown.workflows.trade.study import build_grid
+    from touchdown.workflows.trade.study_file import load_study
 
     catalog = load_catalog()
     grid = build_grid(catalog, load_study(catalog, probe="mascot"))

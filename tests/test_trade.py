@@ -15,7 +15,8 @@ from touchdown.exceptions import InputError
 from touchdown.workflows import build_scene
 from touchdown.workflows.predict import predict
 from touchdown.workflows.trade.run import run_trade
-from touchdown.workflows.trade.study import TradeStudy, build_grid, load_study
+from touchdown.workflows.trade.study import TradeStudy, build_grid
+from touchdown.workflows.trade.study_file import load_study
 
 #: The trade table and predict evaluate the same kernel on the same inputs: agreement to rounding.
 SAME_KERNEL_RTOL = 1e-12

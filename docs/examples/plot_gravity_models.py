@@ -12,7 +12,7 @@ must know.
 from matplotlib.figure import Figure
 
 import touchdown
-from touchdown.workflows.predict.prediction import CASE_LABELS
+from touchdown.workflows.predict.result import CASE_LABELS
 
 philae = touchdown.predict(probe="philae")
 huygens = touchdown.predict(probe="huygens")

@@ -14,7 +14,7 @@ _DISPLAY = {"depth": (1e3, "mm"), "velocity": (1.0, "m/s"), "acceleration": (1.0
 
 
 def plot_inversion(inversion):
-    """A three-panel matplotlib Figure of ``inversion`` (a :class:`~touchdown.workflows.invert.inversion.Inversion`);
+    """A three-panel matplotlib Figure of ``inversion`` (a :class:`~touchdown.workflows.invert.result.Inversion`);
     :class:`InputError` when it has no fit (a record whose noise hides the contact)."""
     record, contact, fit, scene = inversion.record, inversion.contact, inversion.fit, inversion.scene
     if fit is None:

@@ -1,7 +1,8 @@
 """Job: invert recorded telemetry (read, find contact and stop, fit d1 and k, infer the grain strength), and simulate
 the telemetry of a scene."""
 
-from .inversion import Inversion, invert
+from .inversion import invert
+from .result import Inversion
 from .simulate import Telemetry, simulate
 from .telemetry import Record, read_telemetry
 

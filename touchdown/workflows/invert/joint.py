@@ -33,7 +33,8 @@ from ...physics.constants import ModelConstants
 from ..common.montecarlo import check_draws
 from ..common.reporting import Reported
 from ..common.scene import Scene
-from .inversion import Inversion, invert
+from .inversion import invert
+from .result import Inversion
 from .strength import UNRESOLVED_SHARE, nominal_rigid_depth_drag, shared_draws
 
 #: A record this many combined sigmas from the others is inconsistent with one regolith.

@@ -1,7 +1,8 @@
 """Job: predict one scene (drag parameters, penetration, regimes, energy, warnings, Monte Carlo) or a batch file
 (:mod:`touchdown.workflows.predict.batch`, which needs pandas and is imported when used)."""
 
-from .prediction import ContactState, Prediction, predict
+from .prediction import predict
+from .result import ContactState, Prediction
 
 __all__ = ["BatchResult", "ContactState", "Prediction", "predict", "predict_scenarios", "read_scenarios"]
 
