@@ -31,3 +31,7 @@ for ax, name in zip(figure.subplots(1, len(names)), names, strict=True):
     ax.set(title=name, xticks=[0, 1], xlim=(-0.6, 1.6))
     ax.set_xticklabels(["refit", "shipped"], fontsize=8)
 figure.axes[0].legend(fontsize=7, loc="best")
+
+# %%
+# Run as a script, the example saves its figure beside it; in a notebook, a cell ending in ``figure`` shows it.
+figure.savefig("calibrate.png", dpi=120)

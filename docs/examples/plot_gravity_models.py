@@ -40,3 +40,7 @@ for column, (result, name) in enumerate(((philae, "Philae at 67P"), (huygens, "H
         ax.set_xticklabels(labels, rotation=20, ha="right", fontsize=8)
         ax.grid(True, which="both", alpha=0.3)
     axes[0, column].set_title(f"{name}: {result.model_robustness}")
+
+# %%
+# Run as a script, the example saves its figure beside it; in a notebook, a cell ending in ``figure`` shows it.
+figure.savefig("gravity_models.png", dpi=120)

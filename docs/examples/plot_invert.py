@@ -22,3 +22,7 @@ print(result.report())
 # %%
 # The record and the fit:
 figure = plot_inversion(result)
+
+# %%
+# Run as a script, the example saves its figure beside it; in a notebook, a cell ending in ``figure`` shows it.
+figure.savefig("invert.png", dpi=120)

@@ -20,3 +20,7 @@ print(result.report())
 # %%
 # z(t), v(z) and the deceleration from contact to the stop:
 figure = plot_prediction(result)
+
+# %%
+# Run as a script, the example saves its figure beside it; in a notebook, a cell ending in ``figure`` shows it.
+figure.savefig("predict.png", dpi=120)

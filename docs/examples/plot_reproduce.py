@@ -18,3 +18,7 @@ with warnings.catch_warnings():
     result = reproduce(load_catalog(), load_model(), bootstrap=50, seed=0)
 print(result.summary())
 figure = plot_reproduction(result)["fig5_zmax.png"]
+
+# %%
+# Run as a script, the example saves its figure beside it; in a notebook, a cell ending in ``figure`` shows it.
+figure.savefig("reproduce_fig5.png", dpi=120)

@@ -24,3 +24,7 @@ print(result.report())
 # %%
 # The expected 95 % factor on Y_g over rate and noise:
 figure = plot_requirement(result)
+
+# %%
+# Run as a script, the example saves its figure beside it; in a notebook, a cell ending in ``figure`` shows it.
+figure.savefig("requirement.png", dpi=120)

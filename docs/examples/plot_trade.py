@@ -27,3 +27,7 @@ for _, row in result.envelope.iterrows():
     ax, safe = panels[f"{row['probe']} on {row['body']}"], row["max_contact_speed [m/s]"]
     ax.axvline(safe, color="k", ls=":", lw=1)
     ax.annotate(f"safe up to {safe:.3g} m/s", (safe, 0.15), textcoords="offset points", xytext=(4, -12), fontsize=8)
+
+# %%
+# Run as a script, the example saves its figure beside it; in a notebook, a cell ending in ``figure`` shows it.
+figure.savefig("trade.png", dpi=120)

@@ -97,3 +97,7 @@ print(envelope[["probe", "max_contact_speed [m/s]", "limited_by"]].to_string(ind
 # Where next: the gallery answers more questions (the gravity options, a sensor's requirement, the recalibration),
 # docs/usage lists every option of every command, and docs/model and docs/validation say what the model is and
 # where it holds.
+
+# %%
+# Run as a script, the example saves its figure beside it; in a notebook, a cell ending in ``figure`` shows it.
+figure.savefig("first_prediction.png", dpi=120)
