@@ -10,6 +10,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))  # figure_scraper, named by string so that the config can be cached
 
+import cli_reference  # noqa: E402  (beside this file)
+
+cli_reference.write(Path(__file__).parent / "generated" / "cli.md")  # the command-line reference, from the commands
+
 project = "touchdown"
 author = "the touchdown developers"
 extensions = [
@@ -23,7 +27,7 @@ extensions = [
 ]
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 exclude_patterns = ["_build", "auto_examples/*.md", "auto_tutorial/*.md", "examples/*", "tutorial/*",
-                    "figure_scraper.py"]
+                    "figure_scraper.py", "cli_reference.py"]
 html_theme = "pydata_sphinx_theme"
 html_theme_options = {"navigation_with_keys": False}
 html_static_path = ["_static"]

@@ -173,3 +173,22 @@ def test_library_errors_name_parameters_and_the_cli_flags(capsys):
         touchdown.predict(probe="okubo2022_sphere")
     code, _, err = run(capsys, "predict", "--probe", "okubo2022_sphere")
     assert code == 1 and "give --speed: the probe has no nominal contact speed" in err and "`" not in err
+
+
+def test_the_command_line_reference_is_generated_from_every_command(tmp_path):
+    """docs/cli_reference.py writes the site's CLI reference from the commands themselves (issue 25): every command
+    and subcommand is in it with every option its --help lists, so it cannot drift."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).parents[1] / "docs" / "cli_reference.py"
+    spec = importlib.util.spec_from_file_location("cli_reference", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    text = module.write(tmp_path / "cli.md").read_text()
+    for heading in ("## `touchdown predict`", "## `touchdown trade`", "### `touchdown dem series`",
+                    "### `touchdown catalog validate`"):
+        assert heading in text
+    trade = text.split("## `touchdown trade`")[1]
+    assert "`--incidence-angle <str>`" in trade and "`--max-hop-time <str>`" in trade
+    assert "`--depth <float>`" in text.split("### `touchdown dem series`")[1].split("## ")[0]
