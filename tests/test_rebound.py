@@ -140,12 +140,28 @@ def test_trade_carries_the_rebound_as_predict_does(tmp_path):
     drawn = touchdown.trade("mascot", "ryugu", speed="0.5 m/s", restitution="0.74 +- 0.1", samples=4000, seed=2)
     share = float(drawn.table["escape_probability"].iloc[0])
     assert 0.4 < share < 0.6
+    # the draws' settling time: an escape's infinite time is kept (about half the draws escape), not turned to NaN
+    row = drawn.table.iloc[0]
+    assert row["settle_time_p5 [s]"] < row["settle_time_p50 [s]"] <= row["settle_time_p95 [s]"] == np.inf
     study = tmp_path / "study.toml"
     study.write_text('[trade]\nprobe = "mascot"\nspeed = "0.3 m/s"\nrestitution = "philae_td1_agilkia"\n')
     from_file = touchdown.trade(file=study).table
     assert int(from_file["contacts"].iloc[0]) == int(table[table["probe"] == "mascot"]["contacts"].iloc[1])
     with pytest.raises(InputError, match="must be >= 0 and < 1"):
         touchdown.trade("mascot", speed="0.3 m/s", restitution=1.0)
+
+
+def test_trade_percentiles_of_the_hop_and_the_settling_time_hold_the_nominal_sequence():
+    """With draws, trade gives the 5/50/95 % of the first hop and the settling time over each draw's own sequence
+    (its regolith, gravity, constants and e_n); the nominal sequence lies inside, and the columns need a restitution."""
+    result = touchdown.trade("mascot,philae", "home", "home", speed="0.05, 0.3 m/s", restitution="0.33 +- 0.1",
+                             samples=200, seed=1)
+    for _, row in result.table.iterrows():
+        for name in ("first_hop_time", "settle_time"):
+            low, mid, high = (row[f"{name}_p{level} [s]"] for level in (5, 50, 95))
+            assert 0 < low <= mid <= high < np.inf
+            assert low <= row[f"{name} [s]"] <= high
+    assert "settle_time_p50 [s]" not in touchdown.trade("mascot", speed="0.05 m/s", samples=20).table
 
 
 def test_the_envelope_limits_the_hop_and_the_escape():

@@ -202,12 +202,13 @@ SCENE_FIELDS = ("mass", "diameter", "gravity", "contact_speed", "friction", "bul
                 "bulk_strength", "d1", "k")
 
 
-def hops_of_rows(model: ModelConstants, restitution, fields: dict, escape_speed, constants: dict | None = None
-                 ) -> dict[str, np.ndarray]:
+def hops_of_rows(model: ModelConstants, restitution, fields: dict, escape_speed, constants: dict | None = None,
+                 block: int = CONTACT_BLOCK) -> dict[str, np.ndarray]:
     """The rebound sequence of many scenes at once: ``fields`` holds each scene's :data:`SCENE_FIELDS` (arrays of n,
     or absent), ``restitution`` its e_n (a float or n of them), ``escape_speed`` its body's [m/s] (inf: not known),
-    ``constants`` model constants by name (arrays of n). The rule is :func:`hop_sequence`'s, evaluated a block of
-    contacts at a time. Returns arrays of n: ``contacts``, ``first_exit_speed`` [m/s] (0 where the first crater holds
+    ``constants`` model constants by name (arrays of n). The rule is :func:`hop_sequence`'s, evaluated ``block``
+    contacts at a time (a smaller block for many scenes that settle in a few contacts; the answers do not depend on
+    it beyond the rounding of the sums). Returns arrays of n: ``contacts``, ``first_exit_speed`` [m/s] (0 where the first crater holds
     the probe), ``first_hop_time`` [s] (0 there; inf for an escape), ``settle_time`` [s] (inf for an escape or a
     contact that never stops) and ``escapes``."""
     speed0 = np.asarray(fields["contact_speed"], float)
@@ -224,7 +225,7 @@ def hops_of_rows(model: ModelConstants, restitution, fields: dict, escape_speed,
         if start >= MAX_CONTACTS:
             raise ConvergenceError(f"some rebounds do not settle within {MAX_CONTACTS} contacts: lower e_n")
         live = np.flatnonzero(~done)
-        steps = np.arange(start, start + CONTACT_BLOCK, dtype=float)[None, :]
+        steps = np.arange(start, start + block, dtype=float)[None, :]
         speeds = speed0[live, None] * e[live, None] ** steps
         inputs = {name: np.asarray(v, float)[live, None] for name, v in fields.items() if name != "contact_speed"}
         row = evaluate_scenes(
@@ -237,8 +238,8 @@ def hops_of_rows(model: ModelConstants, restitution, fields: dict, escape_speed,
         away = leaving >= escape[live, None]
         stays = ~leaves_crater(leaving, g, np.where(row["stops"], row["z_max"], np.inf)) | away
         ended = stays.any(axis=1)
-        last = np.where(ended, np.argmax(stays, axis=1), CONTACT_BLOCK - 1)
-        taken = np.arange(CONTACT_BLOCK)[None, :] <= last[:, None]
+        last = np.where(ended, np.argmax(stays, axis=1), block - 1)
+        taken = np.arange(block)[None, :] <= last[:, None]
         flights = np.where(taken & ~stays, hop_time(leaving, g), 0.0)  # a contact that stays has no flight after it
         settle[live] += np.sum(np.where(taken, row["t_stop"], 0.0), axis=1) + np.sum(flights, axis=1)
         if start == 0:
@@ -247,7 +248,7 @@ def hops_of_rows(model: ModelConstants, restitution, fields: dict, escape_speed,
         escaped = ended & away[np.arange(live.size), last]
         escapes[live[escaped]] = True
         done[live[ended]] = True
-        start += CONTACT_BLOCK
+        start += block
     settle[escapes] = np.inf
     first_hop[escapes & (contacts == 1)] = np.inf
     first = np.where((contacts > 1) | escapes, e * speed0, 0.0)  # 0: the first crater holds it

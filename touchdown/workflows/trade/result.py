@@ -14,8 +14,9 @@ from .tables import records
 
 #: Monte Carlo percentiles reported per row.
 PERCENTILE_LEVELS = (5, 50, 95)
-#: Quantities with Monte Carlo percentiles.
+#: Quantities with Monte Carlo percentiles, and those of the rebound (with a restitution).
 SAMPLED = ("z_max", "t_stop", "peak_deceleration")
+SAMPLED_REBOUND = ("first_hop_time", "settle_time")
 #: Output columns and their units ('' for dimensionless, None for labels and flags), in table order.
 UNITS = {
     "body": None,
@@ -59,7 +60,7 @@ UNITS = {
     "escapes": None,
     "escape_probability": "",
 }
-for _name in SAMPLED:
+for _name in (*SAMPLED, *SAMPLED_REBOUND):
     for _level in PERCENTILE_LEVELS:
         UNITS[f"{_name}_p{_level}"] = UNITS[_name]
 FLAGS = ("buried", "beyond_layer", "below_grain_size", "outside_domain", "extrapolated_froude")

@@ -20,13 +20,15 @@ from ...files import check_disk_space
 from ...physics.constants import ModelConstants
 from ...physics.laws import own_fields
 from ...physics.quantities import STANDARD_GRAVITY
-from ..common.hops import hops_of_rows
+from ..common.hops import CONTACT_BLOCK, hops_of_rows
 from ..common.rows import evaluate_scenes
 from .envelope import design_envelope, scan_size
-from .result import FLAGS, PERCENTILE_LEVELS, SAMPLED, UNITS, TradeResult, header
+from .result import FLAGS, PERCENTILE_LEVELS, SAMPLED, SAMPLED_REBOUND, UNITS, TradeResult, header
 from .study import GROUP_FIELDS, Grid, TradeStudy, contact_speed, drawn_constants, group_draws
 from .tables import STREAMED_FORMATS, table_format, write_table
 
+#: Contacts evaluated at a time per Monte Carlo draw of a rebound sequence (most settle within a few).
+DRAWN_CONTACT_BLOCK = 8
 #: Scene evaluations per chunk (rows x Monte Carlo draws) unless a chunk size is given.
 EVALUATIONS_PER_CHUNK = 200_000
 #: Chunks pending per worker of an executor.
@@ -93,14 +95,17 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
             for level, row in zip(PERCENTILE_LEVELS, levels, strict=True):
                 out[f"{name}_p{level}"] = row
     if study.restitution.rebounds:
-        out |= _rebounds(c | {"gravity": normal_gravity}, model, study, normal_speed, draws)
+        drawn = None if draws is None else (np.broadcast_to(sampled_speed, (rows, samples)), sampled_gravity)
+        out |= _rebounds(c | {"gravity": normal_gravity}, model, study, normal_speed, draws, drawn)
     return out
 
 
-def _rebounds(c: dict, model: ModelConstants, study: TradeStudy, speed, draws) -> dict:
+def _rebounds(c: dict, model: ModelConstants, study: TradeStudy, speed, draws, drawn=None) -> dict:
     """The rebound columns of a chunk at the nominal e_n (:func:`~touchdown.workflows.common.hops.hops_of_rows`),
-    and with draws the escape probability: on level ground only the first exit can escape, so it is the share of
-    draws with e_n v0 at or above the escape speed. ``c`` and ``speed`` are the contact's normal part."""
+    and with draws the escape probability (on level ground only the first exit can escape, so it is the share of
+    draws with e_n v0 at or above the escape speed) and the percentiles of the first hop and the settling time over
+    the draws' whole sequences. ``c`` and ``speed`` are the contact's normal part, ``drawn`` the draws' normal speed
+    and gravity, (rows, samples) each."""
     fields = {name: c[name] for name in ("mass", "diameter", "gravity", "friction", "bulk_density",
                                          "grain_strength", "bulk_strength")} | {"contact_speed": speed}
     hops = hops_of_rows(model, study.restitution.value, fields, c["escape_speed"])
@@ -108,6 +113,19 @@ def _rebounds(c: dict, model: ModelConstants, study: TradeStudy, speed, draws) -
     if draws is not None:
         e = draws["restitution"] if "restitution" in draws else np.full(draws["gravity"].shape, study.restitution.value)
         out["escape_probability"] = np.mean(e * speed[:, None] >= c["escape_speed"][:, None], axis=1)
+        rows, samples = e.shape
+        fields = {"mass": c["mass"][:, None], "diameter": c["diameter"][:, None],
+                  "bulk_strength": c["bulk_strength"][:, None], "contact_speed": drawn[0], "gravity": drawn[1],
+                  **{name: draws[name] for name in ("friction", "bulk_density", "grain_strength")}}
+        flat = {name: np.broadcast_to(value, (rows, samples)).ravel() for name, value in fields.items()}
+        constants = {name: np.broadcast_to(value, (rows, samples)).ravel()
+                     for name, value in drawn_constants(draws).items()}
+        sampled = hops_of_rows(model, e.ravel(), flat, np.repeat(c["escape_speed"], samples), constants,
+                               block=DRAWN_CONTACT_BLOCK)
+        for name in SAMPLED_REBOUND:  # 'nearest': an escape's infinite time stays infinite, not NaN
+            levels = np.percentile(sampled[name].reshape(rows, samples), PERCENTILE_LEVELS, axis=1, method="nearest")
+            for level, row in zip(PERCENTILE_LEVELS, levels, strict=True):
+                out[f"{name}_p{level}"] = row
     return out
 
 
@@ -153,6 +171,8 @@ def trade_size(grid: Grid, *, in_memory: bool, workers: int = 1, chunk_size: int
     study = grid.study
     rows, draws = len(grid), max(1, study.samples)
     evaluations = rows * draws + scan_size(grid)
+    if study.restitution.rebounds:  # the nominal sequences, and each draw's (a block of contacts at least)
+        evaluations += rows * CONTACT_BLOCK + (rows * study.samples * DRAWN_CONTACT_BLOCK)
     rows_per_chunk = chunk_size or max(1, EVALUATIONS_PER_CHUNK // draws)
     chunks = -(-rows // rows_per_chunk)
     # the chunks pending at once: bounded by the workers' queue, and by how many chunks the trade has
