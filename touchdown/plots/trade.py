@@ -15,7 +15,7 @@ _STYLES = {"nominal": "-", "min": ":", "max": "--"}
 
 
 def plot_trade(result, max_depth: float | None = None, max_deceleration: float | None = None):
-    """The matplotlib Figure of a :class:`~touchdown.workflows.trade.run.TradeResult`.
+    """The matplotlib Figure of a :class:`~touchdown.workflows.trade.result.TradeResult`.
 
     Several swept values: one column of panels per body and probe, z_max (top) and peak deceleration in g0 (bottom)
     against the swept quantity, one line per regolith (line style: gravity case), the 5-95 % band with Monte Carlo,
