@@ -89,8 +89,8 @@ def check(site: Path, shots: Path) -> list[str]:
             print(f"{page}: {differs:.1%} of the screenshot is content, {shades} shades ({shot})")
         if page.startswith("auto_"):
             problems += _cut(html, page)
-    for page, least in MATH_PAGES.items():
-        problems += _math(site / page, page, least)
+    for page in PAGES:  # raw TeX on any page fails; the pages with equations must have them typeset
+        problems += _math(site / page, page, MATH_PAGES.get(page, 0))
     return problems
 
 
@@ -129,13 +129,15 @@ def _math(html: Path, page: str, least: int) -> list[str]:
             check=False, capture_output=True, text=True, timeout=120,
         ).stdout
     typeset = dom.count("<mjx-container")
+    if not dom:
+        return [f"{page}: Chromium returned no DOM"]
     if typeset < least:
         return [f"{page}: {typeset} equations typeset (at least {least} expected): MathJax did not render offline"]
     body = dom.split("<body", 1)[-1]
     raw = [mark for mark in ("\\(", "\\[", "$$") if mark in body.replace("<mjx-container", "")]
     if raw:
         return [f"{page}: raw TeX delimiters {raw} left in the rendered page"]
-    print(f"{page}: {typeset} equations typeset offline")
+    print(f"{page}: {typeset} equations typeset offline, no raw TeX")
     return []
 
 
