@@ -35,7 +35,7 @@ from ..common.reporting import Reported
 from ..common.scene import Scene
 from .inversion import invert
 from .result import Inversion
-from .strength import UNRESOLVED_SHARE, nominal_rigid_depth_drag, shared_draws
+from .strength import UNRESOLVED_SHARE, StrengthEstimate, nominal_rigid_depth_drag, shared_draws
 
 #: A record this many combined sigmas from the others is inconsistent with one regolith.
 INCONSISTENT_SIGMAS = 3.0
@@ -70,18 +70,12 @@ class RecordShare:
 
 
 @dataclass(frozen=True)
-class JointStrength:
-    """The grain strength of the records together: median and 68/95 % intervals [Pa] (regime fracture), or the
-    reason there is none; each record's share."""
+class JointStrength(StrengthEstimate):
+    """The grain strength of the records together, as one record's is given (:class:`StrengthEstimate`: median and
+    68/95 % intervals [Pa] in the fracture regime, or the reason there is none), and each record's share
+    (``records``)."""
 
-    regime: str
-    median: float | None
-    low68: float | None
-    high68: float | None
-    low95: float | None
-    high95: float | None
-    records: tuple[RecordShare, ...]
-    reason: str = ""
+    records: tuple[RecordShare, ...] = ()
 
     def to_dict(self) -> dict:
         return {
@@ -92,7 +86,7 @@ class JointStrength:
             "low95": self.low95,
             "high95": self.high95,
             "unit": "Pa",
-            "reason": self.reason,
+            "reason": self.reason or "",
             "records": [r.to_dict() for r in self.records],
         }
 
@@ -166,8 +160,8 @@ def joint_strength(
 
     records = tuple(share(i) for i in range(speeds.size))
     if used.sum() == 0:
-        return JointStrength("unidentifiable", None, None, None, None, None, records,
-                             "no record gives a grain strength (none is resolved in the fracture regime)")
+        return JointStrength("unidentifiable", records=records,
+                             reason="no record gives a grain strength (none is resolved in the fracture regime)")
     chosen = np.flatnonzero(used)
     ratio = ratio[:, chosen]
     # The records' agreement depends on alpha alone: C, mu, rho_g and g shift every record's ln Y_g alike. So alpha
@@ -198,12 +192,12 @@ def joint_strength(
     posterior = mean + spread * rng.standard_normal(samples)
     rigid = np.mean(ratio <= plateau[:, None], axis=1) >= 0.5  # draws where most records read rigid
     if rigid.mean() >= 0.5:
-        return JointStrength("rigid", None, None, None, None, None, records,
-                             "in most draws of the model the records read as rigid grains: a lower bound only")
+        return JointStrength("rigid", records=records,
+                             reason="in most draws of the model the records read as rigid grains: a lower bound only")
     posterior = posterior[~rigid]  # those give no fracture strength
     levels = np.exp(np.percentile(posterior, [2.5, 16, 50, 84, 97.5]))
-    return JointStrength("fracture", float(levels[2]), float(levels[1]), float(levels[3]), float(levels[0]),
-                         float(levels[4]), records)
+    return JointStrength("fracture", median=float(levels[2]), low68=float(levels[1]), high68=float(levels[3]),
+                         low95=float(levels[0]), high95=float(levels[4]), records=records)
 
 
 @dataclass(frozen=True, repr=False)
