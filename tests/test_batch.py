@@ -181,6 +181,13 @@ def test_rows_may_name_catalogue_entries_like_the_command_line(catalog, model):
     assert "exceeds the regolith layer thickness" in table["warnings"].iloc[4]  # as predict warns
 
 
+def test_a_bad_cell_beside_a_name_stays_a_bad_cell(catalog, model):
+    """Only an empty cell is the catalogue's: a cell that is not a number is reported, not quietly replaced."""
+    result = predict_scenarios(_frame("probe,mass [kg]\nmascot,ten\n"), model, catalog=catalog)
+    assert [(p.row, p.column) for p in result.problems] == [(1, "mass [kg]")]
+    assert result.table["regime"].iloc[0] == "invalid input"
+
+
 def test_named_rows_need_a_catalogue(model):
     with pytest.raises(InputError, match="name catalogue entries"):
         predict_scenarios(_frame(NAMED), model)

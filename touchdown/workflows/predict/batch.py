@@ -140,7 +140,8 @@ def _from_catalogue(
         resolved, notes[i], layers[i] = scene.values(), scene.notes, scene.layer_thickness
         for name in used:
             value = resolved.get(fields.get(name, name))
-            if value is not None and not np.isfinite(values[name][i]):
+            empty = name not in columns or not str(frame[columns[name][0]].iloc[i]).strip()  # a bad cell stays bad
+            if value is not None and empty:
                 values[name][i] = value
                 filled[name][i] = True
     return filled, problems, notes, layers
@@ -159,8 +160,8 @@ def predict_scenarios(
     used = ("mass", "gravity", "speed") + (("d1", "k") if given_drag else REGOLITH_SET)
     law = model.law
     if not named and any(name not in columns for name in law.needs):
-        named = " and ".join(f"'{name} [{COLUMNS[name][0]}]'" for name in law.needs)
-        raise InputError(f"{source}: the {law.name} gravity model needs the columns {named}")
+        needed = " and ".join(f"'{name} [{COLUMNS[name][0]}]'" for name in law.needs)
+        raise InputError(f"{source}: the {law.name} gravity model needs the columns {needed}")
     used += tuple(name for name in law.needs if name not in used)
     for name in columns:
         readers = laws_reading(name)
