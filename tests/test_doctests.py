@@ -6,7 +6,7 @@ import warnings
 
 import pytest
 
-MODULES = ["touchdown.api._predict", "touchdown.api._invert", "touchdown.api._trade", "touchdown.api._catalog", "touchdown.workflows.common.scene", "touchdown.physics.quantities", "touchdown.physics.formulary"]
+MODULES = ["touchdown.api._predict", "touchdown.api._invert", "touchdown.api._simulate", "touchdown.api._trade", "touchdown.api._catalog", "touchdown.workflows.common.scene", "touchdown.physics.quantities", "touchdown.physics.formulary"]
 
 
 @pytest.mark.parametrize("name", MODULES)

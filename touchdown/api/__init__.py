@@ -23,17 +23,17 @@ if TYPE_CHECKING:  # a type checker sees the signatures; at run time each is imp
     from ._dem import dem_series as dem_series
     from ._invert import invert as invert
     from ._invert import invert_joint as invert_joint
-    from ._invert import requirement as requirement
-    from ._invert import simulate as simulate
     from ._kernels import kernels_compiled as kernels_compiled
     from ._predict import predict as predict
     from ._predict import predict_batch as predict_batch
+    from ._simulate import requirement as requirement
+    from ._simulate import simulate as simulate
     from ._trade import trade as trade
 
 #: Each public function and the module of the job it belongs to.
 MODULES = {
     "predict": "_predict", "predict_batch": "_predict",
-    "simulate": "_invert", "invert": "_invert", "invert_joint": "_invert", "requirement": "_invert",
+    "simulate": "_simulate", "requirement": "_simulate", "invert": "_invert", "invert_joint": "_invert",
     "trade": "_trade",
     "dem": "_dem", "dem_series": "_dem",
     "calibrate": "_calibrate", "reproduce": "_calibrate",

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from ..api._common import SceneRequest
-from ..api._invert import SENSORS, requirement
+from ..api._simulate import SENSORS, requirement
 from ..files import check_target, write_figure
 from . import scene_options as so
 from .app import app

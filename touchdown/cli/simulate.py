@@ -8,8 +8,8 @@ from typing import Annotated
 import typer
 
 from ..api._common import SceneRequest
-from ..api._invert import QUANTITIES, simulate
 from ..api._predict import predict
+from ..api._simulate import QUANTITIES, simulate
 from ..files import check_target, write_text_atomically
 from . import scene_options as so
 from .app import app
