@@ -14,7 +14,7 @@ import touchdown
 from touchdown.cli import main
 from touchdown.workflows import build_scene
 from touchdown.workflows.common.montecarlo import draw
-from touchdown.workflows.common.scene import Spread
+from touchdown.workflows.common.resolve import Spread
 from touchdown.workflows.invert.inversion import invert
 from touchdown.workflows.invert.joint import invert_joint
 from touchdown.workflows.invert.simulate import simulate

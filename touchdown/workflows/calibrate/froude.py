@@ -26,6 +26,7 @@ from scipy.optimize import least_squares
 from ...exceptions import CatalogError, ConvergenceError, InputError
 from ...physics.constant import Constant
 from ...physics.laws import SEED_FROUDE_MAX, SEED_FROUDE_MIN, FroudeAware, froude_factors
+from ..common.resolve import REGOLITH_VALUES, regolith_part
 
 #: Bootstrap resamples of the impact points, and their seed.
 BOOTSTRAP_SAMPLES = 2000
@@ -202,8 +203,7 @@ def series_depths(catalog, model, table=None, samples: int = CASE_DRAWS, seed: i
     rows = []
     for scene in _scenes(table):
         regolith = catalog.get("regolith", scene["regolith"])
-        bed = (float(regolith.friction.quantity.value), float(regolith.bulk_density.quantity.si.value),
-               float(regolith.grain_strength.quantity.si.value))
+        bed = tuple(regolith_part(regolith).values[n] for n in REGOLITH_VALUES)
         out = {key: scene[key] for key in ("gravity", "contact_speed", "froude")}
         out |= {"dem_z_max": scene["z_max"].mean(), "dem_z_low": scene["z_max"].min(),
                 "dem_z_high": scene["z_max"].max(), "dem_t_stop": float(np.nanmean(scene["t_stop"])),

@@ -26,6 +26,7 @@ from ...kernels.trajectory import sample_motion
 from ...physics.constants import ModelConstants
 from ...physics.drag import drag_parameters
 from ...physics.laws import MODEL_CASES, own_fields
+from ..common.resolve import REGOLITH_VALUES, body_part, probe_part, regolith_part
 
 #: The gravity options compared (the model cases' laws), by their case key, and their columns' heads.
 OPTIONS = {case.case: case for case in MODEL_CASES}
@@ -266,9 +267,9 @@ def touchdown_table(catalog: Catalog, model: ModelConstants) -> pd.DataFrame:
         mass = _si(event["mass"].value if hasattr(event["mass"], "value") else event["mass"])
         diameter = _si(event["contact_diameter"])
         if not np.isfinite(diameter):
-            diameter = float(probe.contact_diameter.quantity.si.value)
+            diameter = probe_part(probe).values["diameter"]
         speed = _si(event["contact_speed"])
-        gravity = float(body.gravity.quantity.si.value)
+        gravity = body_part(body).values["gravity"]
         observed = {"penetration": _si(event["penetration"]), "duration": _si(event["contact_duration"])}
         cut = _si(event["contact_cut"])  # NaN: the contact ran to rest
         base = {"event": name, "body": body.name, "caveat": str(event["caveat"]), **{f"observed_{k}": v for k, v in observed.items()}}
@@ -277,8 +278,9 @@ def touchdown_table(catalog: Catalog, model: ModelConstants) -> pd.DataFrame:
             rows.append(base | {"option": "", "note": f"not run: {reason}"})
             continue
         froude = float(froude_number(speed, gravity, diameter))
-        values = [float(getattr(regolith, n).quantity.si.value) for n in ("friction", "bulk_density", "grain_strength")]
-        p_b = None if regolith.bulk_strength is None else float(regolith.bulk_strength.quantity.si.value)
+        own = regolith_part(regolith)
+        values = [own.values[n] for n in REGOLITH_VALUES]
+        p_b = own.values.get("bulk_strength")
         for option, law in OPTIONS.items():
             bulk = "bulk_strength" in own_fields(law)
             if bulk and p_b is None:
@@ -287,8 +289,8 @@ def touchdown_table(catalog: Catalog, model: ModelConstants) -> pd.DataFrame:
             drag = drag_parameters(model.with_law(law), mass, diameter, gravity, speed, *values)
             pressures = [p_b]
             if bulk:  # and the ends of the catalogue's range of p_b, which are bounds
-                ends = (regolith.bulk_strength.low, regolith.bulk_strength.high)
-                pressures += [math.nan if end is None else float(end.si.value) for end in ends]
+                ends = (own.spreads["bulk_strength"].low, own.spreads["bulk_strength"].high)
+                pressures += [math.nan if end is None else end for end in ends]
             depths, times, at_cut = [], [], (math.nan, math.nan)
             for pressure in pressures:
                 if bulk and not np.isfinite(pressure):

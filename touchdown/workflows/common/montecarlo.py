@@ -6,7 +6,7 @@ import numpy as np
 
 from ...exceptions import InputError
 from ...physics.validation import check_count
-from .scene import Spread
+from .resolve import Spread
 
 #: A range wider than this ratio is sampled log-uniformly, a narrower one uniformly.
 LOG_UNIFORM_RATIO = 10.0

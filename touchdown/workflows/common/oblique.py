@@ -12,7 +12,8 @@ import numpy as np
 
 from ...exceptions import InputError
 from ...kernels.oblique import lift_number, normal_impulse, rolls_out, slope_flight, tangential_exit
-from .scene import Scene, Spread
+from .resolve import Spread
+from .scene import Scene
 
 #: The regolith's friction over the contact's while a sphere ploughs it (Wright et al. 2020: 4-5 times lower).
 FLUIDIZED_FRICTION_FACTOR = 4.5

@@ -7,22 +7,13 @@ from dataclasses import dataclass, field, replace
 import astropy.units as u
 
 from ...catalogue import Catalog
-from ...catalogue.records import Value
 from ...exceptions import InputError, UnknownNameError
 from ...physics.quantities import as_quantity
 from ...physics.scene_fields import SCENE_QUANTITIES
 from ...physics.validation import to_si
+from .resolve import REGOLITH_VALUES, Spread, assumed_notes, body_part, probe_part, regolith_part
 
 DEFAULT_PROBE = "mascot"
-
-
-@dataclass(frozen=True)
-class Spread:
-    """Uncertainty of one input for Monte Carlo: one-sigma error, or a plausible range [low, high] (SI)."""
-
-    sigma: float | None = None
-    low: float | None = None
-    high: float | None = None
 
 
 @dataclass(frozen=True)
@@ -59,15 +50,6 @@ class Scene:
         units = REQUEST_UNITS | {"grain_size": u.m, "layer_thickness": u.m}
         values = {name: getattr(self, name) * unit for name, unit in units.items() if getattr(self, name) is not None}
         return {**values, **{f"{key}_from": text for key, text in self.labels.items()}}
-
-
-def spread_of(value: Value) -> Spread:
-    """The Monte Carlo spread (SI) of a catalogued value: its error, or its range."""
-
-    def si(q):
-        return None if q is None else float(q.si.value)
-
-    return Spread(sigma=si(value.error), low=si(value.low), high=si(value.high))
 
 
 @dataclass(frozen=True)
@@ -126,130 +108,114 @@ def build_scene(
     grain strength is neither needed nor taken from the catalogue.
     """
     asked = replace(request or SceneRequest(), **values)
-    probe, body, regolith = asked.probe, asked.body, asked.regolith
-    for name, value in (("probe", probe), ("body", body), ("regolith", regolith)):
-        if value is not None and not isinstance(value, str):
-            raise InputError(f"`{name}` = {value!r} must be a catalogue name (a string)")
+    for name in ("probe", "body", "regolith"):
+        if getattr(asked, name) is not None and not isinstance(getattr(asked, name), str):
+            raise InputError(f"`{name}` = {getattr(asked, name)!r} must be a catalogue name (a string)")
     given = {name: as_quantity(getattr(asked, name), unit, f"`{name}`") for name, unit in REQUEST_UNITS.items()}
-    mass, diameter, gravity, contact_speed, d1, k = (
-        given[n] for n in ("mass", "diameter", "gravity", "contact_speed", "d1", "k")
-    )
-    friction, bulk_density, grain_strength = (given[n] for n in ("friction", "bulk_density", "grain_strength"))
-    labels: dict[str, str] = {}
-    spreads: dict[str, Spread] = {}
-    notes: list[str] = []
-
-    if not defaults and probe is None and (mass is None or diameter is None):
+    if not defaults and asked.probe is None and (given["mass"] is None or given["diameter"] is None):
         raise InputError("the probe is required: give `probe` (a catalogue name) or both `mass` and `diameter`")
-    if not defaults and body is None and gravity is None:
+    if not defaults and asked.body is None and given["gravity"] is None:
         raise InputError("the gravity is required: give `body` (a catalogue name) or `gravity`")
-    probe_entry = None
-    if probe is not None or (mass is None and diameter is None):
-        probe_entry = catalog.get("probes", DEFAULT_PROBE if probe is None else probe)
-        labels["probe"] = probe_entry.name
-        notes += [f"probe {probe_entry.name}: {n} is a placeholder" for n in probe_entry.placeholders]
-    if mass is None and probe_entry is None or diameter is None and probe_entry is None:
-        raise InputError("give `probe` (a catalogue name), or both `mass` and `diameter`")
-    mass_si = _si("mass", mass if mass is not None else probe_entry.mass.quantity)
-    diameter_si = _si("diameter", diameter if diameter is not None else probe_entry.contact_diameter.quantity)
-
-    body_entry = None
-    body_name = body or (probe_entry.body if probe_entry is not None else None)
-    if gravity is None:
-        if body_name is None:
-            raise InputError("give `body` (a catalogue name) or `gravity` (no probe to take a home body from)")
-        body_entry = catalog.get("bodies", body_name)
-        labels["body"] = body_entry.name
-        gravity_si = _si("gravity", body_entry.gravity.quantity)
-        if body_entry.gravity_min is not None and body_entry.gravity_max is not None:
-            spreads["gravity"] = Spread(
-                low=float(body_entry.gravity_min.si.value), high=float(body_entry.gravity_max.si.value)
-            )
+    scene: dict = {"labels": {}, "spreads": {}, "notes": []}
+    probe = _take_probe(catalog, asked.probe, given, scene)
+    body = _take_gravity(catalog, asked.body or (probe.body if probe is not None else None), asked.body is not None,
+                         given["gravity"], scene)
+    if given["contact_speed"] is not None:
+        scene["contact_speed"] = _si("contact_speed", given["contact_speed"])
+    elif probe is None or "contact_speed" not in probe_part(probe).values:
+        raise InputError("give `contact_speed`: " + ("the probe has no nominal contact speed" if probe else "no probe given"))
     else:
-        gravity_si = _si("gravity", gravity)
-        if body is not None:
-            body_entry = catalog.get("bodies", body)
-            labels["body"] = body_entry.name
-            notes.append(
-                f"gravity {gravity_si:.4g} m/s2 given: it replaces the gravity of {body_entry.name} "
-                f"({_si('gravity', body_entry.gravity.quantity):.4g} m/s2); the body names the "
-                "regolith analogue only"
-            )
-
-    if contact_speed is None:
-        if probe_entry is None or probe_entry.contact_speed is None:
-            raise InputError(
-                "give `contact_speed`: " + ("the probe has no nominal contact speed" if probe_entry else "no probe given")
-            )
-        contact_speed = probe_entry.contact_speed.quantity
-        labels["contact_speed"] = f"nominal speed of {probe_entry.name}"
-    speed_si = _si("contact_speed", contact_speed)
-
-    bulk_si = None if given["bulk_strength"] is None else _si("bulk_strength", given["bulk_strength"])
-    d1_si = None if d1 is None else _si("d1", d1)
-    k_si = None if k is None else _si("k", k)
-    regolith_values: dict[str, float | None] = {"friction": None, "bulk_density": None, "grain_strength": None}
-    grain_size = layer = None
-    explicit = {"friction": friction, "bulk_density": bulk_density, "grain_strength": grain_strength}
-    needs_regolith = d1_si is None or k_si is None
-    unused = [name for name, value in {**explicit, "regolith": regolith}.items() if value is not None]
-    if not needs_regolith and unused:
-        raise InputError(f"{', '.join(unused)} not used: with both d1 and k given, the regolith does not enter")
-    if needs_regolith:
-        entry = None
-        wanted = [key for key in explicit if strength_known or key != "grain_strength"]
-        if regolith is not None or any(explicit[key] is None for key in wanted):
-            name = regolith or (body_entry.name if body_entry is not None else body_name)
-            if name is None:
-                raise InputError("give `regolith` (a catalogue name), or `friction`, `bulk_density` and `grain_strength`")
-            try:
-                entry = catalog.get("regolith", name)
-            except UnknownNameError:
-                if regolith is not None:
-                    raise
-                raise InputError(
-                    f"body '{name}' has no regolith analogue in the catalogue: give `regolith` "
-                    f"(one of {', '.join(catalog.names('regolith'))}) or the three regolith values"
-                ) from None
-            labels["regolith"] = entry.name
-            if entry.flags:
-                notes.append(f"regolith {entry.name}: {entry.flags}")
-            if bulk_si is None and entry.bulk_strength is not None:
-                bulk_si = _si("bulk_strength", entry.bulk_strength.quantity)
-                spreads["bulk_strength"] = spread_of(entry.bulk_strength)
-            grain_size = None if entry.grain_size_min is None else float(entry.grain_size_min.si.value)
-            layer = None if entry.layer_thickness is None else float(entry.layer_thickness.si.value)
-        for key in explicit:
-            if key not in wanted:
-                continue
-            if explicit[key] is not None:
-                regolith_values[key] = _si(key, explicit[key])
-            else:
-                value = getattr(entry, key)
-                regolith_values[key] = _si(key, value.quantity)
-                spreads[key] = spread_of(value)
-                if value.assumed:
-                    notes.append(f"regolith {entry.name}: {key} is an assumption")
+        scene["contact_speed"] = probe_part(probe).values["contact_speed"]
+        scene["labels"]["contact_speed"] = f"nominal speed of {probe.name}"
+    for name in ("bulk_strength", "d1", "k"):
+        scene[name] = None if given[name] is None else _si(name, given[name])
+    _take_regolith(catalog, asked.regolith, body.name if body is not None else asked.body or (probe and probe.body),
+                   given, strength_known, scene)
     kinds = {"probe": "probes", "body": "bodies", "regolith": "regolith"}
-    notes += [n for key, kind in kinds.items() if key in labels and (n := catalog.replaced_note(kind, labels[key]))]
-    escape = radius = None
-    if body_entry is not None and gravity is None:  # a gravity given makes it another body: its escape is not known
-        escape = None if body_entry.escape_speed is None else float(body_entry.escape_speed.si.value)
-        radius = None if body_entry.radius is None else float(body_entry.radius.quantity.si.value)
-    return Scene(
-        mass=mass_si,
-        diameter=diameter_si,
-        gravity=gravity_si,
-        contact_speed=speed_si,
-        bulk_strength=bulk_si,
-        d1=d1_si,
-        k=k_si,
-        grain_size=grain_size,
-        layer_thickness=layer,
-        escape_speed=escape,
-        body_radius=radius,
-        spreads=spreads,
-        labels=labels,
-        notes=tuple(notes),
-        **regolith_values,
-    )
+    scene["notes"] += [note for key, kind in kinds.items()
+                       if key in scene["labels"] and (note := catalog.replaced_note(kind, scene["labels"][key]))]
+    scene["notes"] = tuple(scene["notes"])
+    return Scene(**scene)
+
+
+def _take_probe(catalog: Catalog, name: str | None, given: dict, scene: dict):
+    """The scene's mass and diameter: given, or the catalogue probe's (MASCOT when neither is given)."""
+    probe = None
+    if name is not None or (given["mass"] is None and given["diameter"] is None):
+        probe = catalog.get("probes", DEFAULT_PROBE if name is None else name)
+        scene["labels"]["probe"] = probe.name
+        scene["notes"] += probe_part(probe).notes
+    elif given["mass"] is None or given["diameter"] is None:
+        raise InputError("give `probe` (a catalogue name), or both `mass` and `diameter`")
+    for key in ("mass", "diameter"):
+        scene[key] = _si(key, given[key] if given[key] is not None else probe_part(probe).values[key])
+    return probe
+
+
+def _take_gravity(catalog: Catalog, body_name: str | None, named: bool, gravity, scene: dict):
+    """The scene's gravity: given (a named body then names the regolith analogue only, and its escape speed and radius
+    are not the scene's), or the body's nominal gravity with its range as the spread."""
+    if gravity is None and body_name is None:
+        raise InputError("give `body` (a catalogue name) or `gravity` (no probe to take a home body from)")
+    body = None if gravity is not None and not named else catalog.get("bodies", body_name)
+    if body is not None:
+        scene["labels"]["body"] = body.name
+    if gravity is None:
+        part = body_part(body)
+        scene["gravity"] = part.values["gravity"]
+        scene["spreads"] |= part.spreads
+        scene["escape_speed"] = part.values.get("escape_speed")
+        scene["body_radius"] = part.values.get("body_radius")
+        return body
+    scene["gravity"] = _si("gravity", gravity)
+    if body is not None:
+        scene["notes"].append(
+            f"gravity {scene['gravity']:.4g} m/s2 given: it replaces the gravity of {body.name} "
+            f"({body_part(body).values['gravity']:.4g} m/s2); the body names the regolith analogue only"
+        )
+    return body
+
+
+def _take_regolith(catalog: Catalog, name: str | None, body_name: str | None, given: dict, strength_known: bool,
+                   scene: dict) -> None:
+    """The scene's friction, bulk density and grain strength: given, or the catalogue regolith's (named, or the body's
+    analogue), with its bulk strength (unless given), grain size and layer thickness. With ``strength_known=False``
+    (inverting for it) the grain strength is neither needed nor taken."""
+    explicit = {key: given[key] for key in REGOLITH_VALUES}
+    scene |= dict.fromkeys(REGOLITH_VALUES)
+    if scene["d1"] is not None and scene["k"] is not None:  # the regolith does not enter
+        unused = [key for key, value in {**explicit, "regolith": name}.items() if value is not None]
+        if unused:
+            raise InputError(f"{', '.join(unused)} not used: with both d1 and k given, the regolith does not enter")
+        return
+    wanted = [key for key in REGOLITH_VALUES if strength_known or key != "grain_strength"]
+    for key in wanted:
+        if explicit[key] is not None:
+            scene[key] = _si(key, explicit[key])
+    if name is None and all(explicit[key] is not None for key in wanted):
+        return
+    entry_name = name or body_name
+    if entry_name is None:
+        raise InputError("give `regolith` (a catalogue name), or `friction`, `bulk_density` and `grain_strength`")
+    try:
+        entry = catalog.get("regolith", entry_name)
+    except UnknownNameError:
+        if name is not None:
+            raise
+        raise InputError(
+            f"body '{entry_name}' has no regolith analogue in the catalogue: give `regolith` "
+            f"(one of {', '.join(catalog.names('regolith'))}) or the three regolith values"
+        ) from None
+    part = regolith_part(entry)
+    scene["labels"]["regolith"] = entry.name
+    scene["notes"] += part.notes
+    if scene["bulk_strength"] is None and "bulk_strength" in part.values:
+        scene["bulk_strength"] = part.values["bulk_strength"]
+        scene["spreads"]["bulk_strength"] = part.spreads["bulk_strength"]
+    scene["grain_size"] = part.values.get("grain_size")
+    scene["layer_thickness"] = part.values.get("layer_thickness")
+    taken = [key for key in wanted if explicit[key] is None]
+    for key in taken:
+        scene[key] = part.values[key]
+        scene["spreads"][key] = part.spreads[key]
+    scene["notes"] += assumed_notes("regolith", entry.name, part, taken)

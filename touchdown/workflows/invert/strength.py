@@ -18,7 +18,8 @@ from ...kernels import scaling
 from ...physics.constants import ModelConstants
 from ...physics.drag import rigid_depth_drag
 from ..common.montecarlo import SHARED_CONSTANTS, constant_draws, draw, law_draws
-from ..common.scene import Scene, Spread
+from ..common.resolve import Spread
+from ..common.scene import Scene
 
 #: k is unresolved when its standard error exceeds this share of it (the interval would span zero at 2 sigma).
 UNRESOLVED_SHARE = 0.5

@@ -17,8 +17,9 @@ from ...physics.validation import require_finite
 from ..common.hops import hop_sequence, sampled_hops
 from ..common.montecarlo import check_draws, constant_draws, draw, law_draws, percentiles
 from ..common.oblique import HEAD_ON, Incidence, oblique_contact, require_friction
+from ..common.resolve import Spread
 from ..common.rows import evaluate_scenes
-from ..common.scene import Scene, Spread
+from ..common.scene import Scene
 from .result import _UNITS, CASE_LABELS, ROBUSTNESS, Prediction
 
 

@@ -24,10 +24,8 @@ from ...physics.rebound import MAX_DRAWN_RESTITUTION, NO_REBOUND, Restitution
 from ...physics.validation import check_representable
 from ..common.montecarlo import SHARED_CONSTANTS, check_draws, constant_draws, draw, law_draws
 from ..common.oblique import HEAD_ON, Incidence
-from ..common.scene import Spread, spread_of
+from ..common.resolve import GRAVITY_CASES, REGOLITH_VALUES, Spread, assumed_notes, body_part, probe_part, regolith_part
 from .grid import HOME
-
-GRAVITY_CASES = ("min", "nominal", "max")
 
 
 @dataclass(frozen=True)
@@ -147,42 +145,21 @@ class Grid:
         return group, values
 
 
-def _gravity(body, case: str) -> tuple[float, Spread | None, str | None]:
-    nominal = float(body.gravity.quantity.si.value)
-    low = None if body.gravity_min is None else float(body.gravity_min.si.value)
-    high = None if body.gravity_max is None else float(body.gravity_max.si.value)
-    if case == "nominal":
-        spread = Spread(low=low, high=high) if low is not None and high is not None else None
-        return nominal, spread, None
-    bound = low if case == "min" else high
-    if bound is None:
-        return nominal, None, f"body {body.name} has no gravity range: the {case} case uses the nominal gravity"
-    return bound, None, None
-
-
-def _si(value) -> float:
-    return float("nan") if value is None else float(value.si.value)
-
-
-def _group(body, case, gravity, gravity_spread, probe, regolith, values) -> Group:
-    spreads = {n: spread_of(getattr(regolith, n)) for n in ("friction", "bulk_density", "grain_strength")}
-    if gravity_spread is not None:
-        spreads["gravity"] = gravity_spread
+def _group(body, case, probe, regolith, values) -> Group:
+    """One group from its catalogue entries (:mod:`~..common.resolve`): NaN where the regolith has no value, inf where
+    the body's escape speed is not known."""
+    gravity, own = body_part(body, case), regolith_part(regolith)
+    spreads = {n: own.spreads[n] for n in REGOLITH_VALUES} | gravity.spreads
+    nan = math.nan
     return Group(
         body=body.name,
         gravity_case=case,
         probe=probe.name,
         regolith=regolith.name,
-        mass=_si(probe.mass.quantity),
-        diameter=_si(probe.contact_diameter.quantity),
-        gravity=gravity,
-        friction=_si(regolith.friction.quantity),
-        bulk_density=_si(regolith.bulk_density.quantity),
-        grain_strength=_si(regolith.grain_strength.quantity),
-        bulk_strength=_si(None if regolith.bulk_strength is None else regolith.bulk_strength.quantity),
-        escape_speed=math.inf if body.escape_speed is None else _si(body.escape_speed),
-        grain_size=_si(regolith.grain_size_min),
-        layer_thickness=_si(regolith.layer_thickness),
+        **{n: probe_part(probe).values[n] for n in ("mass", "diameter")},
+        gravity=gravity.values["gravity"],
+        **{n: own.values.get(n, nan) for n in (*REGOLITH_VALUES, "bulk_strength", "grain_size", "layer_thickness")},
+        escape_speed=gravity.values.get("escape_speed", math.inf),
         values=values,
         spreads=spreads,
     )
@@ -217,10 +194,11 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
         else:
             regoliths = [catalog.get("regolith", name) for name in study.regoliths]
         if study.variable == "contact_speed" and study.speeds is None:
-            if probe.contact_speed is None or not np.isfinite(probe.contact_speed.quantity.value):
+            nominal = probe_part(probe).values.get("contact_speed")
+            if nominal is None:
                 notes.append(f"{probe.name} skipped: it has no nominal contact speed (give speeds)")
                 continue
-            values = np.array([float(probe.contact_speed.quantity.si.value)])
+            values = np.array([nominal])
         else:
             values = study.speeds if study.drop_heights is None else study.drop_heights
         usable.append((body, probe, regoliths, values))
@@ -229,17 +207,16 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
     for body_name in bodies:
         for case in study.gravity_cases:
             for body, probe, regoliths, values in (entry for entry in usable if entry[0].name == body_name):
-                gravity, gravity_spread, note = _gravity(body, case)
-                if note and note not in notes:
-                    notes.append(note)
+                notes += [note for note in body_part(body, case).notes if note not in notes]
                 for regolith in regoliths:
-                    caveats = [f"probe {probe.name}: {n} is a placeholder" for n in probe.placeholders]
-                    caveats += [f"regolith {regolith.name}: {n} is an assumption" for n in regolith.assumed_inputs]
+                    own = regolith_part(regolith)
+                    caveats = [*probe_part(probe).notes, *own.notes]
+                    caveats += assumed_notes("regolith", regolith.name, own, REGOLITH_VALUES)
                     replaced = (catalog.replaced_note(kind, entry.name) for kind, entry in
                                 (("bodies", body), ("probes", probe), ("regolith", regolith)))
                     caveats += [note for note in replaced if note]
                     notes += [c for c in caveats if c not in notes]
-                    groups.append(_group(body, case, gravity, gravity_spread, probe, regolith, values))
+                    groups.append(_group(body, case, probe, regolith, values))
     if not groups:
         raise InputError("the trade grid is empty: " + ("; ".join(notes) if notes else "nothing to combine"))
     if study.drop_heights is not None:  # the contact speeds the heights give must be representable too
@@ -261,7 +238,7 @@ GROUP_FIELDS = (
     "grain_size",
     "layer_thickness",
 )
-DRAWN = ("friction", "bulk_density", "grain_strength", "gravity")
+DRAWN = (*REGOLITH_VALUES, "gravity")
 #: The model's constants every group draws (then the law's own with a spread: :func:`~..common.montecarlo.law_draws`).
 CONSTANTS = SHARED_CONSTANTS
 
