@@ -80,6 +80,40 @@ def law_draws(rng: np.random.Generator, law, size: int) -> dict[str, np.ndarray]
     }
 
 
+def scene_draws(rng: np.random.Generator, nominal, spreads, model, size: int, *, inputs,
+                constants=SHARED_CONSTANTS) -> dict[str, np.ndarray]:
+    """The one Monte Carlo recipe of every job: ``size`` draws of the scene's ``inputs`` (each about its ``nominal``
+    value within its spread, :func:`draw`, in the order given), then of the model's ``constants``
+    (:func:`constant_draws`), then of the drag law's own constants that have a spread (:func:`law_draws`).
+
+    predict, the strength inversion and trade all draw in this order from one seeded generator, so a law with no spread
+    leaves every other draw as it was, and a job that needs more (a restitution, the law's scatter) draws it after.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The seeded generator (each job seeds its own).
+    nominal, spreads : mapping
+        Each input's nominal value (SI) and its :class:`~.resolve.Spread` (an input without one is repeated).
+    model : ModelConstants
+        Whose constants and law are drawn.
+    size : int
+        Draws of each.
+    inputs : sequence of str
+        The scene inputs to draw, in order.
+    constants : sequence of str
+        The model's constants to draw, in order (default :data:`SHARED_CONSTANTS`).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Each name's draws, inputs first, then the constants, then the law's.
+    """
+    out = {name: draw(rng, nominal[name], spreads.get(name), size) for name in inputs}
+    out |= constant_draws(rng, model, size, constants)
+    return out | law_draws(rng, model.law, size)
+
+
 def percentiles(samples: np.ndarray, levels=(5, 50, 95)) -> dict[str, float]:
     """{'p5': ..., 'p50': ..., 'p95': ...} of the finite samples."""
     finite = samples[np.isfinite(samples)]

@@ -17,7 +17,7 @@ from ...exceptions import InputError
 from ...kernels import scaling
 from ...physics.constants import ModelConstants
 from ...physics.drag import rigid_depth_drag
-from ..common.montecarlo import SHARED_CONSTANTS, constant_draws, draw, law_draws
+from ..common.montecarlo import SHARED_CONSTANTS, draw, scene_draws
 from ..common.resolve import Spread
 from ..common.scene import Scene
 
@@ -70,12 +70,13 @@ def shared_draws(rng: np.random.Generator, scene: Scene, model: ModelConstants, 
     R (within their sigmas). The gravity exponent is drawn last when it has a spread, and last of all the law's own
     scatter at a real bed (``depth_drag_scatter``, a factor e^delta on k_s with delta ~ N(0, sigma), sigma itself drawn
     within its error). Returns (k_s, C, alpha, R)."""
-    friction = draw(rng, scene.friction, scene.spreads.get("friction"), samples)
-    bulk_density = draw(rng, scene.bulk_density, scene.spreads.get("bulk_density"), samples)
-    gravity = draw(rng, scene.gravity, scene.spreads.get("gravity"), samples)
-    coefficient, exponent, plateau = constant_draws(rng, model, samples, SHARED_CONSTANTS[:3]).values()
+    shared = SHARED_CONSTANTS[:3]
+    drawn = scene_draws(rng, scene.values(), scene.spreads, model, samples,
+                        inputs=("friction", "bulk_density", "gravity"), constants=shared)
+    friction, bulk_density, gravity = (drawn.pop(name) for name in ("friction", "bulk_density", "gravity"))
+    coefficient, exponent, plateau = (drawn.pop(name) for name in shared)
+    law = drawn  # a spread of the gravity scaling widens the strength (drawn last)
     rho_p = float(scaling.equivalent_density(scene.mass, scene.diameter))
-    law = law_draws(rng, model.law, samples)  # a spread of the gravity scaling widens the strength (drawn last)
     ks = rigid_depth_drag(model, friction, bulk_density, rho_p, scene.mass, gravity, scene.diameter,
                           scene.contact_speed, **law)
     scatter = model.depth_drag_scatter

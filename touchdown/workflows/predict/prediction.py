@@ -15,9 +15,9 @@ from ...physics.constants import ModelConstants
 from ...physics.rebound import MAX_DRAWN_RESTITUTION, NO_REBOUND, Restitution
 from ...physics.validation import require_finite
 from ..common.hops import hop_sequence, sampled_hops
-from ..common.montecarlo import check_draws, constant_draws, draw, law_draws, percentiles
+from ..common.montecarlo import check_draws, draw, percentiles, scene_draws
 from ..common.oblique import HEAD_ON, Incidence, oblique_contact, require_friction
-from ..common.resolve import Spread
+from ..common.resolve import REGOLITH_VALUES, Spread
 from ..common.rows import evaluate_scenes
 from ..common.scene import Scene
 from .result import _UNITS, CASE_LABELS, ROBUSTNESS, Prediction
@@ -232,15 +232,10 @@ def predict(
 def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | None, restitution=None):
     """Percentiles of the drawn scenes (and, with a ``restitution``, of their rebounds: e_n drawn last)."""
     rng = np.random.default_rng(seed)
-    spreads = scene.spreads
-    draws = {"gravity": draw(rng, scene.gravity, spreads.get("gravity"), samples)}
-    constants = constant_draws(rng, model, samples)
-    if scene.friction is not None:
-        draws |= {
-            name: draw(rng, getattr(scene, name), spreads.get(name), samples)
-            for name in ("friction", "bulk_density", "grain_strength")
-        }
-    constants |= law_draws(rng, model.law, samples)  # last, so a law without a spread draws what it always drew
+    inputs = (*(REGOLITH_VALUES if scene.friction is not None else ()), "gravity")
+    drawn = scene_draws(rng, scene.values(), scene.spreads, model, samples, inputs=inputs)
+    draws = {name: drawn.pop(name) for name in inputs}
+    constants = drawn
     rows = _evaluate(scene, model, constants=constants, energy=False, flags=False, **draws)
     table = {name: {level: value * _UNITS[name] for level, value in percentiles(np.asarray(rows[name])).items()}
              for name in ("z_max", "t_stop", "peak_deceleration", "d1", "k")}

@@ -22,7 +22,7 @@ from ...exceptions import InputError
 from ...physics.constants import ModelConstants
 from ...physics.rebound import MAX_DRAWN_RESTITUTION, NO_REBOUND, Restitution
 from ...physics.validation import check_representable
-from ..common.montecarlo import SHARED_CONSTANTS, check_draws, constant_draws, draw, law_draws
+from ..common.montecarlo import SHARED_CONSTANTS, check_draws, draw, scene_draws
 from ..common.oblique import HEAD_ON, Incidence
 from ..common.resolve import GRAVITY_CASES, REGOLITH_VALUES, Spread, assumed_notes, body_part, probe_part, regolith_part
 from .grid import HOME
@@ -265,11 +265,9 @@ def group_draws(grid: Grid, model: ModelConstants, groups) -> dict[str, np.ndarr
     for row, i in enumerate(groups):
         group = grid.groups[int(i)]
         rng = np.random.default_rng([grid.study.seed, group_key(group)])
-        for name in DRAWN:
-            out[name][row] = draw(rng, getattr(group, name), group.spreads.get(name), samples)
-        for name, values in constant_draws(rng, model, samples, CONSTANTS).items():
-            out[name][row] = values
-        for name, values in law_draws(rng, model.law, samples).items():  # last: the earlier draws stay as they were
+        nominal = {name: getattr(group, name) for name in DRAWN}
+        for name, values in scene_draws(rng, nominal, group.spreads, model, samples, inputs=DRAWN,
+                                        constants=CONSTANTS).items():
             out[name][row] = values
         if rebound:  # and e_n after everything else
             out["restitution"][row] = np.clip(draw(rng, grid.study.restitution.value, rebound, samples, positive=False),
