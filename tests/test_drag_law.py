@@ -25,6 +25,8 @@ from touchdown.workflows.invert.strength import invert_strength
 
 #: The toy law's factors: d1 doubled, k_s halved (with a 20 % spread).
 D1_FACTOR, KS_FACTOR = 2.0, Constant(0.5, 0.1, "a toy")
+#: Least widening of k's 5-95 % ratio the toy law's spread must give (its expected ~1.2x less the sampling noise).
+WIDENING = 1.1
 
 
 @dataclass(frozen=True)
@@ -81,12 +83,14 @@ def test_a_new_law_reaches_predict_through_the_model_alone(models):
 
 def test_the_monte_carlo_draws_a_new_laws_constants(models):
     seed, toy, fixed = models
-    spread = _quiet(touchdown.predict, probe="mascot", model=toy, samples=400, seed=2).percentiles["k"]
-    narrow = _quiet(touchdown.predict, probe="mascot", model=fixed, samples=400, seed=2).percentiles["k"]
+    spread = _quiet(touchdown.predict, probe="mascot", model=toy, samples=4000, seed=2).percentiles["k"]
+    narrow = _quiet(touchdown.predict, probe="mascot", model=fixed, samples=4000, seed=2).percentiles["k"]
     # without a spread nothing more is drawn, so the other draws (and the median) match to the last bit
-    lithostatic = _quiet(touchdown.predict, probe="mascot", model=seed, samples=400, seed=2).percentiles["k"]
+    lithostatic = _quiet(touchdown.predict, probe="mascot", model=seed, samples=4000, seed=2).percentiles["k"]
     assert narrow["p50"].value == pytest.approx(KS_FACTOR.value * lithostatic["p50"].value, rel=1e-12)
-    assert spread["p95"] / spread["p5"] > 1.3 * narrow["p95"] / narrow["p5"]
+    # The toy's 20 % sigma (ln-sd ~0.2) adds in quadrature to the scene's own spread of k (a 5-95 % ratio of ~3, ln-sd
+    # ~0.33), widening that ratio about 1.2x (1.21-1.24 over seeds 0-3 at 4000 draws); 1.1 leaves the sampling noise.
+    assert spread["p95"] / spread["p5"] > WIDENING * narrow["p95"] / narrow["p5"]
 
 
 def test_trade_and_batch_take_a_new_law(models, tmp_path):

@@ -39,8 +39,7 @@ def rebound_validation(catalog: Catalog, model: ModelConstants) -> pd.DataFrame:
             restitution = choose_restitution(None if option == "none" else option)
             base = {"case": case, "option": option, "restitution": restitution.value}
             if not restitution.rebounds:
-                names = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength")
-                row = evaluate_scenes(model, energy=False, flags=False, **{n: getattr(scene, n) for n in names})
+                row = evaluate_scenes(model, scene.values(), energy=False, flags=False)
                 rows.append(base | {"first_exit_speed": 0.0, "first_hop_time": math.nan, "contacts": 1,
                                     "settle_time": float(row["t_stop"]), "escapes": False})
                 continue

@@ -177,10 +177,7 @@ def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution) 
 
 def _contacts(scene: Scene, model: ModelConstants, speeds: np.ndarray) -> dict[str, np.ndarray]:
     """z_max, t_stop and whether it stops, of the scene's contact at each speed (the one row evaluation)."""
-    names = ("mass", "diameter", "gravity", "friction", "bulk_density", "grain_strength", "bulk_strength", "d1", "k")
-    return evaluate_scenes(
-        model, contact_speed=speeds, energy=False, flags=False, **{name: getattr(scene, name) for name in names}
-    )
+    return evaluate_scenes(model, scene.values() | {"contact_speed": speeds}, energy=False, flags=False)
 
 
 def sampled_hops(scene: Scene, model: ModelConstants, restitution_draws: np.ndarray, draws: dict,
@@ -229,9 +226,8 @@ def hops_of_rows(model: ModelConstants, restitution, fields: dict, escape_speed,
         speeds = speed0[live, None] * e[live, None] ** steps
         inputs = {name: np.asarray(v, float)[live, None] for name, v in fields.items() if name != "contact_speed"}
         row = evaluate_scenes(
-            model, contact_speed=speeds, energy=False, flags=False,
+            model, inputs | {"contact_speed": speeds}, energy=False, flags=False,
             constants={name: np.asarray(v, float)[live, None] for name, v in (constants or {}).items()},
-            **inputs,
         )
         g = gravity[live, None]
         leaving = e[live, None] * speeds

@@ -44,28 +44,25 @@ def _nan_if_none(value, shape):
     return np.full(shape, np.nan) if value is None else np.broadcast_to(np.asarray(value, float), shape)
 
 
+#: The scene's values a row evaluation reads, by field name (SI): the probe, gravity and speed (required), the regolith
+#: (or the d1 and k overrides), its bulk strength, smallest grain and layer (for the flags).
+ROW_FIELDS = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength",
+              "bulk_strength", "d1", "k", "grain_size", "layer_thickness")
+_REQUIRED = ROW_FIELDS[:4]
+
+
 def evaluate_scenes(
     model: ModelConstants,
+    scene,
     *,
-    mass,
-    diameter,
-    gravity,
-    contact_speed,
-    friction=None,
-    bulk_density=None,
-    grain_strength=None,
-    bulk_strength=None,
-    d1=None,
-    k=None,
-    grain_size=None,
-    layer_thickness=None,
     constants: dict | None = None,
     stopping_time: bool = True,
     energy: bool = True,
     flags: bool = True,
     cases: bool = False,
 ) -> dict[str, np.ndarray]:
-    """Evaluate scenes (SI arrays, broadcast together; a regolith value or a d1/k override may be None).
+    """Evaluate scenes: ``scene`` maps field names of :data:`ROW_FIELDS` to SI values or arrays (broadcast together),
+    as :meth:`~.scene.Scene.values` gives them; a value that is absent or None is not given.
 
     The drag parameters come from the regolith (friction, bulk density, grain strength) unless both ``d1`` and
     ``k`` are given; either overrides its own. ``constants`` replaces model constants by name (Monte Carlo draws);
@@ -81,8 +78,16 @@ def evaluate_scenes(
     :data:`~touchdown.physics.laws.MODEL_CASES` (``z_max_n0``, ...; NaN in a case where the scene lacks what its law
     needs, the bulk-strength case without p_b; a case is the scene itself when the model is), their
     largest ratio ``model_spread`` and ``model_robustness`` (0 robust, 1 sensitive, 2 limited; see
-    :data:`ROBUST_RTOL`).
+    :data:`ROBUST_RTOL`). A name outside :data:`ROW_FIELDS`, or a missing probe, gravity or speed, is an
+    :class:`InputError`.
     """
+    unknown = sorted(set(scene) - set(ROW_FIELDS))
+    missing = [name for name in _REQUIRED if scene.get(name) is None]
+    if unknown or missing:
+        raise InputError("a row evaluation needs " + ", ".join(_REQUIRED) + f" (missing: {', '.join(missing) or 'none'}"
+                         f"; not scene fields: {', '.join(unknown) or 'none'})")
+    mass, diameter, gravity, contact_speed, friction, bulk_density, grain_strength, bulk_strength, d1, k, grain_size, \
+        layer_thickness = (scene.get(name) for name in ROW_FIELDS)
     d1_given, k_given = d1, k
     shape = np.broadcast_shapes(*(np.shape(a) for a in (mass, diameter, gravity, contact_speed)))
     mass, diameter, gravity, contact_speed = (
@@ -100,7 +105,7 @@ def evaluate_scenes(
             raise InputError("give the regolith (`friction`, `bulk_density`, `grain_strength`) or both `d1` and `k`")
         d1s = ks = ratio = pi_prime = np.full(shape, np.nan)
         d1, k = np.broadcast_to(np.asarray(d1, float), shape), np.broadcast_to(np.asarray(k, float), shape)
-    scene = {"mass": mass, "diameter": diameter, "gravity": gravity, "contact_speed": contact_speed}
+    scene = {"mass": mass, "diameter": diameter, "gravity": gravity, "contact_speed": contact_speed}  # broadcast
     if bulk_strength is not None:
         scene["bulk_strength"] = np.broadcast_to(np.asarray(bulk_strength, float), shape)
     terms = model.law.terms(scene)

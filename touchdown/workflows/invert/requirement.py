@@ -167,14 +167,7 @@ def requirement(
         )
     sensor = replace(sensor, pre_contact=sensor.free_fall)
     terms = model.law.terms(scene.values())
-    names = ("mass", "diameter", "gravity", "contact_speed", "friction", "bulk_density", "grain_strength", "d1", "k")
-    row = evaluate_scenes(
-        model,
-        **{name: getattr(scene, name) for name in names},
-        bulk_strength=scene.bulk_strength,
-        energy=False,
-        flags=False,
-    )
+    row = evaluate_scenes(model, scene.values(), energy=False, flags=False)
     t_stop = float(row["t_stop"])
     if not np.isfinite(t_stop):
         raise InputError("the scene never stops (k = 0): no record to resolve")

@@ -212,18 +212,11 @@ def predict_scenarios(
     if ok.any():
         v = {name: a[ok] for name, a in values.items()}
         regolith = {} if given_drag else {name: v[name] for name in ("friction", "bulk_density", "grain_strength")}
-        row = evaluate_scenes(
-            model,
-            mass=v["mass"],
-            diameter=v.get("diameter", np.full(int(ok.sum()), np.nan)),
-            gravity=v["gravity"],
-            contact_speed=v["speed"],
-            d1=v.get("d1") if given_drag else None,
-            k=v.get("k") if given_drag else None,
-            bulk_strength=v.get("bulk_strength"),
-            energy=False,
-            **regolith,
-        )
+        scene = {"mass": v["mass"], "diameter": v.get("diameter", np.full(int(ok.sum()), np.nan)),
+                 "gravity": v["gravity"], "contact_speed": v["speed"], "bulk_strength": v.get("bulk_strength")}
+        if given_drag:
+            scene |= {"d1": v.get("d1"), "k": v.get("k")}
+        row = evaluate_scenes(model, scene | regolith, energy=False)
         for column, key in OUTPUTS.items():
             out[column][ok] = np.where(np.isfinite(row[key]), row[key], np.nan)
         regime[ok] = "given d1 and k" if given_drag else np.where(row["fracture"], "fracture", "rigid")

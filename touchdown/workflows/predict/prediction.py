@@ -28,23 +28,7 @@ def _evaluate(
 ) -> dict[str, np.ndarray]:
     """:func:`~touchdown.workflows.common.rows.evaluate_scenes` of the scene; ``draws`` replace its gravity or
     regolith values, and ``constants`` the model constants, with arrays of Monte Carlo draws."""
-    names = ("gravity", "friction", "bulk_density", "grain_strength", "bulk_strength")
-    values = {name: getattr(scene, name) for name in names}
-    return evaluate_scenes(
-        model,
-        mass=scene.mass,
-        diameter=scene.diameter,
-        contact_speed=scene.contact_speed,
-        d1=scene.d1,
-        k=scene.k,
-        grain_size=scene.grain_size,
-        layer_thickness=scene.layer_thickness,
-        constants=constants,
-        energy=energy,
-        flags=flags,
-        cases=cases,
-        **(values | draws),
-    )
+    return evaluate_scenes(model, scene.values() | draws, constants=constants, energy=energy, flags=flags, cases=cases)
 
 
 #: The flags that say the scene leaves the law's calibrated domain (kept on the prediction for ``--fidelity auto``).

@@ -23,6 +23,7 @@ from scipy.optimize import brentq
 from ...exceptions import ConvergenceError, InputError
 from ...kernels.ballistic import hop_time, leaves_crater
 from ...physics.constants import ModelConstants
+from ..common.resolve import REGOLITH_VALUES
 from ..common.rows import evaluate_scenes
 from .study import DRAWN, Grid, contact_speed, drawn_constants, group_draws
 
@@ -116,21 +117,9 @@ def _metrics(study, model: ModelConstants, group, sample, constants, level):
             part = slice(start, start + block)
             speed = contact_speed(study.variable, values[part, None], sample["gravity"], study.separation_speed)
             speed, gravity = study.incidence.normal(speed, sample["gravity"])  # the law's part of an oblique contact
-            result = evaluate_scenes(
-                model,
-                mass=group.mass,
-                diameter=group.diameter,
-                gravity=gravity,
-                contact_speed=speed,
-                friction=sample["friction"],
-                bulk_density=sample["bulk_density"],
-                grain_strength=sample["grain_strength"],
-                bulk_strength=group.bulk_strength,
-                constants=constants,
-                stopping_time=False,
-                energy=False,
-                flags=False,
-            )
+            scene = {"mass": group.mass, "diameter": group.diameter, "gravity": gravity, "contact_speed": speed,
+                     "bulk_strength": group.bulk_strength} | {name: sample[name] for name in REGOLITH_VALUES}
+            result = evaluate_scenes(model, scene, constants=constants, stopping_time=False, energy=False, flags=False)
             for name, quantity in _QUANTITY.items():
                 out[name][part] = np.percentile(result[quantity], level, axis=1)
             if rebound is not None:  # the first hop, and the first exit over the escape speed (docs/model.md)

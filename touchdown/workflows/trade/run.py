@@ -21,6 +21,7 @@ from ...physics.constants import ModelConstants
 from ...physics.laws import own_fields
 from ...physics.quantities import STANDARD_GRAVITY
 from ..common.hops import CONTACT_BLOCK, hops_of_rows
+from ..common.resolve import REGOLITH_VALUES
 from ..common.rows import evaluate_scenes
 from .envelope import design_envelope, scan_size
 from .result import FLAGS, PERCENTILE_LEVELS, SAMPLED, SAMPLED_REBOUND, UNITS, TradeResult, header
@@ -61,14 +62,8 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
     normal_speed, normal_gravity = study.incidence.normal(speed, c["gravity"])  # the law's part of an oblique contact
     scene = {name: c[name] for name in ("mass", "diameter", "friction", "bulk_density", "grain_strength",
                                         "bulk_strength")} | {"gravity": normal_gravity}
-    out = evaluate_scenes(
-        model,
-        contact_speed=normal_speed,
-        grain_size=c["grain_size"],
-        layer_thickness=c["layer_thickness"],
-        cases=True,
-        **scene,
-    )
+    scene |= {"contact_speed": normal_speed, "grain_size": c["grain_size"], "layer_thickness": c["layer_thickness"]}
+    out = evaluate_scenes(model, scene, cases=True)
     out["contact_speed"] = speed
     out["peak_deceleration_g0"] = out["peak_deceleration"] / STANDARD_GRAVITY
     out["peak_force"] = c["mass"] * out["peak_deceleration"]
@@ -76,20 +71,10 @@ def evaluate_rows(columns: dict[str, np.ndarray], model: ModelConstants, study: 
         rows, samples = draws["gravity"].shape
         sampled_speed = contact_speed(study.variable, c["value"][:, None], draws["gravity"], study.separation_speed)
         sampled_speed, sampled_gravity = study.incidence.normal(sampled_speed, draws["gravity"])
-        sampled = evaluate_scenes(
-            model,
-            mass=c["mass"][:, None],
-            diameter=c["diameter"][:, None],
-            gravity=sampled_gravity,
-            contact_speed=np.broadcast_to(sampled_speed, (rows, samples)),
-            friction=draws["friction"],
-            bulk_density=draws["bulk_density"],
-            grain_strength=draws["grain_strength"],
-            bulk_strength=c["bulk_strength"][:, None],
-            constants=drawn_constants(draws),
-            energy=False,
-            flags=False,
-        )
+        sampled_scene = {name: c[name][:, None] for name in ("mass", "diameter", "bulk_strength")}
+        sampled_scene |= {name: draws[name] for name in REGOLITH_VALUES}
+        sampled_scene |= {"gravity": sampled_gravity, "contact_speed": np.broadcast_to(sampled_speed, (rows, samples))}
+        sampled = evaluate_scenes(model, sampled_scene, constants=drawn_constants(draws), energy=False, flags=False)
         for name in SAMPLED:
             levels = np.percentile(sampled[name], PERCENTILE_LEVELS, axis=1)
             for level, row in zip(PERCENTILE_LEVELS, levels, strict=True):
