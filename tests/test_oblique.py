@@ -225,3 +225,49 @@ def test_a_trade_refuses_bad_angles_and_an_oblique_tier_by_name(options, message
 
     with pytest.raises(InputError, match=message):
         touchdown.trade("mascot", "ryugu", "ryugu", speed="0.1 m/s", **options)
+
+
+# --- Monte Carlo of the part along the surface (issue 24: the distance and escape with their uncertainty) ----------
+
+def test_the_monte_carlo_follows_each_draw_along_the_surface(mascot):
+    """Each draw's own sequence: reproducible with its seed, the distance's percentiles ordered, every share a
+    probability, and the head-on contact has none of it."""
+    scene, model = mascot
+    bounce, oblique = choose_restitution("0.3 +- 0.05"), Incidence(math.radians(40.0), math.radians(15.0))
+    first = _quiet(scene, model, samples=200, seed=3, restitution=bounce, incidence=oblique).contact.percentiles
+    again = _quiet(scene, model, samples=200, seed=3, restitution=bounce, incidence=oblique).contact.percentiles
+    assert first == again and first["draws"] == 200
+    d = first["distance"]
+    assert 0 < d["p5"] <= d["p50"] <= d["p95"] < math.inf
+    assert all(0.0 <= first[f"{name}_probability"] <= 1.0 for name in ("ricochet", "roll_out", "escape"))
+    assert _quiet(scene, model, samples=50, seed=3, restitution=bounce).contact is None
+
+
+def test_without_a_rebound_no_draw_leaves_its_first_crater(mascot):
+    scene, model = mascot
+    along = _quiet(scene, model, samples=100, seed=1, incidence=Incidence(math.radians(30.0), 0.0)).contact.percentiles
+    assert along["distance"] == {"p5": 0.0, "p50": 0.0, "p95": 0.0} and along["escape_probability"] == 0.0
+
+
+def test_the_whole_speed_escapes_at_least_as_often_as_the_normal_exit(mascot):
+    """The exit's whole speed is never below its normal part, so the escape probability along the surface bounds the
+    rebound's (normal-only) one from above; the distance is of the draws that stay (NaN when none does)."""
+    scene, model = mascot
+    fast = replace(scene, contact_speed=0.5, escape_speed=0.3)
+    result = _quiet(fast, model, samples=300, seed=2, restitution=choose_restitution("0.6 +- 0.2"),
+                    incidence=Incidence(math.radians(50.0), 0.0))
+    along, normal = result.contact.percentiles, result.rebound_percentiles["escape_probability"]
+    assert along["escape_probability"] >= normal and along["escape_probability"] > 0
+    stays = along["escape_probability"] < 1.0
+    assert math.isfinite(along["distance"]["p50"]) == stays
+
+
+def test_the_monte_carlo_follows_at_most_its_limit_of_draws(mascot, monkeypatch):
+    import touchdown.workflows.common.oblique as oblique_module
+
+    scene, model = mascot
+    monkeypatch.setattr(oblique_module, "SAMPLED_CONTACTS", 40)
+    along = _quiet(scene, model, samples=100, seed=1, incidence=Incidence(math.radians(30.0), 0.0)).contact.percentiles
+    assert along["draws"] == 40
+    report = _quiet(scene, model, samples=100, seed=1, incidence=Incidence(math.radians(30.0), 0.0)).report()
+    assert "along, 5-50-95 %" in report and "40 draws" in report

@@ -116,14 +116,14 @@ def choose_restitution(option: str | float | Restitution | None) -> Restitution:
     return Restitution(value, error if np.isfinite(error) else 0.0, f"{row['case']}: {row['source']}")
 
 
-def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution) -> Hops:
+def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution, constants: dict | None = None) -> Hops:
     """The contacts of ``scene`` under ``model`` and ``restitution`` (its nominal e_n), from the first to rest.
 
     Each contact at speed v is the law's penetration at v (its own d1 and k); the probe leaves the surface at e_n v
     if that lifts it out of its crater (:func:`~touchdown.kernels.ballistic.leaves_crater`), flies 2 e_n v / g and
     lands at e_n v. The sequence ends in the first crater it cannot leave, or at an exit at or above the body's
-    escape speed. :class:`InputError` at zero gravity with a rebound (it never returns); :class:`ConvergenceError`
-    beyond :data:`MAX_CONTACTS` contacts."""
+    escape speed. ``constants`` replaces model constants by name (one Monte Carlo draw's). :class:`InputError` at
+    zero gravity with a rebound (it never returns); :class:`ConvergenceError` beyond :data:`MAX_CONTACTS` contacts."""
     e, g = restitution.value, scene.gravity
     if e > 0 and g == 0:
         raise InputError("`restitution` at zero gravity: a rebound never returns (give a gravity > 0)")
@@ -131,7 +131,7 @@ def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution) 
     start = 0
     while True:
         block = scene.contact_speed * e ** np.arange(start, start + CONTACT_BLOCK, dtype=float)
-        row = _contacts(scene, model, block)
+        row = _contacts(scene, model, block, constants)
         z, t = row["z_max"], row["t_stop"]
         out = ~leaves_crater(e * block, g, np.where(row["stops"], z, np.inf))
         escape = np.zeros(block.size, bool)
@@ -175,9 +175,10 @@ def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution) 
                 tuple(notes), d1s, ks)
 
 
-def _contacts(scene: Scene, model: ModelConstants, speeds: np.ndarray) -> dict[str, np.ndarray]:
+def _contacts(scene: Scene, model: ModelConstants, speeds: np.ndarray, constants=None) -> dict[str, np.ndarray]:
     """z_max, t_stop and whether it stops, of the scene's contact at each speed (the one row evaluation)."""
-    return evaluate_scenes(model, scene.values() | {"contact_speed": speeds}, energy=False, flags=False)
+    return evaluate_scenes(model, scene.values() | {"contact_speed": speeds}, constants=constants, energy=False,
+                           flags=False)
 
 
 def sampled_hops(scene: Scene, model: ModelConstants, restitution_draws: np.ndarray, draws: dict,

@@ -12,6 +12,9 @@ import numpy as np
 
 from ...exceptions import InputError
 from ...kernels.oblique import lift_number, normal_impulse, rolls_out, slope_flight, tangential_exit
+from ...physics.rebound import Restitution
+from .hops import hop_sequence
+from .montecarlo import percentiles
 from .resolve import Spread
 from .scene import Scene
 
@@ -110,6 +113,9 @@ class ObliqueContact:
     escapes_along: bool  #: an exit's whole speed (normal and tangential) reaches the escape speed
     ends: str  #: how the sequence ends along the surface, in words
     notes: tuple[str, ...] = ()  #: the thin evidence behind each part
+    #: Monte Carlo of the part along the surface (:func:`sampled_contacts`): the distance's p5/p50/p95 [m] (of the draws
+    #: that stay) and the probabilities of a ricochet bound >= 1 at the first contact, a roll-out and an escape on the whole speed
+    percentiles: dict | None = None
 
     @property
     def distance(self) -> float:
@@ -136,6 +142,11 @@ class ObliqueContact:
         if self.hop_distances.size:
             lines.append(f"  distance           {self.distance:.4g} m along the slope over {self.hop_distances.size} hop(s)")
         lines.append(f"  ends               {self.ends}")
+        if self.percentiles is not None:
+            p, d = self.percentiles, self.percentiles["distance"]
+            lines.append(f"  along, 5-50-95 %   distance {d['p5']:.3g} / {d['p50']:.3g} / {d['p95']:.3g} m (staying draws); "
+                         f"ricochet possible {p['ricochet_probability']:.0%}, rolls out {p['roll_out_probability']:.0%}, "
+                         f"escapes {p['escape_probability']:.0%} (whole speed; {p['draws']} draws)")
         return lines
 
     def to_dict(self) -> dict:
@@ -155,6 +166,7 @@ class ObliqueContact:
             "escapes_along": self.escapes_along,
             "distance": q(self.distance, "m"),
             "ends": self.ends,
+            **({"percentiles": self.percentiles} if self.percentiles is not None else {}),
             "contacts": [
                 {"tangential_speed_in": q(self.tangential_speeds[i], "m / s"),
                  "tangential_speed_out": q(self.tangential_exits[i], "m / s"),
@@ -232,3 +244,43 @@ def oblique_contact(scene: Scene, incidence: Incidence, normal_speeds, depths, c
     return ObliqueContact(incidence, scene.contact_speed, scene.gravity, g_n, g_t, mu_c, v_in[keep], w_in[keep],
                           v_out[keep], w_out[keep], rolling[keep], lifts, distances[: n if escapes_at is None else escapes_at],
                           climbs, escapes_at is not None, ends, tuple(notes))
+
+
+#: Most Monte Carlo draws whose part along the surface is followed contact by contact (each is a loop over its own
+#: sequence): the first this many of predict's draws, enough for the 5-95 % of the distance to a few per cent.
+SAMPLED_CONTACTS = 2000
+
+
+def sampled_contacts(asked: Scene, incidence: Incidence, model, draws: dict, constants: dict, rows: dict,
+                     restitution_draws=None, limit: int | None = None) -> dict:
+    """Monte Carlo of the part along the surface: for each of the first ``limit`` draws of predict's Monte Carlo
+    (``draws`` of the normal scene's gravity and regolith, ``constants`` of the model's, ``rows`` their first contact
+    and, with a rebound, ``restitution_draws`` of e_n), that draw's own normal sequence
+    (:func:`~.hops.hop_sequence`) and its :func:`oblique_contact`.
+
+    ``limit`` defaults to :data:`SAMPLED_CONTACTS`. Returns the distance's p5, p50 and p95 [m] over the draws that stay on the body (NaN if none does), the shares of
+    draws whose first contact may ricochet (lift bound >= 1), that roll out of their last crater, and that escape on
+    their whole speed (normal and along the surface; the rebound's own escape probability counts the normal exit
+    only), and the number of draws followed. ``asked`` is the scene asked for (before
+    :meth:`Incidence.normal_scene`), whose gravity each draw scales.
+    """
+
+    n = min(SAMPLED_CONTACTS if limit is None else limit, int(np.size(rows["z_max"])))
+    normal = incidence.normal_scene(asked)
+    tilt = math.cos(incidence.slope)
+    distances, ricochets, rolls, escapes = np.empty(n), np.zeros(n, bool), np.zeros(n, bool), np.zeros(n, bool)
+    for i in range(n):
+        drawn = {name: float(np.asarray(values)[i]) for name, values in draws.items()}
+        own = {name: np.asarray(values)[i] for name, values in constants.items()}
+        mine = replace(asked, **drawn | {"gravity": drawn.get("gravity", normal.gravity) / tilt})
+        if restitution_draws is not None and restitution_draws[i] > 0:
+            hops = hop_sequence(replace(normal, **drawn), model, Restitution(float(restitution_draws[i])), own)
+            sequence = (hops.contact_speeds, hops.depths, hops.contact_times, hops.exit_speeds, hops.hop_times, hops.d1)
+        else:
+            sequence = ([normal.contact_speed], [rows["z_max"][i]], [rows["t_stop"][i]], [], [], [rows["d1"][i]])
+        contact = oblique_contact(mine, incidence, *sequence)
+        distances[i] = math.nan if contact.escapes_along else contact.distance  # of the draws that stay
+        ricochets[i] = contact.ricochet_possible
+        rolls[i], escapes[i] = contact.rolls_out, contact.escapes_along
+    return {"distance": percentiles(distances), "ricochet_probability": float(ricochets.mean()),
+            "roll_out_probability": float(rolls.mean()), "escape_probability": float(escapes.mean()), "draws": n}

@@ -16,7 +16,7 @@ from ...physics.rebound import MAX_DRAWN_RESTITUTION, NO_REBOUND, Restitution
 from ...physics.validation import require_finite
 from ..common.hops import hop_sequence, sampled_hops
 from ..common.montecarlo import check_draws, draw, percentiles, scene_draws
-from ..common.oblique import HEAD_ON, Incidence, oblique_contact, require_friction
+from ..common.oblique import HEAD_ON, Incidence, oblique_contact, require_friction, sampled_contacts
 from ..common.resolve import REGOLITH_VALUES, Spread
 from ..common.rows import evaluate_scenes
 from ..common.scene import Scene
@@ -166,15 +166,18 @@ def predict(
         contact = oblique_contact(asked, incidence, *sequence)
         messages += list(contact.notes)
         if hops is not None and samples > 0:
-            messages.append("an oblique contact: the Monte Carlo's escape probability counts the normal exit only "
-                            "(a lower bound)")
+            messages.append("an oblique contact: the rebound's escape probability counts the normal exit only (a "
+                            "lower bound); the part along the surface gives it on the whole speed")
     for message in messages:
         category = AssumedValueWarning if message in scene.notes else DomainWarning
         _warnings_module.warn(message, category, stacklevel=2)
 
     table = rebound = None
     if samples > 0:
-        table, rebound = _monte_carlo(scene, model, samples, seed, restitution if hops is not None else None)
+        oblique = None if contact is None else (asked, incidence)
+        table, rebound, along = _monte_carlo(scene, model, samples, seed, restitution if hops is not None else None,
+                                             oblique)
+        contact = contact if along is None else replace(contact, percentiles=along)
 
     def opt(name, unit):
         return None if given else float(row[name]) * unit
@@ -213,8 +216,9 @@ def predict(
     return result if until is None else replace(result, until=result.state_at(float(until)))
 
 
-def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | None, restitution=None):
-    """Percentiles of the drawn scenes (and, with a ``restitution``, of their rebounds: e_n drawn last)."""
+def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | None, restitution=None, oblique=None):
+    """Percentiles of the drawn scenes (and, with a ``restitution``, of their rebounds: e_n drawn last; with
+    ``oblique``, the scene asked for and its incidence, of the part along the surface over the same draws)."""
     rng = np.random.default_rng(seed)
     inputs = (*(REGOLITH_VALUES if scene.friction is not None else ()), "gravity")
     drawn = scene_draws(rng, scene.values(), scene.spreads, model, samples, inputs=inputs)
@@ -223,11 +227,12 @@ def _monte_carlo(scene: Scene, model: ModelConstants, samples: int, seed: int | 
     rows = _evaluate(scene, model, constants=constants, energy=False, flags=False, **draws)
     table = {name: {level: value * _UNITS[name] for level, value in percentiles(np.asarray(rows[name])).items()}
              for name in ("z_max", "t_stop", "peak_deceleration", "d1", "k")}
-    if restitution is None:
-        return table, None
-    spread = Spread(sigma=restitution.sigma) if restitution.sigma > 0 else None
-    e = np.clip(draw(rng, restitution.value, spread, samples, positive=False), 0.0, MAX_DRAWN_RESTITUTION)  # last: the rest as before
-    hops = sampled_hops(scene, model, e, draws, constants)
-    rebound = {name: percentiles(hops[name]) for name in ("first_exit_speed", "settle_time", "contacts")}
-    rebound["escape_probability"] = float(np.mean(hops["escapes"]))  # settle_time's percentiles: of the draws that stay
-    return table, rebound
+    e = rebound = None
+    if restitution is not None:
+        spread = Spread(sigma=restitution.sigma) if restitution.sigma > 0 else None
+        e = np.clip(draw(rng, restitution.value, spread, samples, positive=False), 0.0, MAX_DRAWN_RESTITUTION)  # last
+        hops = sampled_hops(scene, model, e, draws, constants)
+        rebound = {name: percentiles(hops[name]) for name in ("first_exit_speed", "settle_time", "contacts")}
+        rebound["escape_probability"] = float(np.mean(hops["escapes"]))  # settle_time's: of the draws that stay
+    along = None if oblique is None else sampled_contacts(*oblique, model, draws, constants, rows, e)
+    return table, rebound, along
