@@ -246,7 +246,7 @@ def test_the_monte_carlo_follows_each_draw_along_the_surface(mascot):
 def test_without_a_rebound_no_draw_leaves_its_first_crater(mascot):
     scene, model = mascot
     along = _quiet(scene, model, samples=100, seed=1, incidence=Incidence(math.radians(30.0), 0.0)).contact.percentiles
-    assert along["distance"] == {"p5": 0.0, "p50": 0.0, "p95": 0.0} and along["escape_probability"] == 0.0
+    assert along["distance"] == {"p5": 0.0, "p50": 0.0, "p95": 0.0, "unit": "m"} and along["escape_probability"] == 0.0
 
 
 def test_the_whole_speed_escapes_at_least_as_often_as_the_normal_exit(mascot):

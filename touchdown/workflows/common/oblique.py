@@ -282,5 +282,5 @@ def sampled_contacts(asked: Scene, incidence: Incidence, model, draws: dict, con
         distances[i] = math.nan if contact.escapes_along else contact.distance  # of the draws that stay
         ricochets[i] = contact.ricochet_possible
         rolls[i], escapes[i] = contact.rolls_out, contact.escapes_along
-    return {"distance": percentiles(distances), "ricochet_probability": float(ricochets.mean()),
+    return {"distance": percentiles(distances) | {"unit": "m"}, "ricochet_probability": float(ricochets.mean()),
             "roll_out_probability": float(rolls.mean()), "escape_probability": float(escapes.mean()), "draws": n}
