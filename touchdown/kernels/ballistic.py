@@ -1,7 +1,8 @@
 r"""The flight between contacts: a vertical hop in uniform gravity, on plain floats and numpy arrays (SI).
 
 Head-on on level ground without spin, a probe leaving the surface at :math:`v` rises and falls back at :math:`v`
-(docs/model.md, After the stop). Valid while the hop height is small against the body's radius.
+(docs/model.md, After the stop). Valid while the hop height is small against the body's radius. The body's spin
+enters as first-order bounds (:func:`coriolis_drift`, :func:`eotvos_share`), not as a path.
 """
 
 from __future__ import annotations
@@ -71,3 +72,65 @@ def leaves_crater(exit_speed, gravity, depth):
     ndarray of bool
     """
     return np.asarray(exit_speed, float) ** 2 > 2.0 * np.asarray(gravity, float) * np.asarray(depth, float)
+
+
+def coriolis_drift(exit_speed, gravity, spin):
+    r"""Westward drift of a vertical hop on a spinning body, at the equator, to first order in :math:`\Omega t_{hop}`:
+
+    .. math::
+
+        \Delta x = \frac{4}{3} \frac{\Omega v^3}{g^2}.
+
+    Parameters
+    ----------
+    exit_speed : array_like
+        Speed leaving the surface :math:`v` [m/s], >= 0 (vertical).
+    gravity : array_like
+        Surface gravity :math:`g` [m/s2], > 0, the centrifugal part included (uniform over the hop).
+    spin : array_like
+        The body's angular speed :math:`\Omega = 2\pi / P` [rad/s], >= 0.
+
+    Returns
+    -------
+    ndarray
+        :math:`\Delta x` [m] (westward; at latitude :math:`\phi` it is :math:`\cos\phi` times this: a bound).
+
+    Notes
+    -----
+    The Coriolis deflection of a body thrown vertically upward in uniform gravity (Landau & Lifshitz, Mechanics,
+    section 39; Goldstein, Classical Mechanics, section 4.10). Valid for :math:`\Omega t_{hop} \ll 1`: the next
+    term is of relative order :math:`(\Omega t_{hop})^2` (docs/model.md, After the stop).
+    """
+    v, g = np.asarray(exit_speed, float), np.asarray(gravity, float)
+    return 4.0 / 3.0 * np.asarray(spin, float) * v**3 / g**2
+
+
+def eotvos_share(along_speed, gravity, spin):
+    r"""Share by which the Coriolis force's vertical part changes the gravity a hop feels, at the equator:
+
+    .. math::
+
+        s = \frac{2 \Omega |u|}{g},
+
+    an eastward hop feeling :math:`g (1 - s)` (a longer flight), a westward one :math:`g (1 + s)`.
+
+    Parameters
+    ----------
+    along_speed : array_like
+        Speed along the surface :math:`u` [m/s] (its sign does not matter: the heading is not known).
+    gravity : array_like
+        Gravity normal to the surface :math:`g` [m/s2], > 0.
+    spin : array_like
+        The body's angular speed :math:`\Omega` [rad/s], >= 0.
+
+    Returns
+    -------
+    ndarray
+        :math:`s` (dimensionless; the flight :math:`2 v / g` lies within :math:`[1/(1+s), 1/(1-s)]` of itself).
+
+    Notes
+    -----
+    The Eotvos effect, first order in :math:`\Omega t_{hop}`; as :math:`s \to 1` the speed along the surface is near
+    orbital and the bound fails (docs/model.md, After the stop).
+    """
+    return 2.0 * np.asarray(spin, float) * np.abs(np.asarray(along_speed, float)) / np.asarray(gravity, float)

@@ -10,7 +10,7 @@ import numpy as np
 
 from ...catalogue.evidence import read_reference
 from ...exceptions import ConvergenceError, InputError
-from ...kernels.ballistic import hop_height, hop_time, leaves_crater
+from ...kernels.ballistic import coriolis_drift, hop_height, hop_time, leaves_crater
 from ...physics.constants import ModelConstants
 from ...physics.rebound import NO_REBOUND, Restitution, parse_restitution
 from .rows import evaluate_scenes
@@ -22,6 +22,9 @@ CONTACT_BLOCK = 256
 MAX_CONTACTS = 100_000
 #: A hop higher than this share of the body's radius is warned: uniform gravity no longer describes its flight.
 HOP_RADIUS_SHARE = 0.01
+#: Beyond this Omega t_hop the spin's first-order drift no longer bounds a hop (the next term, of relative order
+#: (Omega t)^2, is about a tenth of it here; docs/model.md, The body's spin during a hop).
+SPIN_TURN_LIMIT = 0.3
 
 
 @dataclass(frozen=True)
@@ -42,6 +45,9 @@ class Hops:
     notes: tuple[str, ...] = ()  #: caveats (spin, shape and slope are not modelled)
     d1: np.ndarray | None = None  #: [m] the law's d1 at each contact (its own speed)
     k: np.ndarray | None = None  #: [kg/s2] the law's k at each contact
+    #: [m] the body's spin's westward drift over the landed hops, a bound at the equator (None: spin not known)
+    spin_drift: float | None = None
+    spin_turn: float | None = None  #: the largest Omega t_hop of a landed hop (the drift bounds it below 0.3)
 
     @property
     def contacts(self) -> int:
@@ -75,6 +81,8 @@ class Hops:
             "escapes": self.escapes,
             "escape_speed": None if self.escape_speed is None else q(self.escape_speed, "m / s"),
             "ends": self.ends,
+            "spin_drift": None if self.spin_drift is None else q(self.spin_drift, "m"),
+            "spin_turn": self.spin_turn,
             "sequence": [
                 {
                     "speed_in": q(v, "m / s"),
@@ -170,9 +178,18 @@ def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution, 
                 f"the first hop rises {heights[0]:.3g} m, above {HOP_RADIUS_SHARE:.0%} of the body's radius "
                 f"{scene.body_radius:.3g} m: uniform gravity underestimates its flight"
             )
+    drift = turn = None
+    landed = np.isfinite(flights)
+    if scene.spin is not None and landed.any():
+        drift = float(np.sum(coriolis_drift(leaving[landed], g, scene.spin)))
+        turn = float(np.max(scene.spin * flights[landed]))
+        if turn > SPIN_TURN_LIMIT:
+            notes.append(f"a hop lasts {turn:.2g} of the body's spin (Omega t_hop above {SPIN_TURN_LIMIT}): the spin's "
+                         f"first-order drift ({drift:.3g} m west at the equator) no longer bounds it, and the flight in "
+                         "the body's turning frame is not computed")
     escapes = True if escaped else (None if scene.escape_speed is None else False)
     return Hops(restitution, speeds, depths, times, leaving, flights, heights, escapes, scene.escape_speed, ends,
-                tuple(notes), d1s, ks)
+                tuple(notes), d1s, ks, drift, turn)
 
 
 def _contacts(scene: Scene, model: ModelConstants, speeds: np.ndarray, constants=None) -> dict[str, np.ndarray]:

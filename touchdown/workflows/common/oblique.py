@@ -11,6 +11,7 @@ import astropy.units as u
 import numpy as np
 
 from ...exceptions import InputError
+from ...kernels.ballistic import eotvos_share
 from ...kernels.oblique import lift_number, normal_impulse, rolls_out, slope_flight, tangential_exit
 from ...physics.rebound import Restitution
 from .hops import hop_sequence
@@ -113,6 +114,9 @@ class ObliqueContact:
     escapes_along: bool  #: an exit's whole speed (normal and tangential) reaches the escape speed
     ends: str  #: how the sequence ends along the surface, in words
     notes: tuple[str, ...] = ()  #: the thin evidence behind each part
+    #: the largest share 2 Omega |u| / g_n by which the body's spin changes a landed hop's flight with its heading
+    #: (Eotvos, at the equator; None: spin not known or no hop)
+    eotvos_share: float | None = None
     #: Monte Carlo of the part along the surface (:func:`sampled_contacts`): the distance's p5/p50/p95 [m] (of the draws
     #: that stay) and the probabilities of a ricochet bound >= 1 at the first contact, a roll-out and an escape on the whole speed
     percentiles: dict | None = None
@@ -141,6 +145,9 @@ class ObliqueContact:
         ]
         if self.hop_distances.size:
             lines.append(f"  distance           {self.distance:.4g} m along the slope over {self.hop_distances.size} hop(s)")
+        if self.eotvos_share is not None:
+            lines.append(f"  the body's spin    changes a hop's flight by up to {self.eotvos_share:.2g} of itself with its "
+                         "heading (Eotvos, at the equator; east longer, west shorter)")
         lines.append(f"  ends               {self.ends}")
         if self.percentiles is not None:
             p, d = self.percentiles, self.percentiles["distance"]
@@ -165,6 +172,7 @@ class ObliqueContact:
             "rolls_out": self.rolls_out,
             "escapes_along": self.escapes_along,
             "distance": q(self.distance, "m"),
+            "eotvos_share": self.eotvos_share,
             "ends": self.ends,
             **({"percentiles": self.percentiles} if self.percentiles is not None else {}),
             "contacts": [
@@ -238,12 +246,19 @@ def oblique_contact(scene: Scene, incidence: Incidence, normal_speeds, depths, c
     if incidence.slope > math.atan(scene.friction):
         notes.append(f"a {math.degrees(incidence.slope):.3g} deg slope is steeper than the regolith's friction angle "
                      f"atan(mu) = {math.degrees(math.atan(scene.friction)):.3g} deg: loose grains would not stay on it")
+    landed = distances[: n if escapes_at is None else escapes_at]
+    eotvos = None
+    if scene.spin is not None and landed.size:
+        eotvos = float(np.max(eotvos_share(v_out[: landed.size], g_n, scene.spin)))
+        if eotvos >= 1.0:
+            notes.append(f"a hop's speed along the surface is near orbital (its Eotvos share 2 Omega u / g_n is "
+                         f"{eotvos:.2g}): the flight in the body's turning frame decides it, and it is not computed")
     if lifts.size and lifts[0] >= 1.0:
         notes.append(f"a ricochet is possible at the first contact (its lift bound is {lifts[0]:.3g} times the weight): "
                      "the contacts computed after it have none and may not be what happens")
     return ObliqueContact(incidence, scene.contact_speed, scene.gravity, g_n, g_t, mu_c, v_in[keep], w_in[keep],
-                          v_out[keep], w_out[keep], rolling[keep], lifts, distances[: n if escapes_at is None else escapes_at],
-                          climbs, escapes_at is not None, ends, tuple(notes))
+                          v_out[keep], w_out[keep], rolling[keep], lifts, landed, climbs, escapes_at is not None, ends,
+                          tuple(notes), eotvos)
 
 
 #: Most Monte Carlo draws whose part along the surface is followed contact by contact (each is a loop over its own

@@ -8,6 +8,7 @@ each that has one, and the caveats that go with them.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from ...catalogue.records import Body, Probe, Regolith, Value
@@ -58,7 +59,8 @@ def probe_part(probe: Probe) -> Part:
 
 
 def body_part(body: Body, case: str = "nominal") -> Part:
-    """A catalogue body's gravity [m/s2] in one of :data:`GRAVITY_CASES`, its escape speed [m/s] and radius [m].
+    """A catalogue body's gravity [m/s2] in one of :data:`GRAVITY_CASES`, its escape speed [m/s], radius [m] and spin
+    Omega = 2 pi / P [rad/s] (from its rotation period P).
 
     The nominal case carries the body's gravity range as its spread; the ``min`` and ``max`` cases are the range's
     ends, and a body with no range gives its nominal gravity with a note saying so.
@@ -75,8 +77,10 @@ def body_part(body: Body, case: str = "nominal") -> Part:
             notes = (f"body {body.name} has no gravity range: the {case} case uses the nominal gravity",)
         else:
             gravity = bound
+    period = _si(body.rotation_period)
     values = {"gravity": gravity, "escape_speed": _si(body.escape_speed),
-              "body_radius": None if body.radius is None else _si(body.radius.quantity)}
+              "body_radius": None if body.radius is None else _si(body.radius.quantity),
+              "spin": 2 * math.pi / period if period is not None and 0 < period < math.inf else None}
     return Part(values={k: v for k, v in values.items() if v is not None}, spreads=spreads, notes=notes)
 
 

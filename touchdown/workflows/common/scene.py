@@ -34,6 +34,7 @@ class Scene:
     layer_thickness: float | None = None  # m
     escape_speed: float | None = None  # m/s, the body's (whether a rebound escapes)
     body_radius: float | None = None  # m, the body's (whether a hop is small against it)
+    spin: float | None = None  # rad/s, the body's angular speed 2 pi / P (the Coriolis bounds of a hop)
     spreads: dict[str, Spread] = field(default_factory=dict)
     labels: dict[str, str] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
@@ -166,6 +167,7 @@ def _take_gravity(catalog: Catalog, body_name: str | None, named: bool, gravity,
         scene["spreads"] |= part.spreads
         scene["escape_speed"] = part.values.get("escape_speed")
         scene["body_radius"] = part.values.get("body_radius")
+        scene["spin"] = part.values.get("spin")
         return body
     scene["gravity"] = _si("gravity", gravity)
     if body is not None:

@@ -13,7 +13,7 @@ from ...exceptions import InputError
 from ...kernels.trajectory import Trajectory, sample_motion, trajectory
 from ...physics.laws import MODEL_CASES, DragLaw
 from ...physics.quantities import STANDARD_GRAVITY
-from ..common.hops import Hops, format_duration
+from ..common.hops import SPIN_TURN_LIMIT, Hops, format_duration
 from ..common.oblique import ObliqueContact
 from ..common.reporting import Reported
 from ..common.scene import Scene
@@ -297,6 +297,10 @@ def _rebound_lines(hops: Hops, sampled: dict | None) -> list[str]:
         f"{'settles after ' + format_duration(hops.settle_time) if np.isfinite(hops.settle_time) else 'never settles'}; "
         f"{hops.ends}",
     ]
+    if hops.spin_drift is not None:
+        bound = "a bound" if hops.spin_turn <= SPIN_TURN_LIMIT else "not a bound: see the warning"
+        lines.append(f"  the body's spin    the landings drift up to {hops.spin_drift:.3g} m west in all (Coriolis at the "
+                     f"equator, Omega t_hop up to {hops.spin_turn:.2g}: {bound}); the sequence above lands where it left")
     if sampled is not None:
         p = sampled["settle_time"]
         which = " of the draws that stay" if sampled["escape_probability"] > 0 else ""
