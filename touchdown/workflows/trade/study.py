@@ -145,10 +145,10 @@ class Grid:
         return group, values
 
 
-def _group(body, case, probe, regolith, values) -> Group:
-    """One group from its catalogue entries (:mod:`~..common.resolve`): NaN where the regolith has no value, inf where
-    the body's escape speed is not known."""
-    gravity, own = body_part(body, case), regolith_part(regolith)
+def _group(body, case, probe, regolith, values, parts) -> Group:
+    """One group from its catalogue entries' parts (:mod:`~..common.resolve`, read once per entry: ``parts``): NaN
+    where the regolith has no value, inf where the body's escape speed is not known."""
+    gravity, own = parts(body, case), parts(regolith)
     spreads = {n: own.spreads[n] for n in REGOLITH_VALUES} | gravity.spreads
     nan = math.nan
     return Group(
@@ -156,7 +156,7 @@ def _group(body, case, probe, regolith, values) -> Group:
         gravity_case=case,
         probe=probe.name,
         regolith=regolith.name,
-        **{n: probe_part(probe).values[n] for n in ("mass", "diameter")},
+        **{n: parts(probe).values[n] for n in ("mass", "diameter")},
         gravity=gravity.values["gravity"],
         **{n: own.values.get(n, nan) for n in (*REGOLITH_VALUES, "bulk_strength", "grain_size", "layer_thickness")},
         escape_speed=gravity.values.get("escape_speed", math.inf),
@@ -203,20 +203,26 @@ def build_grid(catalog: Catalog, study: TradeStudy) -> Grid:
             values = study.speeds if study.drop_heights is None else study.drop_heights
         usable.append((body, probe, regoliths, values))
     groups: list[Group] = []
+    read = {"Probe": probe_part, "Body": body_part, "Regolith": regolith_part}
+
+    @functools.cache
+    def parts(entry, *case):  # each entry read once (a Quantity's .si costs ~0.1 ms; a grid may hold 1e4 groups)
+        return read[type(entry).__name__](entry, *case)
+
     bodies = list(dict.fromkeys(body.name for body, *_ in usable))
     for body_name in bodies:
         for case in study.gravity_cases:
             for body, probe, regoliths, values in (entry for entry in usable if entry[0].name == body_name):
-                notes += [note for note in body_part(body, case).notes if note not in notes]
+                notes += [note for note in parts(body, case).notes if note not in notes]
                 for regolith in regoliths:
-                    own = regolith_part(regolith)
-                    caveats = [*probe_part(probe).notes, *own.notes]
+                    own = parts(regolith)
+                    caveats = [*parts(probe).notes, *own.notes]
                     caveats += assumed_notes("regolith", regolith.name, own, REGOLITH_VALUES)
                     replaced = (catalog.replaced_note(kind, entry.name) for kind, entry in
                                 (("bodies", body), ("probes", probe), ("regolith", regolith)))
                     caveats += [note for note in replaced if note]
                     notes += [c for c in caveats if c not in notes]
-                    groups.append(_group(body, case, probe, regolith, values))
+                    groups.append(_group(body, case, probe, regolith, values, parts))
     if not groups:
         raise InputError("the trade grid is empty: " + ("; ".join(notes) if notes else "nothing to combine"))
     if study.drop_heights is not None:  # the contact speeds the heights give must be representable too
