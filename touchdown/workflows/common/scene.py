@@ -118,15 +118,15 @@ def build_scene(
     if not defaults and asked.body is None and given["gravity"] is None:
         raise InputError("the gravity is required: give `body` (a catalogue name) or `gravity`")
     scene: dict = {"labels": {}, "spreads": {}, "notes": []}
-    probe = _take_probe(catalog, asked.probe, given, scene)
+    probe, probe_values = _take_probe(catalog, asked.probe, given, scene)
     body = _take_gravity(catalog, asked.body or (probe.body if probe is not None else None), asked.body is not None,
                          given["gravity"], scene)
     if given["contact_speed"] is not None:
         scene["contact_speed"] = _si("contact_speed", given["contact_speed"])
-    elif probe is None or "contact_speed" not in probe_part(probe).values:
+    elif "contact_speed" not in probe_values:
         raise InputError("give `contact_speed`: " + ("the probe has no nominal contact speed" if probe else "no probe given"))
     else:
-        scene["contact_speed"] = probe_part(probe).values["contact_speed"]
+        scene["contact_speed"] = probe_values["contact_speed"]
         scene["labels"]["contact_speed"] = f"nominal speed of {probe.name}"
     for name in ("bulk_strength", "d1", "k"):
         scene[name] = None if given[name] is None else _si(name, given[name])
@@ -140,17 +140,20 @@ def build_scene(
 
 
 def _take_probe(catalog: Catalog, name: str | None, given: dict, scene: dict):
-    """The scene's mass and diameter: given, or the catalogue probe's (MASCOT when neither is given)."""
-    probe = None
+    """The scene's mass and diameter: given, or the catalogue probe's (MASCOT when neither is given). Returns the
+    probe's entry (None if none is used) and the values it gives."""
+    probe, values = None, {}
     if name is not None or (given["mass"] is None and given["diameter"] is None):
         probe = catalog.get("probes", DEFAULT_PROBE if name is None else name)
+        part = probe_part(probe)
+        values = part.values
         scene["labels"]["probe"] = probe.name
-        scene["notes"] += probe_part(probe).notes
+        scene["notes"] += part.notes
     elif given["mass"] is None or given["diameter"] is None:
         raise InputError("give `probe` (a catalogue name), or both `mass` and `diameter`")
     for key in ("mass", "diameter"):
-        scene[key] = _si(key, given[key] if given[key] is not None else probe_part(probe).values[key])
-    return probe
+        scene[key] = _si(key, given[key] if given[key] is not None else values[key])
+    return probe, values
 
 
 def _take_gravity(catalog: Catalog, body_name: str | None, named: bool, gravity, scene: dict):
@@ -173,7 +176,7 @@ def _take_gravity(catalog: Catalog, body_name: str | None, named: bool, gravity,
     if body is not None:
         scene["notes"].append(
             f"gravity {scene['gravity']:.4g} m/s2 given: it replaces the gravity of {body.name} "
-            f"({body_part(body).values['gravity']:.4g} m/s2); the body names the regolith analogue only"
+            f"({body.gravity.quantity.si.value:.4g} m/s2); the body names the regolith analogue only"
         )
     return body
 
