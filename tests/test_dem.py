@@ -336,3 +336,26 @@ def test_an_interrupted_stage_stops_its_engine(tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         engine.run_stage(tmp_path, "run\n", "impact", progress=interrupt)
     assert time.monotonic() - started < 20
+
+
+def test_an_oblique_impact_strikes_the_level_bed_at_its_angle(tiny):
+    """Issue 22, item 1: the scene's incidence angle in the tier. The probe meets the bed at the normal speed
+    v0 cos(theta) (the arrival check), slides along it the way it came, slower than it arrived, and the law beside it
+    (which sizes the bed: the normal part's shallower depth) is the normal part's; a slope is refused."""
+    from touchdown.workflows.common.oblique import Incidence
+
+    scene, catalog, model, cache, head_on = tiny
+    angle = math.radians(30.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = dem(scene, catalog, model, cache=cache, budget=600, incidence=Incidence(angle, 0.0), **SIZES)
+        normal = touchdown.predict(**{k: v for k, v in TINY.items() if k != "contact_speed"}, speed="0.5 m/s",
+                                   incidence_angle="30 deg")
+    before = result.time < 0
+    assert abs(result.velocity[before][-1] / (0.5 * math.cos(angle)) - 1) < 0.05
+    assert result.setup.predicted_depth == pytest.approx(float(normal.z_max.to_value("m")), rel=1e-12)
+    assert 0 < result.slide and abs(result.along_speed_at_stop) < 0.5 * math.sin(angle)  # it may rock back a little
+    assert "along the bed" in result.report() and result.to_dict()["slide"]["unit"] == "m"
+    assert math.isnan(head_on.slide) and "slide" not in head_on.to_dict()
+    with pytest.raises(InputError, match="level bed"):
+        dem(scene, catalog, model, cache=cache, incidence=Incidence(angle, math.radians(10.0)), **SIZES)

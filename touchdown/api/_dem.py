@@ -12,6 +12,7 @@ from ..catalogue import load_catalog
 from ..physics import ModelConstants
 from ..physics.constants import load_model_with
 from ..physics.quantities import as_quantity
+from ..workflows.common.oblique import incidence_of
 from ..workflows.common.scene import build_scene
 from ..workflows.dem import DemResult
 from ..workflows.dem import dem as _dem
@@ -55,6 +56,7 @@ def dem(
     depth: float = DEPTH_PENETRATIONS,
     youngs_modulus=YOUNGS_MODULUS,
     similar: bool | None = None,
+    incidence_angle=None,
     seed: int = 0,
     impacts: int = 1,
     processes: int = 1,
@@ -89,6 +91,9 @@ def dem(
         Run a similar scene (the probe 6 grains across, the same Froude number, density ratio and friction) and scale
         its results back: True always, False never, None (the default) where the scene's own bed would hold more
         than 2e6 grains.
+    incidence_angle : str or Quantity, optional
+        The probe's path from the level bed's normal ("30 deg"; default head-on): the law beside it takes the normal
+        part, and the run reports the slide along the bed to the stop and the speed along it then.
     seed : int, default 0
         Seed of the bed's grains.
     impacts : int, default 1
@@ -140,10 +145,10 @@ def dem(
     scene = build_scene(catalog, scene_request(locals(), contact_speed=speed))
     modulus = ("matched" if isinstance(youngs_modulus, str) and youngs_modulus.strip() == "matched"
                else as_quantity(youngs_modulus, u.Pa, "`youngs_modulus`").to_value(u.Pa))
+    incidence = None if incidence_angle is None else incidence_of(incidence_angle, None)
     return _dem(scene, catalog, load_model_with(model), seed=seed, impacts=impacts, processes=processes, budget=budget,
-                cache=cache,
-                refresh=refresh, progress=progress, width_diameters=width, depth_penetrations=depth,
-                youngs_modulus=modulus, similar=similar)
+                cache=cache, refresh=refresh, progress=progress, incidence=incidence, width_diameters=width,
+                depth_penetrations=depth, youngs_modulus=modulus, similar=similar)
 
 
 @warns_at_caller

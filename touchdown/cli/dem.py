@@ -50,6 +50,7 @@ def dem_command(
         "--similar/--no-similar",
         help="Run a similar scene (the probe 6 grains across, the same Froude number, density ratio and friction) and "
              "scale back; default: where the scene's own bed would be too large.")] = None,
+    incidence_angle: so.IncidenceAngle = None,
     seed: Annotated[int, typer.Option(min=0, help="Seed of the bed's grains.")] = 0,
     impacts: Annotated[int, typer.Option(min=1, help="Impact points on one bed (their scatter is reported).")] = 1,
     np_: Annotated[int, typer.Option("--np", min=1, help="MPI processes (mpirun -np N).")] = 1,
@@ -71,7 +72,7 @@ def dem_command(
         check_target(trace, force)
     with _Bar() as bar:
         result = dem(**so.keywords(scene), width=width, depth=depth, youngs_modulus=_modulus(youngs_modulus),
-                     similar=similar, seed=seed, impacts=impacts, processes=np_, budget=budget, cache=cache,
+                     similar=similar, incidence_angle=incidence_angle, seed=seed, impacts=impacts, processes=np_, budget=budget, cache=cache,
                      refresh=refresh, progress=bar, model=model, catalogs=catalog or [])
     if trace is not None:
         record = result.record()

@@ -156,13 +156,21 @@ def bed_script(setup: DemSetup) -> str:
 
 def approach(setup: DemSetup) -> tuple[float, float]:
     """Where the impact starts: the probe's height above the first grain it would touch [m] (FREE_FALL_SAMPLES of its
-    trace at the contact speed, at least 0.05 d) and its speed there [m/s], sqrt(v0^2 - 2 g gap), so that it meets
-    the bed at the contact speed v0 (the gap is kept below v0^2 / 4g, where the start speed is v0 / sqrt 2)."""
+    trace at the contact speed, at least 0.05 d) and its downward speed there [m/s], sqrt(v_n^2 - 2 g gap), so that it
+    meets the bed at the normal speed v_n = v0 cos(theta) (the whole contact speed head-on; the gap is kept below
+    v_n^2 / 4g, where the start speed is v_n / sqrt 2)."""
     s = setup
-    gap = max(0.05 * s.grain_diameter, FREE_FALL_SAMPLES * s.record_every * s.time_step * s.contact_speed)
+    normal = s.contact_speed * math.cos(s.incidence_angle)
+    gap = max(0.05 * s.grain_diameter, FREE_FALL_SAMPLES * s.record_every * s.time_step * normal)
     if s.gravity > 0:
-        gap = min(gap, 0.25 * s.contact_speed**2 / s.gravity)
-    return gap, math.sqrt(max(s.contact_speed**2 - 2.0 * s.gravity * gap, 0.0))
+        gap = min(gap, 0.25 * normal**2 / s.gravity)
+    return gap, math.sqrt(max(normal**2 - 2.0 * s.gravity * gap, 0.0))
+
+
+def _fall_time(setup: DemSetup, gap: float, start_speed: float) -> float:
+    """[s] the probe takes from its start to the bed over ``gap``, starting down at ``start_speed``."""
+    normal = setup.contact_speed * math.cos(setup.incidence_angle)
+    return (normal - start_speed) / setup.gravity if setup.gravity > 0 else gap / normal
 
 
 def _relaxation(setup: DemSetup, grain_mass: float, gravity: float, label: str) -> list[str]:
@@ -212,6 +220,17 @@ def impact_script(setup: DemSetup, point: tuple[float, float] | None = None) -> 
     x, y = point if point is not None else (s.width / 2, s.width / 2)
     gap, start_speed = approach(s)
     radius, w = 0.5 * s.probe_diameter, s.width
+    along = s.contact_speed * math.sin(s.incidence_angle)  # an oblique path: along +x, over the first touch at x
+    oblique = along != 0.0
+    start_x = (x - along * _fall_time(s, gap, start_speed)) % w
+    velocity = f"velocity probe set {along:.10g} 0 {-start_speed:.10g} units box" if oblique else \
+        f"velocity probe set 0 0 {-start_speed:.10g} units box"
+    trace = (['variable px equal xcm(probe,x)', 'variable pvx equal vcm(probe,x)',
+              f'fix trace all print {s.record_every} "${{t}} ${{z}} ${{vz}} ${{fz}} ${{px}} ${{pvx}}" file trace.txt '
+              'screen no title "# time z vz fz x vx"'] if oblique else
+             [f'fix trace all print {s.record_every} "${{t}} ${{z}} ${{vz}} ${{fz}}" file trace.txt screen no '
+              'title "# time z vz fz"'])
+    speed = "sqrt(v_pvx^2+v_vz^2)" if oblique else "abs(v_vz)"  # at rest: along the bed too
     return "\n".join([
         "# touchdown dem: the impact (generated; see touchdown/workflows/dem/lammps.py)",
         "read_restart ../bed.restart",
@@ -229,14 +248,14 @@ def impact_script(setup: DemSetup, point: tuple[float, float] | None = None) -> 
         f"variable start equal ternary(c_first_touch>0,c_first_touch,bound(bed,zmax)+{radius:.8g})+{gap:.8g}",
         'print "TOUCHDOWN first touch ${start}"',
         "set group probe z ${start}",
-        f"velocity probe set 0 0 {-start_speed:.10g} units box",
+        *([f"set group probe x {start_x:.8g}"] if oblique else []),
+        velocity,
         "reset_timestep 0",
         "variable t equal step*dt",
         "variable z equal xcm(probe,z)",
         "variable vz equal vcm(probe,z)",
         "variable fz equal fcm(probe,z)",
-        f'fix trace all print {s.record_every} "${{t}} ${{z}} ${{vz}} ${{fz}}" file trace.txt screen no '
-        'title "# time z vz fz"',
+        *trace,
         "thermo_style custom step atoms v_z v_vz",
         f"thermo {max(s.impact_steps // 20, 1)}",
         f"run {s.impact_steps}",
@@ -244,7 +263,7 @@ def impact_script(setup: DemSetup, point: tuple[float, float] | None = None) -> 
         "variable held equal 0",
         f"variable extension loop {MAX_IMPACT_EXTENSIONS}",
         "label extend",
-        f'if "$(abs(v_vz)) < {s.rest_speed:.8g}" then "variable held equal $(v_held+1)" '
+        f'if "$({speed}) < {s.rest_speed:.8g}" then "variable held equal $(v_held+1)" '
         'else "variable held equal 0"',
         f'if "${{held}} >= {STOP_HELD_CHECKS}" then "jump SELF settled"',
         f"run {s.extension_steps}",

@@ -54,6 +54,25 @@ class DemResult(Reported):
     notes: tuple[str, ...] = ()  #: what the run kept and did not (similarity, box, floor)
     #: Every impact point on the bed: (x [m], y [m], z_max [m], t_stop [s], peak deceleration [m/s2], rebound [m/s]).
     points: tuple[tuple[float, ...], ...] = ()
+    #: An oblique contact's motion along the bed: [m] from the contact point (+ the way it came), and [m/s]
+    along: np.ndarray | None = None
+    along_speed: np.ndarray | None = None
+
+    @property
+    def slide(self) -> float:
+        """[m] along the bed from contact to the stop of the normal motion (at the run's end where it does not stop;
+        NaN head-on)."""
+        return math.nan if self.along is None else float(np.interp(self._stop_or_end, self.time, self.along))
+
+    @property
+    def along_speed_at_stop(self) -> float:
+        """[m/s] along the bed when the normal motion stops (at the run's end where it does not; NaN head-on): above 0
+        the probe is still sliding or rolling out of its crater."""
+        return math.nan if self.along_speed is None else float(np.interp(self._stop_or_end, self.time, self.along_speed))
+
+    @property
+    def _stop_or_end(self) -> float:
+        return self.t_stop if self.stopped else float(self.time[-1])
 
     @property
     def stopped(self) -> bool:
@@ -96,6 +115,10 @@ class DemResult(Reported):
                                        (v if math.isfinite(v) else None for v in p), strict=True)) for p in self.points],
             "setup": self.setup.to_dict(),
             "floor_limited": self.floor_limited,
+            **({"incidence_angle": {"value": math.degrees(self.setup.incidence_angle), "unit": "deg"},
+                "slide": {"value": self.slide, "unit": "m"},
+                "along_speed_at_stop": {"value": self.along_speed_at_stop, "unit": "m / s"}}
+               if self.along is not None else {}),
             "notes": list(self.notes),
         }
 
@@ -111,6 +134,9 @@ class DemResult(Reported):
             "  t_stop             " + (f"{self.t_stop:.4g} s (the law: {s.predicted_stop:.4g} s)" if self.stopped
                                        else "not reached before the run ended"),
             f"  peak deceleration  {self.peak_deceleration:.4g} m/s2 ({self.peak_deceleration / 9.80665:.3g} g0)",
+            *([f"  along the bed      {math.degrees(s.incidence_angle):.3g} deg from the normal: {self.slide:.4g} m from "
+               f"contact to the stop, {self.along_speed_at_stop:.3g} m/s along it then (z_max, t_stop and the law's are "
+               "the normal part's)"] if self.along is not None else []),
             f"  rebound            {self.rebound_speed:.3g} m/s upward after the stop; {self.energy_left:.2%} of the "
             "contact's kinetic energy left at the end",
             f"  run                LAMMPS {self.lammps_version}, {s.time_step:.3g} s steps, "
@@ -131,14 +157,16 @@ class DemResult(Reported):
 
 def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: float, grains: int,
                cached: bool = False) -> DemResult:
-    """The :class:`DemResult` of a run's ``trace.txt`` (time, probe height, vertical speed, vertical force)."""
+    """The :class:`DemResult` of a run's ``trace.txt`` (time, probe height, vertical speed, vertical force; and for an
+    oblique contact the probe's position and speed along the bed)."""
     try:
         data = np.loadtxt(path, comments="#", ndmin=2)
     except (OSError, ValueError) as exc:
         raise TouchdownError(f"{path}: the probe's trace cannot be read ({exc})") from None
-    if data.shape[0] < 3 or data.shape[1] != 4 or not np.all(np.isfinite(data)):
+    oblique = setup.incidence_angle != 0.0
+    if data.shape[0] < 3 or data.shape[1] != (6 if oblique else 4) or not np.all(np.isfinite(data)):
         raise TouchdownError(f"{path}: the probe's trace is empty, short or not finite: the run did not complete")
-    t, z, vz, fz = data.T
+    t, z, vz, fz = data.T[:4]
     m = setup.probe_mass
     contact_force = fz + m * setup.gravity  # the grains' force on the probe (gravity taken off)
     touching = np.flatnonzero(np.abs(contact_force) > CONTACT_FORCE_SHARE * np.max(np.abs(contact_force)))
@@ -149,9 +177,10 @@ def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: floa
     t_contact = t[first - 1] if first > 0 else t[0]
     z_contact = z[first - 1] if first > 0 else z[0]
     arrival = -vz[first - 1] if first > 0 else -vz[0]
-    if setup.contact_speed > 0 and abs(arrival / setup.contact_speed - 1.0) > ARRIVAL_TOLERANCE:
+    normal = setup.contact_speed * math.cos(setup.incidence_angle)
+    if normal > 0 and abs(arrival / normal - 1.0) > ARRIVAL_TOLERANCE:
         raise TouchdownError(
-            f"{path}: the probe met the bed at {arrival:.3g} m/s, not its contact speed {setup.contact_speed:.3g} m/s: "
+            f"{path}: the probe met the bed at {arrival:.3g} m/s, not its (normal) contact speed {normal:.3g} m/s: "
             f"it fell {1e3 * (z[0] - z_contact):.3g} mm before its first touch (a bed whose surface is not where the "
             "probe was placed, or grains still falling onto it): the run is not the scene asked")
     # back to the scene asked from a similar scene's run (lengths x lambda, times and speeds x lambda^1/2, g kept)
@@ -177,6 +206,17 @@ def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: floa
     else:
         t_stop, rebound = math.nan, 0.0
         notes.append("the run ended before the probe stopped: lengthen it (the law's stopping time sets it)")
-    energy_left = float(velocity[-1] ** 2 / (setup.contact_speed**2 * scale)) if setup.contact_speed > 0 else 0.0
+    along = along_speed = None
+    left = velocity[-1] ** 2
+    if oblique:
+        x, vx = data.T[4:]
+        x_contact = x[first - 1] if first > 0 else x[0]
+        along, along_speed = (x - x_contact) * scale, vx * math.sqrt(scale)
+        left += along_speed[-1] ** 2
+        if abs(along[-1]) > 0.5 * setup.width * scale:
+            notes.append(f"the probe went {abs(along[-1]):.3g} m along the bed, more than half the periodic box "
+                         f"({setup.width * scale:.3g} m): it may have met its own wake")
+    energy_left = float(left / (setup.contact_speed**2 * scale)) if setup.contact_speed > 0 else 0.0
     return DemResult(setup, time, depth, velocity, deceleration, z_max, t_stop, float(np.max(deceleration[after])),
-                     rebound, energy_left, grains, lammps_version, wall_time, cached, tuple(notes))
+                     rebound, energy_left, grains, lammps_version, wall_time, cached, tuple(notes), (), along,
+                     along_speed)

@@ -166,20 +166,29 @@ def _grains(log_path: Path) -> int:
 
 
 def dem(scene, catalog, model, *, seed: int = 0, impacts: int = 1, processes: int = 1, budget: float = DEFAULT_BUDGET,
-        cache: str | Path | None = None, refresh: bool = False, progress: Progress | None = None,
+        cache: str | Path | None = None, refresh: bool = False, progress: Progress | None = None, incidence=None,
         **sizes) -> DemResult:
     """The discrete-element run of ``scene`` (a :class:`~touchdown.workflows.common.scene.Scene` with a catalogue
     regolith) on its regolith's bed: the law's prediction (``model``) sizes the box and the run, then
     :func:`run_dem` (``impacts`` points on one bed). ``sizes``: ``width_diameters``, ``depth_penetrations``, ``youngs_modulus``, ``impact_stops`` and ``similar`` of
-    :func:`~touchdown.workflows.dem.setup.dem_setup`."""
+    :func:`~touchdown.workflows.dem.setup.dem_setup`. ``incidence`` (an
+    :class:`~touchdown.workflows.common.oblique.Incidence`; None: head-on) strikes the level bed at its angle; the
+    tier has no slope (a tilted periodic bed is an infinite slope that flows past its angle of repose): a slope is an
+    :class:`InputError`."""
     from ..predict import predict
 
     version()  # LAMMPS first: without it nothing else matters
     name = scene.labels.get("regolith")
     if name is None:
         raise InputError("touchdown dem needs a catalogue regolith (its grain size makes the bed): give `regolith`")
-    law = predict(scene, model)
+    angle = 0.0
+    if incidence is not None:
+        if incidence.slope != 0.0:
+            raise InputError("touchdown dem strikes a level bed: a `slope` is not run (a tilted periodic bed is an "
+                             "infinite slope, which flows past its angle of repose); give the incidence angle alone")
+        angle = incidence.incidence_angle
+    law = predict(scene, model, incidence=incidence) if angle else predict(scene, model)
     setup = dem_setup(scene, catalog.get("regolith", name), float(law.z_max.to_value("m")),
-                      float(law.t_stop.to_value("s")), seed=seed, **sizes)
+                      float(law.t_stop.to_value("s")), seed=seed, incidence_angle=angle, **sizes)
     return run_dem(setup, impacts=impacts, processes=processes, budget=budget, cache=cache, refresh=refresh,
                    progress=progress)

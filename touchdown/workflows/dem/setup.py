@@ -82,7 +82,8 @@ class DemSetup:
     ``record_every`` steps between two samples of the probe's trace; ``predicted_depth`` and ``predicted_stop`` the
     law's for the scene asked; ``length_scale`` the scene's probe diameter over the run's (1, or a similar scene's
     lambda: the run's lengths are the scene's / lambda, its times and speeds / lambda^1/2); ``pour_gravity`` the gravity the bed settled
-    under before it was relaxed at ``gravity`` (the same where the scene's gravity is POUR_GRAVITY or more)."""
+    under before it was relaxed at ``gravity`` (the same where the scene's gravity is POUR_GRAVITY or more);
+    ``incidence_angle`` the probe's path from the level bed's normal [rad] (``contact_speed`` is the whole speed)."""
 
     probe_mass: float
     probe_diameter: float
@@ -107,6 +108,7 @@ class DemSetup:
     predicted_depth: float
     predicted_stop: float
     length_scale: float = 1.0
+    incidence_angle: float = 0.0  # rad from the normal of the level bed (0: head-on)
     assumptions: tuple[str, ...] = ()
     notes: tuple[str, ...] = field(default=(), compare=False)
 
@@ -202,7 +204,7 @@ def bed_grain_sizes(regolith) -> tuple[float, float, list[str], list[str]]:
 def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *, seed: int = 0,
               width_diameters: float = WIDTH_DIAMETERS, depth_penetrations: float = DEPTH_PENETRATIONS,
               youngs_modulus: float | str = YOUNGS_MODULUS, impact_stops: float = IMPACT_DURATION_STOPS,
-              similar: bool | None = None) -> DemSetup:
+              similar: bool | None = None, incidence_angle: float = 0.0) -> DemSetup:
     """The run of ``scene`` (a :class:`~touchdown.workflows.common.scene.Scene`) on the bed of ``regolith`` (its
     catalogue entry), with the box sized from the law's ``predicted_depth`` [m] and ``predicted_stop`` [s].
     ``youngs_modulus`` [Pa], or "matched" for :func:`matched_youngs_modulus`; ``impact_stops`` the impact's shortest
@@ -210,12 +212,16 @@ def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *,
     (docs/model.md, Similar scenes) with the probe SIMILAR_GRAINS_ACROSS grains across, always (True), never (False), or where
     the scene's own bed would hold more than MAX_GRAINS grains (None); the setup's probe and speed are then the
     similar scene's, ``length_scale`` says by how much, and the results scale back (:mod:`.result`).
+    ``incidence_angle`` [rad, from the normal, -90 to 90 deg exclusive]: an oblique contact on level ground (the law's
+    ``predicted_depth`` and ``predicted_stop`` are then its normal part's).
 
     Raises :class:`InputError` when the regolith has no grain size, or the box holds more than MAX_GRAINS grains."""
     if not (math.isfinite(width_diameters) and width_diameters > 0 and math.isfinite(depth_penetrations)
             and depth_penetrations > 0):
         raise InputError("`width` and `depth` of the box must be positive multiples")
     check_count("seed", seed)  # LAMMPS's random() needs a positive seed (seed + 1 and up)
+    if not (isinstance(incidence_angle, int | float) and abs(incidence_angle) < math.pi / 2):
+        raise InputError(f"`incidence_angle` must be above -90 and below 90 deg, got {incidence_angle!r} rad")
     if not (math.isfinite(impact_stops) and impact_stops > 0):
         raise InputError(f"`impact_stops` must be a positive number of law stopping times, got {impact_stops}")
     if isinstance(youngs_modulus, str) and youngs_modulus != "matched":
@@ -285,7 +291,8 @@ def dem_setup(scene, regolith, predicted_depth: float, predicted_stop: float, *,
         restitution=RESTITUTION, rolling_friction=ROLLING_FRICTION, width=width, depth=depth, time_step=step,
         relax_steps=int(math.ceil(RELAX_CHUNK_COLLISIONS * collision / step)), impact_steps=impact_steps,
         record_every=record_every, seed=int(seed), predicted_depth=float(predicted_depth),
-        predicted_stop=float(predicted_stop), length_scale=scale, assumptions=tuple(assumptions), notes=tuple(notes),
+        predicted_stop=float(predicted_stop), length_scale=scale, incidence_angle=float(incidence_angle),
+        assumptions=tuple(assumptions), notes=tuple(notes),
     )
     if setup.grains > MAX_GRAINS:
         raise InputError(
