@@ -108,3 +108,25 @@ def test_a_trade_refuses_a_fidelity_it_cannot_give(tmp_path, capsys):
     assert main(["trade", "--probe", "okubo2022_sphere", "--body", "moon", "--regolith", "glass_beads", "--speed",
                  "2 m/s", "--fidelity", "auto"]) == 0
     assert "fidelity auto: the law answers, but is not trusted on 1 of 1 rows" in capsys.readouterr().out
+
+
+def test_an_oblique_contact_runs_at_its_angle_on_level_ground_and_is_blocked_on_a_slope(monkeypatch):
+    """The tier strikes the level bed at the contact's angle (the scene asked, not its normal part); a slope it
+    cannot run is said (auto) or refused (dem)."""
+    made = {}
+
+    def fake_dem(scene, catalog, model, **options):
+        made.update(scene=scene, incidence=options["incidence"])
+        return type("Run", (), {"grains": 1})()
+
+    monkeypatch.setattr(fidelity_module, "dem", fake_dem)
+    prediction = _predict(**LOW, incidence_angle="30 deg")
+    chosen = choose_fidelity(prediction, load_catalog(), load_model(), "dem")
+    assert chosen.answered_by == "dem" and made["incidence"].incidence_angle == pytest.approx(0.5235987755982988)
+    assert made["scene"].contact_speed == pytest.approx(0.5) and prediction.scene.contact_speed < 0.5
+    costed = _predict(**LOW, incidence_angle="30 deg", fidelity="auto").fidelity
+    assert costed.grains > 1000 and not costed.blocked
+    sloped = _predict(**LOW, slope="10 deg", fidelity="auto").fidelity
+    assert sloped.grains is None and "level bed" in sloped.blocked
+    with pytest.raises(InputError, match="level bed"):
+        choose_fidelity(_predict(**LOW, slope="10 deg"), load_catalog(), load_model(), "dem")

@@ -96,15 +96,21 @@ def choose_fidelity(prediction, catalog, model, fidelity: str = "law", *, seed: 
     reasons = law_reasons(prediction) if fidelity != "law" else ()
     if fidelity == "law" or not reasons:
         return Fidelity(fidelity, "law", reasons)
-    scene = prediction.scene
+    scene, contact = prediction.scene, prediction.contact
+    incidence = None if contact is None else contact.incidence  # an oblique contact: the tier runs it at its angle
+    if contact is not None:
+        scene = replace(scene, contact_speed=contact.speed, gravity=contact.gravity)  # the scene asked, not its part
     name = scene.labels.get("regolith")
     try:
+        if incidence is not None and incidence.slope != 0.0:
+            raise InputError("the tier strikes a level bed: a contact on a slope is not run")
         if name is None:
             raise InputError("the scene has no catalogue regolith (its grain size makes the bed)")
         if not (math.isfinite(prediction.z_max.value) and math.isfinite(prediction.t_stop.value)):
             raise InputError("the law's probe never stops, so it cannot size the box")
         setup = dem_setup(scene, catalog.get("regolith", name), float(prediction.z_max.to_value("m")),
-                          float(prediction.t_stop.to_value("s")), seed=seed)
+                          float(prediction.t_stop.to_value("s")), seed=seed,
+                          incidence_angle=0.0 if incidence is None else incidence.incidence_angle)
     except InputError as error:
         if fidelity == "dem":
             raise
@@ -112,7 +118,7 @@ def choose_fidelity(prediction, catalog, model, fidelity: str = "law", *, seed: 
     seconds = setup.estimated_seconds(processes)
     if fidelity == "auto":
         return Fidelity(fidelity, "law", reasons, setup.grains, seconds)
-    result = dem(scene, catalog, model, seed=seed, processes=processes, budget=budget, cache=cache)
+    result = dem(scene, catalog, model, seed=seed, processes=processes, budget=budget, cache=cache, incidence=incidence)
     return Fidelity(fidelity, "dem", reasons, result.grains, seconds, result=result)
 
 
