@@ -259,7 +259,7 @@ def test_the_whole_speed_escapes_at_least_as_often_as_the_normal_exit(mascot):
     along, normal = result.contact.percentiles, result.rebound_percentiles["escape_probability"]
     assert along["escape_probability"] >= normal and along["escape_probability"] > 0
     stays = along["escape_probability"] < 1.0
-    assert math.isfinite(along["distance"]["p50"]) == stays
+    assert (along["distance"]["p50"] is not None) == stays  # JSON has no NaN
 
 
 def test_the_monte_carlo_follows_at_most_its_limit_of_draws(mascot, monkeypatch):

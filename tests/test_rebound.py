@@ -207,3 +207,23 @@ def test_a_gravity_given_does_not_borrow_the_bodys_escape_speed():
     result = _predict(probe="mascot", gravity="1e-3 m/s2", body="ryugu", restitution=0.5)
     assert result.hops.escapes is None and result.scene.escape_speed is None
     assert any("escape speed is not known" in w for w in result.warnings)
+
+
+def test_the_json_of_a_monte_carlo_where_every_draw_escapes_is_strict_json():
+    """A percentile no draw has (every draw escapes, so none settles) is null in JSON, never NaN, which a strict
+    parser refuses; the oblique part's distance likewise."""
+    import json as _json
+    import warnings as _warnings
+
+    import touchdown
+
+    def refuse(constant):
+        raise ValueError(f"not JSON: {constant}")
+
+    with _warnings.catch_warnings():
+        _warnings.simplefilter("ignore")
+        result = touchdown.predict(probe="mascot", speed="2 m/s", restitution="0.5", samples=40, seed=1,
+                                   incidence_angle="60 deg")
+    out = _json.loads(_json.dumps(result.to_dict()), parse_constant=refuse)
+    assert out["rebound"]["percentiles"]["settle_time"] == {"p5": None, "p50": None, "p95": None}
+    assert out["oblique"]["percentiles"]["distance"]["p50"] is None

@@ -151,7 +151,9 @@ class ObliqueContact:
         lines.append(f"  ends               {self.ends}")
         if self.percentiles is not None:
             p, d = self.percentiles, self.percentiles["distance"]
-            lines.append(f"  along, 5-50-95 %   distance {d['p5']:.3g} / {d['p50']:.3g} / {d['p95']:.3g} m (staying draws); "
+            distance = (f"distance {d['p5']:.3g} / {d['p50']:.3g} / {d['p95']:.3g} m (staying draws)"
+                        if d["p50"] is not None else "no draw stays on the body")
+            lines.append(f"  along, 5-50-95 %   {distance}; "
                          f"ricochet possible {p['ricochet_probability']:.0%}, rolls out {p['roll_out_probability']:.0%}, "
                          f"escapes {p['escape_probability']:.0%} (whole speed; {p['draws']} draws)")
         return lines
@@ -297,5 +299,6 @@ def sampled_contacts(asked: Scene, incidence: Incidence, model, draws: dict, con
         distances[i] = math.nan if contact.escapes_along else contact.distance  # of the draws that stay
         ricochets[i] = contact.ricochet_possible
         rolls[i], escapes[i] = contact.rolls_out, contact.escapes_along
-    return {"distance": percentiles(distances) | {"unit": "m"}, "ricochet_probability": float(ricochets.mean()),
+    distance = {level: (value if math.isfinite(value) else None) for level, value in percentiles(distances).items()}
+    return {"distance": distance | {"unit": "m"}, "ricochet_probability": float(ricochets.mean()),
             "roll_out_probability": float(rolls.mean()), "escape_probability": float(escapes.mean()), "draws": n}

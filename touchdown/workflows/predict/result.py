@@ -212,7 +212,9 @@ class Prediction(Reported):
             out["oblique"] = self.contact.to_dict()
         if self.hops is not None:
             out["rebound"] = self.hops.to_dict() | (
-                {"percentiles": self.rebound_percentiles} if self.rebound_percentiles is not None else {}
+                {"percentiles": {name: {k: _finite(v) for k, v in value.items()} if isinstance(value, dict) else value
+                                 for name, value in self.rebound_percentiles.items()}}  # a level no draw has: null
+                if self.rebound_percentiles is not None else {}
             )
         if self.percentiles is not None:
             out["percentiles"] = {
