@@ -126,7 +126,7 @@ def build_scene(
     elif "contact_speed" not in probe_values:
         raise InputError("give `contact_speed`: " + ("the probe has no nominal contact speed" if probe else "no probe given"))
     else:
-        scene["contact_speed"] = probe_values["contact_speed"]
+        scene["contact_speed"] = _si("contact_speed", probe_values["contact_speed"])
         scene["labels"]["contact_speed"] = f"nominal speed of {probe.name}"
     for name in ("bulk_strength", "d1", "k"):
         scene[name] = None if given[name] is None else _si(name, given[name])
@@ -166,7 +166,7 @@ def _take_gravity(catalog: Catalog, body_name: str | None, named: bool, gravity,
         scene["labels"]["body"] = body.name
     if gravity is None:
         part = body_part(body)
-        scene["gravity"] = part.values["gravity"]
+        scene["gravity"] = _si("gravity", part.values["gravity"])  # a catalogue value is checked as a given one
         scene["spreads"] |= part.spreads
         scene["escape_speed"] = part.values.get("escape_speed")
         scene["body_radius"] = part.values.get("body_radius")
@@ -215,12 +215,12 @@ def _take_regolith(catalog: Catalog, name: str | None, body_name: str | None, gi
     scene["labels"]["regolith"] = entry.name
     scene["notes"] += part.notes
     if scene["bulk_strength"] is None and "bulk_strength" in part.values:
-        scene["bulk_strength"] = part.values["bulk_strength"]
+        scene["bulk_strength"] = _si("bulk_strength", part.values["bulk_strength"])
         scene["spreads"]["bulk_strength"] = part.spreads["bulk_strength"]
     scene["grain_size"] = part.values.get("grain_size")
     scene["layer_thickness"] = part.values.get("layer_thickness")
     taken = [key for key in wanted if explicit[key] is None]
     for key in taken:
-        scene[key] = part.values[key]
+        scene[key] = _si(key, part.values[key])
         scene["spreads"][key] = part.spreads[key]
     scene["notes"] += assumed_notes("regolith", entry.name, part, taken)
