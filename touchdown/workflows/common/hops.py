@@ -184,7 +184,7 @@ def hop_sequence(scene: Scene, model: ModelConstants, restitution: Restitution, 
         drift = float(np.sum(coriolis_drift(leaving[landed], g, scene.spin)))
         turn = float(np.max(scene.spin * flights[landed]))
         if turn > SPIN_TURN_LIMIT:
-            notes.append(f"a hop lasts {turn:.2g} of the body's spin (Omega t_hop above {SPIN_TURN_LIMIT}): the spin's "
+            notes.append(f"a hop lasts {turn:.2g} rad of the body's turn (Omega t_hop above {SPIN_TURN_LIMIT}): the spin's "
                          f"first-order drift ({drift:.3g} m west at the equator) no longer bounds it, and the flight in "
                          "the body's turning frame is not computed")
     escapes = True if escaped else (None if scene.escape_speed is None else False)
