@@ -180,7 +180,8 @@ def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: floa
     normal = setup.contact_speed * math.cos(setup.incidence_angle)
     if normal > 0 and abs(arrival / normal - 1.0) > ARRIVAL_TOLERANCE:
         raise TouchdownError(
-            f"{path}: the probe met the bed at {arrival:.3g} m/s, not its (normal) contact speed {normal:.3g} m/s: "
+            f"{path}: the probe met the bed at {arrival:.3g} m/s, not its {'normal ' if oblique else ''}contact speed "
+            f"{normal:.3g} m/s: "
             f"it fell {1e3 * (z[0] - z_contact):.3g} mm before its first touch (a bed whose surface is not where the "
             "probe was placed, or grains still falling onto it): the run is not the scene asked")
     # back to the scene asked from a similar scene's run (lengths x lambda, times and speeds x lambda^1/2, g kept)
