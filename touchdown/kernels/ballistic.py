@@ -130,7 +130,7 @@ def eotvos_share(along_speed, gravity, spin):
 
     Notes
     -----
-    The Eotvos effect, first order in :math:`\Omega t_{hop}`; as :math:`s \to 1` the speed along the surface is near
-    orbital and the bound fails (docs/model.md, After the stop).
+    The Eotvos effect, first order in :math:`\Omega t_{hop}`; as :math:`s \to 1` the Coriolis force's vertical part
+    is as large as gravity and the bound fails (docs/model.md, After the stop).
     """
     return 2.0 * np.asarray(spin, float) * np.abs(np.asarray(along_speed, float)) / np.asarray(gravity, float)

@@ -253,8 +253,9 @@ def oblique_contact(scene: Scene, incidence: Incidence, normal_speeds, depths, c
     if scene.spin is not None and landed.size:
         eotvos = float(np.max(eotvos_share(v_out[: landed.size], g_n, scene.spin)))
         if eotvos >= 1.0:
-            notes.append(f"a hop's speed along the surface is near orbital (its Eotvos share 2 Omega u / g_n is "
-                         f"{eotvos:.2g}): the flight in the body's turning frame decides it, and it is not computed")
+            notes.append(f"a hop's speed along the surface makes the Coriolis force's vertical part as large as gravity "
+                         f"(its Eotvos share 2 Omega u / g_n is {eotvos:.2g}): the flight in the body's turning frame "
+                         "decides it, and it is not computed")
     if lifts.size and lifts[0] >= 1.0:
         notes.append(f"a ricochet is possible at the first contact (its lift bound is {lifts[0]:.3g} times the weight): "
                      "the contacts computed after it have none and may not be what happens")
