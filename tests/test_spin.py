@@ -89,3 +89,20 @@ def test_an_oblique_sequence_reports_its_eotvos_share():
     assert along.eotvos_share == pytest.approx(float(np.max(eotvos_share(exits, along.normal_gravity,
                                                                           result.scene.spin))))
     assert "Eotvos" in result.report() and result.to_dict()["oblique"]["eotvos_share"] == along.eotvos_share
+
+
+def test_a_hop_fast_enough_along_the_surface_for_the_bound_to_fail_is_said():
+    """At 2 Omega u / g_n >= 1 the Coriolis force's vertical part is as large as gravity: no bound is claimed."""
+    import math as _math
+    from dataclasses import replace
+
+    from touchdown.physics.constants import load_model
+    from touchdown.workflows.common.hops import choose_restitution
+    from touchdown.workflows.common.oblique import Incidence
+    from touchdown.workflows.predict import predict
+
+    scene = replace(build_scene(load_catalog(), probe="mascot", contact_speed="1 m/s"), escape_speed=None)
+    with pytest.warns(UserWarning, match="as large as gravity"):
+        result = predict(scene, load_model(), restitution=choose_restitution("0.3"),
+                         incidence=Incidence(_math.radians(70.0), 0.0))
+    assert result.contact.eotvos_share >= 1.0
