@@ -359,3 +359,26 @@ def test_an_oblique_impact_strikes_the_level_bed_at_its_angle(tiny):
     assert math.isnan(head_on.slide) and "slide" not in head_on.to_dict()
     with pytest.raises(InputError, match="level bed"):
         dem(scene, catalog, model, cache=cache, incidence=Incidence(angle, math.radians(10.0)), **SIZES)
+
+
+def test_a_cache_whose_impacts_are_done_is_read_without_its_bed(tiny, tmp_path, monkeypatch):
+    """A cache carried elsewhere without its bed restart files (the large part) is read as it is: every impact done,
+    the bed is not relaxed again and LAMMPS is not started; an impact still to run rebuilds the bed it needs."""
+    import touchdown.workflows.dem.run as run_module
+
+    scene, catalog, model, cache, first = tiny
+    carried = tmp_path / "carried"
+    shutil.copytree(cache, carried)
+    for restart in carried.rglob("bed.restart"):
+        restart.unlink()
+
+    def no_engine(*args, **kwargs):
+        raise AssertionError("LAMMPS was started for a cached result")
+
+    monkeypatch.setattr(run_module, "run_stage", no_engine)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        again = dem(scene, catalog, model, cache=carried, budget=600, **SIZES)
+        assert again.cached and again.z_max == first.z_max and again.grains == first.grains
+        with pytest.raises(AssertionError, match="LAMMPS was started"):  # a new point needs the bed
+            dem(scene, catalog, model, cache=carried, budget=600, impacts=4, **SIZES)

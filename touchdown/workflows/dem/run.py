@@ -72,7 +72,9 @@ def run_impacts(setup: DemSetup, *, impacts: int = 1, processes: int = 1, budget
     scripts = [impact_script(setup, point) for point in impact_points(setup, impacts)]
     stages = [folder / f"impact-{stage_key(script, release)}" for script in scripts]
     missing = [stage for stage in stages if refresh or not (stage / "result.json").exists()]
-    fresh_bed = refresh or not (folder / "bed.restart").exists()
+    # the bed is needed only by an impact still to run: a cache whose impacts are all done (its restart files pruned
+    # to carry it elsewhere) is read without relaxing the bed again
+    fresh_bed = refresh or (bool(missing) and not (folder / "bed.restart").exists())
     estimate = setup.estimated_seconds(processes, bed=fresh_bed, impacts=len(missing))
     if estimate > budget:
         raise InputError(
