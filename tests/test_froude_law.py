@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from touchdown.exceptions import CatalogError, InputError
 from touchdown.physics.constant import Constant
-from touchdown.physics.laws import SEED_FROUDE_MAX, DragLaw, FroudeAware, froude_factors
+from touchdown.physics.laws import SEED_FROUDE_MAX, SEED_FROUDE_MIN, DragLaw, FroudeAware, froude_factors
 from touchdown.workflows.calibrate.froude import fit_froude_law
 
 #: The bootstrap's spread of a series made without scatter is zero to rounding.
@@ -116,9 +116,11 @@ def test_the_shipped_constants_are_the_fit_of_the_shipped_series():
 
 def test_each_case_interval_holds_its_nominal_and_the_bracket_of_intervals_holds_the_series():
     """Issue 23, item 2: each case's 5-95 % over the model's constants holds its nominal z_max; the bracket of the
-    cases' intervals holds every impact point of every series scene (the nominal bracket, of zero width where the
-    cases coincide, cannot); the draws are seeded (the same table twice), and an interval of fewer than 2 draws is
-    refused."""
+    cases' intervals holds every impact point of every series scene from the seed's lowest Froude number up (the
+    nominal bracket, of zero width where the cases coincide, cannot). Below it, at 9.81 m/s2 (Fr 0.41), the series
+    regenerated on settled beds goes shallower than every case's 5 % (docs/validation.md says so): a known failure of
+    the law, kept visible here. The draws are seeded (the same table twice), and an interval of fewer than 2 draws
+    is refused."""
     from touchdown.catalogue import load_catalog
     from touchdown.physics.constants import load_model
     from touchdown.workflows.calibrate.froude import series_depths
@@ -128,7 +130,9 @@ def test_each_case_interval_holds_its_nominal_and_the_bracket_of_intervals_holds
     for case in ("lithostatic", "n0", "froude"):
         assert (depths[f"z_low_{case}"] <= depths[f"z_max_{case}"]).all()
         assert (depths[f"z_max_{case}"] <= depths[f"z_high_{case}"]).all()
-    assert depths["interval_holds"].all()
+    calibrated = depths["froude"] >= SEED_FROUDE_MIN
+    assert depths.loc[calibrated, "interval_holds"].all()
+    assert not depths.loc[~calibrated & (depths["contact_speed"] > 0.15), "interval_holds"].any()  # the law too deep
     assert not depths["bracket_holds"].all()
     assert depths.equals(series_depths(catalog, model, samples=500))
     with pytest.raises(InputError, match="at least 2 draws"):

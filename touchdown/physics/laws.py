@@ -241,8 +241,8 @@ class FroudeAware(DragLaw):
     the seed's own below Fr_c = 50.2. Within a scene it is still the seed's equation with its own d1 and k (the exact
     kernel serves). docs/model.md, The Froude-aware law."""
 
-    d1_rise: Constant = Constant(0, 0.60406, SERIES_FIT)
-    k_exponent: Constant = Constant(0.567657, 0.0606815, SERIES_FIT)
+    d1_rise: Constant = Constant(0.0174681, 0.0988481, SERIES_FIT)
+    k_exponent: Constant = Constant(0.508429, 0.043236, SERIES_FIT)
     name: ClassVar[str] = "froude"
     calibrated_on: ClassVar[str] = "Okubo & Katsuragi 2022, and touchdown's discrete-element series beyond Fr 50"
 
