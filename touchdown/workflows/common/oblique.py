@@ -114,7 +114,7 @@ class ObliqueContact:
     escapes_along: bool  #: an exit's whole speed (normal and tangential) reaches the escape speed
     ends: str  #: how the sequence ends along the surface, in words
     notes: tuple[str, ...] = ()  #: the thin evidence behind each part
-    #: the largest share 2 Omega |u| / g_n by which the body's spin changes a landed hop's flight with its heading
+    #: the largest share 2 Omega u / g_n (u the speed along the surface) by which the body's spin changes a landed hop's flight with its heading
     #: (Eotvos, at the equator; None: spin not known or no hop)
     eotvos_share: float | None = None
     #: Monte Carlo of the part along the surface (:func:`sampled_contacts`): the distance's p5/p50/p95 [m] (of the draws
