@@ -195,6 +195,24 @@ def test_a_bed_with_grains_still_falling_onto_it_is_refused(tmp_path):
     assert not (tmp_path / "bed.restart").exists()
 
 
+def test_a_bed_with_small_grains_raining_at_their_terminal_speed_is_refused(tmp_path):
+    """A bed of 2-4 mm sand met the mean and the hottest-grain bounds with 50 of its 2 mm grains still falling at
+    their damped terminal speed (0.03 m/s, which goes as a grain's mass) onto it: the probe, lowered to the first
+    grain under it, met that grain 0.1 mm lower than placed and the bed 0.25 mm lower, 8 % faster than asked. The pour
+    now also bounds each grain's speed by half its own terminal speed."""
+    from touchdown.exceptions import TouchdownError
+    from touchdown.workflows.dem.run import _check_relaxed
+
+    (tmp_path / "bed.restart").write_text("x")
+    line = ("TOUCHDOWN relaxed chunks 64 energy_per_grain 9.0e-11 criterion 9.6e-10 hottest_grain 8.4e-9 limit 9.6e-9 "
+            "fastest_fall {} limit 0.5\n1 atoms in group probe\n")
+    _check_relaxed(line.format(0.2), tmp_path)
+    assert (tmp_path / "bed.restart").exists()
+    with pytest.raises(TouchdownError, match="fastest grain moves at 0.98 of its damped terminal speed"):
+        _check_relaxed(line.format(0.98), tmp_path)
+    assert not (tmp_path / "bed.restart").exists()
+
+
 def test_a_probe_that_meets_the_bed_faster_than_asked_is_refused(tiny, tmp_path):
     """The probe released above the box's highest grain fell 2 mm more to the surface under it and met the bed at
     twice its contact speed (9.81 m/s2, 0.1 m/s). impact.in now lowers it to the first grain it would touch, and a
@@ -214,6 +232,33 @@ def test_a_probe_that_meets_the_bed_faster_than_asked_is_refused(tiny, tmp_path)
     np.savetxt(trace, np.column_stack([t, 0.05 - np.cumsum(speed) * 1e-4, -speed, force]))
     with pytest.raises(TouchdownError, match=r"met the bed at 0.\d+ m/s, not its contact speed 0.5 m/s"):
         read_trace(trace, s, "test", 0.0, 1)
+
+
+def test_a_grazing_first_touch_is_the_contact(tiny, tmp_path):
+    """A grain standing above the surface grazes the probe (2e-4 of the peak force, a millinewton on 2 mm sand at 1 g)
+    and the probe falls on to the bed 9 % faster: the graze, where the probe met the bed at its contact speed, is
+    the contact. A share of the peak force (the rule until 2026-12-23) read the graze as free fall and refused the
+    run of the S850C01h series at 9.81 m/s2 and 0.1 m/s."""
+    from touchdown.workflows.dem.result import read_trace
+
+    s = tiny[-1].setup
+    m, g, v0, dt = s.probe_mass, s.gravity, s.contact_speed, 1e-4
+    peak = 5 * m * g
+    force = np.zeros(400)  # the grains' force on the probe (upward)
+    force[11:13] = 2e-4 * peak  # the graze
+    force[60:] = peak  # the bed
+    velocity, height = np.empty(400), np.empty(400)
+    velocity[0], height[0] = v0 - 10 * g * dt, 0.05  # downward; it meets the grazing grain at sample 10 at v0
+    for i in range(1, 400):
+        velocity[i] = velocity[i - 1] + (g - force[i - 1] / m) * dt
+        height[i] = height[i - 1] - velocity[i - 1] * dt
+    trace = tmp_path / "trace.txt"
+    np.savetxt(trace, np.column_stack([np.arange(400) * dt, height, -velocity, force - m * g]))
+    result = read_trace(trace, s, "test", 0.0, 1)
+    contact = int(np.argmax(result.time >= 0))
+    assert result.time[contact] == 0.0 and result.velocity[contact] == pytest.approx(v0, rel=1e-12)
+    assert velocity[60] > 1.09 * v0  # where the share of the peak force put the contact
+    assert result.z_max == pytest.approx(height[10] - height.min(), rel=1e-12)
 
 
 def _bounced(tiny, up_speed):

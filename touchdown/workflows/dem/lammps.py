@@ -4,8 +4,8 @@ writes input files and runs ``lmp`` (under ``mpirun -np N`` for N > 1).
 
 Two stages, each its own input file, so that a killed run resumes after the costly one: ``bed.in`` pours the bed on
 a lattice, relaxes it under the scene's gravity with a viscous damping until its kinetic energy per grain falls below
-RELAX_ENERGY_SHARE m_grain g d and no grain holds more than RELAX_HOTTEST_SHARE of it (none is still falling onto
-the bed), and writes ``bed.restart``; ``impact.in`` reads it, lowers the probe to just above the first grain it
+RELAX_ENERGY_SHARE m_grain g d, no grain holds more than RELAX_HOTTEST_SHARE of it and none moves at more than
+RELAX_FALLING_SHARE of its damped terminal speed (none is still falling onto the bed), and writes ``bed.restart``; ``impact.in`` reads it, lowers the probe to just above the first grain it
 would touch under its impact point (started so that it meets the bed at the contact speed) and records the probe's
 height, vertical speed and vertical force (gravity included) in ``trace.txt``.
 """
@@ -26,6 +26,7 @@ from .setup import (
     MAX_IMPACT_EXTENSIONS,
     MAX_RELAX_CHUNKS,
     RELAX_ENERGY_SHARE,
+    RELAX_FALLING_SHARE,
     RELAX_HOTTEST_SHARE,
     STOP_HELD_CHECKS,
     DemSetup,
@@ -129,10 +130,14 @@ def bed_script(setup: DemSetup) -> str:
         "compute grain_energy bed ke/atom",
         "compute hottest bed reduce max c_grain_energy",
         "variable hottest_grain equal c_hottest",
-        "thermo_style custom step atoms v_energy_per_grain v_hottest_grain",
+        # each grain's speed over its damped terminal speed m_i g / gamma at the pour gravity: 1 for one falling
+        f"variable falling atom sqrt(vx^2+vy^2+vz^2)*{damping / s.pour_gravity:.8g}/mass",
+        "compute fastest_fall bed reduce max v_falling",
+        "variable fastest_fall equal c_fastest_fall",
+        "thermo_style custom step atoms v_energy_per_grain v_hottest_grain v_fastest_fall",
         f"thermo {s.relax_steps}",
         f"fix damp bed viscous {damping:.8g}",
-        *_relaxation(s, grain_mass, s.pour_gravity, "relax"),
+        *_relaxation(s, grain_mass, s.pour_gravity, "relax", falling=True),
         # a low-gravity bed: settled at the pour gravity, then relaxed (its overlaps eased) at the scene's
         *([f"fix gravity all gravity {s.gravity:.10g} vector 0 0 -1", *_relaxation(s, grain_mass, s.gravity, "ease")]
           if s.pour_gravity != s.gravity else []),
@@ -173,12 +178,19 @@ def _fall_time(setup: DemSetup, gap: float, start_speed: float) -> float:
     return (normal - start_speed) / setup.gravity if setup.gravity > 0 else gap / normal
 
 
-def _relaxation(setup: DemSetup, grain_mass: float, gravity: float, label: str) -> list[str]:
+def _relaxation(setup: DemSetup, grain_mass: float, gravity: float, label: str, falling: bool = False) -> list[str]:
     """Chunks of relaxation under ``gravity`` until the kinetic energy per grain is below RELAX_ENERGY_SHARE m g d and
-    the hottest grain's below RELAX_HOTTEST_SHARE m g d (at most MAX_RELAX_CHUNKS), and the line
+    the hottest grain's below RELAX_HOTTEST_SHARE m g d (and, with ``falling``, no grain moves at more than
+    RELAX_FALLING_SHARE of its damped terminal speed; at most MAX_RELAX_CHUNKS), and the line
     :func:`~touchdown.workflows.dem.run.run_dem` checks."""
     criterion = RELAX_ENERGY_SHARE * grain_mass * gravity * setup.grain_diameter
     hottest = RELAX_HOTTEST_SHARE * grain_mass * gravity * setup.grain_diameter
+    condition = f"${{energy_per_grain}} < {criterion:.8g} && ${{hottest_grain}} < {hottest:.8g}"
+    printed = (f"TOUCHDOWN relaxed chunks ${{{label}_chunks}} energy_per_grain ${{energy_per_grain}} criterion "
+               f"{criterion:.8g} hottest_grain ${{hottest_grain}} limit {hottest:.8g}")
+    if falling:
+        condition += f" && ${{fastest_fall}} < {RELAX_FALLING_SHARE:.8g}"
+        printed += f" fastest_fall ${{fastest_fall}} limit {RELAX_FALLING_SHARE:.8g}"
     # the chunks are counted apart from the loop variable, which LAMMPS deletes when the loop runs out: the line
     # printed after the last chunk then still says how far the bed got (and run.py refuses it)
     return [
@@ -187,13 +199,11 @@ def _relaxation(setup: DemSetup, grain_mass: float, gravity: float, label: str) 
         f"label {label}",
         f"run {setup.relax_steps}",
         f"variable {label}_chunks equal $(v_{label}_chunks+1)",
-        f'if "${{energy_per_grain}} < {criterion:.8g} && ${{hottest_grain}} < {hottest:.8g}" then '
-        f'"jump SELF {label}_done"',
+        f'if "{condition}" then "jump SELF {label}_done"',
         f"next {label}_chunk",
         f"jump SELF {label}",
         f"label {label}_done",
-        f'print "TOUCHDOWN relaxed chunks ${{{label}_chunks}} energy_per_grain ${{energy_per_grain}} criterion '
-        f'{criterion:.8g} hottest_grain ${{hottest_grain}} limit {hottest:.8g}"',
+        f'print "{printed}"',
     ]
 
 

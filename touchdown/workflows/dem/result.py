@@ -14,8 +14,12 @@ from ..common.reporting import Reported
 from ..invert.telemetry import Record
 from .setup import DemSetup
 
-#: Contact is the first sample whose force (gravity taken off) exceeds this share of the trace's largest.
-CONTACT_FORCE_SHARE = 1e-3
+#: Contact is the first sample whose force from the grains (gravity taken off) exceeds this share of the probe's
+#: weight (of the trace's largest force without gravity): far above the trace's rounding (1e-15 of the weight) and
+#: below any grain's touch, so that a grazing touch of a grain standing above the surface is the contact. A share of
+#: the largest force (1e-3 until 2026-12-23) read a graze of 1e-3 N on 2 mm sand past it as free fall, and the
+#: probe then met the bed 0.25 mm lower and 9 % faster than asked.
+CONTACT_FORCE_SHARE = 1e-6
 #: The probe must meet the bed within this share of its contact speed (impact.in starts it so that it does): one that
 #: arrives faster fell through the air to a surface lower than where it was placed, and the run is not the scene.
 ARRIVAL_TOLERANCE = 0.05
@@ -169,7 +173,8 @@ def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: floa
     t, z, vz, fz = data.T[:4]
     m = setup.probe_mass
     contact_force = fz + m * setup.gravity  # the grains' force on the probe (gravity taken off)
-    touching = np.flatnonzero(np.abs(contact_force) > CONTACT_FORCE_SHARE * np.max(np.abs(contact_force)))
+    weight = m * setup.gravity if setup.gravity > 0 else np.max(np.abs(contact_force))
+    touching = np.flatnonzero(np.abs(contact_force) > CONTACT_FORCE_SHARE * weight)
     if touching.size == 0:
         raise TouchdownError(f"{path}: the probe never touched the bed in the run")
     first = int(touching[0])

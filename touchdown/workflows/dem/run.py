@@ -15,7 +15,7 @@ from pathlib import Path
 from ...exceptions import InputError, TouchdownError
 from .lammps import bed_script, impact_points, impact_script, run_stage, version
 from .result import DemResult, read_trace
-from .setup import RELAX_ENERGY_SHARE, RELAX_HOTTEST_SHARE, DemSetup, dem_setup
+from .setup import RELAX_ENERGY_SHARE, RELAX_FALLING_SHARE, RELAX_HOTTEST_SHARE, DemSetup, dem_setup
 
 #: Most wall time [s] a run may be estimated to take unless a budget is given (a quarter of an hour).
 DEFAULT_BUDGET = 900.0
@@ -138,15 +138,17 @@ def _check_relaxed(log: str, folder: Path) -> None:
     restart is removed then: a bed without its probe would run an impact of nothing and report a depth of 0)."""
     number = r"([-+]?[0-9.]+(?:[eE][-+]?\d+)?)"  # the printed line, not the echoed command with its ${...}
     found = re.findall(rf"TOUCHDOWN relaxed chunks {number} energy_per_grain {number} criterion {number} "
-                       rf"hottest_grain {number} limit {number}", log)
-    # each stage (pour, ease) must pass, on the mean and on the hottest grain
-    failed = [match for match in found if not (float(match[1]) < float(match[2]) and float(match[3]) < float(match[4]))]
+                       rf"hottest_grain {number} limit {number}(?: fastest_fall {number} limit {number})?$", log, re.M)
+    # each stage (pour, ease) must pass, on the mean and on the hottest grain; the pour also on the fastest fall
+    failed = [match for match in found if not (float(match[1]) < float(match[2]) and float(match[3]) < float(match[4])
+                                               and (not match[5] or float(match[5]) < float(match[6])))]
     if not found or failed:
         (folder / "bed.restart").unlink(missing_ok=True)
-        energy, hottest = (failed[0][1], failed[0][3]) if failed else ("unknown", "unknown")
+        energy, hottest, fall = (failed[0][1], failed[0][3], failed[0][5] or "-") if failed else ("unknown",) * 3
         raise TouchdownError(
-            f"the bed did not relax: its kinetic energy per grain is {energy} J (at most {RELAX_ENERGY_SHARE:g} m g d) "
-            f"and its hottest grain's {hottest} J (at most {RELAX_HOTTEST_SHARE:g} m g d: none may still be falling) "
+            f"the bed did not relax: its kinetic energy per grain is {energy} J (at most {RELAX_ENERGY_SHARE:g} m g d), "
+            f"its hottest grain's {hottest} J (at most {RELAX_HOTTEST_SHARE:g} m g d) and its fastest grain moves at "
+            f"{fall} of its damped terminal speed (at most {RELAX_FALLING_SHARE:g}: none may still be falling) "
             f"after the most relaxation chunks allowed ({folder / 'bed.log'})"
         )
     placed = re.findall(r"^(\d+) atoms in group probe", log, re.M)

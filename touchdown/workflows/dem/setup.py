@@ -41,6 +41,13 @@ RELAX_ENERGY_SHARE = 1e-3
 #: bed. A grain falling at its damped terminal speed, half sqrt(g d), holds 0.125 m g d; one at rest in the bed holds
 #: far less than RELAX_ENERGY_SHARE.
 RELAX_HOTTEST_SHARE = 1e-2
+#: ... and, where the bed is poured, when no grain moves at more than this share of its own damped terminal speed
+#: m_i g / gamma: a grain still falling onto the bed moves at that speed whatever its size, while the bound above
+#: holds a small one falling (its terminal speed goes as its mass, d_i^3: grains of 2 mm in a bed of 2-4 mm were still
+#: raining at 0.03 m/s, 25 mm above the surface under the probe, with the mean and the hottest grain within their
+#: bounds). For a bed whose grains span a ratio up to 1.27 (the glass beads' 1.2) the hottest-grain bound implies
+#: this one, so their beds are the same as before it.
+RELAX_FALLING_SHARE = 0.5
 RELAX_CHUNK_COLLISIONS = 100
 MAX_RELAX_CHUNKS = 200
 #: The impact runs for at least this many of the law's stopping times (and MIN_IMPACT_DURATION_DIAMETERS D_p / v0),
