@@ -255,3 +255,17 @@ def test_low_gravity_evidence_and_real_touchdowns_are_catalogued(capsys):
     assert data["touchdowns"][0]["contact_diameter"] == {"value": None, "unit": "m"}
     assert main(["catalog", "list", "evidence", "--csv"]) == 0
     assert capsys.readouterr().out.splitlines()[0].startswith("study,kind,projectile,target,gravity_range,gravity_min [m / s2]")
+
+
+def test_every_reference_table_reads_with_its_units_and_lists(capsys):
+    """Every reference table (the discrete-element series and their traces among them) is shipped, reads with the
+    units its registry names and lists its key columns from the command line."""
+    from touchdown.catalogue.evidence import LISTED, REFERENCES, read_reference
+    from touchdown.cli import main
+
+    assert set(LISTED) == set(REFERENCES)
+    for name in REFERENCES:
+        table = read_reference(name)
+        assert len(table) > 0 and set(LISTED[name]) <= set(table.colnames), name
+        assert main(["catalog", "list", name, "--csv"]) == 0
+        assert len(capsys.readouterr().out.splitlines()) == len(table) + 1, name

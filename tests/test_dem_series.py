@@ -212,3 +212,36 @@ def test_the_laboratory_comparison_runs_each_glass_bead_drop_at_1_g(monkeypatch)
     assert all(o["youngs_modulus"] == "matched" and o["width_diameters"] == 4.0 for _, o in calls)
     assert table["measured_z_max"].iloc[0] == pytest.approx(0.00264) and table["measured_z_max_err"].iloc[0] > 0
     assert table["dem_z_max"].iloc[0] == pytest.approx(0.0045) and table["dem_z_spread"].iloc[0] > 0
+
+
+#: The shipped series: the glass beads' (the Froude-aware law's calibration set) and the S850C01h sand's.
+SHIPPED_SERIES = (("dem_series", "glass_beads"), ("dem_series_s850c01h", "S850C01h"))
+#: Two scenes at one Froude number agree when their mean z/D differ by less than this many standard errors of the
+#: difference (each scene's error: the standard deviation of its impact points over the square root of their count).
+COLLAPSE_ERRORS = 2.0
+
+
+@pytest.mark.parametrize(("name", "regolith"), SHIPPED_SERIES)
+def test_a_shipped_series_collapses_on_the_froude_number(name, regolith):
+    """Issue 22, item 3: the depth over the probe diameter is the same at the same Froude number, reached at two
+    gravities (0.1 m/s2 at 0.1 m/s and 1 m/s2 at 0.316 m/s: Fr 10 for the glass beads' 10 mm probe, 6.7 for the
+    sand's 15 mm), within the scatter between impact points (3 % apart on the glass beads, 8 % on the sand). The
+    shipped series is one regolith's, with its provenance, and its traces are in the catalogue beside it."""
+    from touchdown.catalogue.evidence import read_reference
+
+    table = read_reference(name)
+    assert set(table["regolith"]) == {regolith} and f"--regolith {regolith}" in table.meta["regenerate"]
+    assert {"lammps", "date", "impact_wall_time"} <= set(table.meta["provenance"])
+    froude, gravity = np.asarray(table["froude"]), np.asarray(table["gravity"])
+    depth = np.asarray(table["z_max"]) / np.asarray(table["probe_diameter"])
+    shared = {round(float(f), 6) for f in froude if np.unique(gravity[np.isclose(froude, f, rtol=1e-3)]).size > 1}
+    assert len(shared) == 1  # the collapse scene's Froude number, reached at two gravities
+    matched = np.isclose(froude, shared.pop(), rtol=1e-3)
+    scenes = [depth[matched & (gravity == g)] for g in np.unique(gravity[matched])]
+    assert len(scenes) == 2 and all(s.size >= 3 for s in scenes)
+    (a, b) = scenes
+    error = math.sqrt(a.var(ddof=1) / a.size + b.var(ddof=1) / b.size)
+    assert abs(a.mean() - b.mean()) < COLLAPSE_ERRORS * error, (a.mean(), b.mean(), error)
+    traces = read_reference(name.replace("series", "traces"))
+    assert {(float(g), float(v)) for g, v in zip(traces["gravity"], traces["contact_speed"], strict=True)} == {
+        (float(g), float(v)) for g, v in zip(table["gravity"], table["contact_speed"], strict=True)}

@@ -137,3 +137,25 @@ def test_each_case_interval_holds_its_nominal_and_the_bracket_of_intervals_holds
     assert depths.equals(series_depths(catalog, model, samples=500))
     with pytest.raises(InputError, match="at least 2 draws"):
         series_depths(catalog, model, samples=1)
+
+
+def test_the_law_fitted_on_glass_beads_holds_the_sand_series_only_through_its_interval():
+    """The S850C01h sand's series, which no constant was fitted on (docs/validation.md): the cases' 5-95 % over the
+    model's constants holds the series' mean at every scene, while the cases' nominal z_max hold it at none (at
+    9.81 m/s2 every option is 1.23-1.38 times too deep; from Fr 2.7 on every option is shallower than the sand, down
+    to 0.73 of it). The
+    Froude-aware law is the deepest case beyond the seed's range, closest to the sand there; the sand alone would
+    fit it with a k exponent within one sigma of the glass beads'."""
+    from touchdown.catalogue import load_catalog
+    from touchdown.catalogue.evidence import read_reference
+    from touchdown.physics.constants import load_model
+    from touchdown.workflows.calibrate.froude import series_depths
+
+    sand = read_reference("dem_series_s850c01h")
+    depths = series_depths(load_catalog(), load_model(), table=sand, samples=500)
+    assert depths["interval_holds_mean"].all() and not depths["bracket_holds_mean"].any()
+    beyond = depths["froude"] > SEED_FROUDE_MAX
+    assert (depths.loc[beyond, "ratio_froude"] > depths.loc[beyond, "ratio_lithostatic"]).all()
+    assert (depths.loc[depths["froude"] > 2, "ratio_lithostatic"] < 1).all()
+    glass, alone = fit_froude_law(), fit_froude_law(sand, samples=200)
+    assert abs(alone.k_exponent.value - glass.k_exponent.value) < alone.k_exponent.sigma

@@ -93,13 +93,16 @@ def calibrate(
 class Reproduction(Reported):
     """What :func:`reproduce` regenerated: the seed's Table 2 comparison and refit (``table``), the low-gravity
     validation (``low_gravity``), the Froude-aware law's fit (``froude``) and the series' depths under each model
-    case (``depths``, a DataFrame), and the files written."""
+    case (``depths``, a DataFrame), the same for the S850C01h sand's series, which the law was not fitted on
+    (``sand_depths``, and ``sand_fit``: the fit that series alone gives), and the files written."""
 
     out: Path  #: the folder written
     table: TableReproduction  #: the seed's Table 2 comparison and refit
     low_gravity: LowGravityValidation  #: each low-gravity study's trends and each real touchdown under each gravity option
     froude: FroudeFit  #: the Froude-aware law's fit on the discrete-element series
     depths: object  #: the series' depths under each model case (a DataFrame)
+    sand_depths: object  #: the S850C01h series' depths under each model case, the law fitted on the glass beads
+    sand_fit: FroudeFit  #: the Froude-aware law's fit on the S850C01h series alone (a check, not the law's)
     files: tuple[Path, ...]  #: the files written
 
     def summary(self) -> dict:
@@ -112,7 +115,7 @@ class Reproduction(Reported):
 
     def report(self) -> str:
         """A summary a reader takes in at a glance, with the files to read for the details."""
-        summary, froude, depths = self.summary(), self.froude, self.depths
+        summary, froude, depths, sand = self.summary(), self.froude, self.depths, self.sand_depths
         trends = self.low_gravity.trends
         verdicts = trends[trends["option"] != ""].groupby("option")["verdict"]
         agrees = {option: int((v == "agrees").sum()) for option, v in verdicts}
@@ -130,14 +133,19 @@ class Reproduction(Reported):
             f"{froude.k_exponent.value:.3g} +- {froude.k_exponent.sigma:.2g} on {len(froude.scenes)} series scenes; the "
             f"nominal bracket holds the mean of {int(depths['bracket_holds_mean'].sum())} of {len(depths)}, the cases' "
             f"5-95 % every point of {int(depths['interval_holds'].sum())}",
-            "  (details: table.md, lowg_trends.md, lowg_touchdowns.md, rebound_cases.md, froude_series.md; --json for "
-            "the numbers)",
+            f"  S850C01h sand      the cases' 5-95 % holds every point of {int(sand['interval_holds'].sum())} of "
+            f"{len(sand)} scenes; fitted alone a = {self.sand_fit.d1_rise.value:.3g} +- "
+            f"{self.sand_fit.d1_rise.sigma:.2g}, beta = {self.sand_fit.k_exponent.value:.3g} +- "
+            f"{self.sand_fit.k_exponent.sigma:.2g}",
+            "  (details: table.md, lowg_trends.md, lowg_touchdowns.md, rebound_cases.md, froude_series.md, "
+            "froude_series_s850c01h.md; --json for the numbers)",
         ])
 
 
 #: The tables :func:`reproduce` writes, in the order it lists them.
 TABLES = ("table.md", "table.csv", "lowg_trends.md", "lowg_trends.csv", "lowg_touchdowns.md", "lowg_touchdowns.csv",
-          "rebound_cases.md", "rebound_cases.csv", "froude_series.md", "froude_series.csv")
+          "rebound_cases.md", "rebound_cases.csv", "froude_series.md", "froude_series.csv",
+          "froude_series_s850c01h.md", "froude_series_s850c01h.csv")
 
 
 @warns_at_caller
@@ -188,6 +196,7 @@ def reproduce(
     >>> result = touchdown.reproduce("reproduce", bootstrap=200)  # doctest: +SKIP
     >>> print(result.report())  # doctest: +SKIP
     """
+    from ..catalogue.evidence import read_reference
     from ..plots.froude import FROUDE_FIGURES, plot_froude
     from ..plots.low_gravity import LOW_GRAVITY_FIGURES, plot_low_gravity
     from ..plots.reproduce import FIGURES, plot_reproduction
@@ -203,6 +212,8 @@ def reproduce(
     low_gravity = low_gravity_validation(catalog, constants)
     rebounds = rebound_validation(catalog, constants)
     froude, depths = fit_froude_law(), series_depths(catalog, constants)
+    sand = read_reference("dem_series_s850c01h")
+    sand_fit, sand_depths = fit_froude_law(sand), series_depths(catalog, constants, table=sand)
     out.mkdir(exist_ok=True)
     figures = plot_reproduction(table) | plot_low_gravity(low_gravity) | plot_froude(froude, depths)
     paths = [write_figure(figure, out / name, force) for name, figure in figures.items()]
@@ -213,8 +224,10 @@ def reproduce(
         "lowg_touchdowns.csv": low_gravity.touchdowns.to_csv(index=False),
         "rebound_cases.md": rebound_markdown(rebounds) + "\n", "rebound_cases.csv": rebounds.to_csv(index=False),
         "froude_series.md": froude_markdown(froude, depths) + "\n", "froude_series.csv": depths.to_csv(index=False),
+        "froude_series_s850c01h.md": froude_markdown(froude, sand_depths, own_fit=sand_fit) + "\n",
+        "froude_series_s850c01h.csv": sand_depths.to_csv(index=False),
     }
     for name in TABLES:
         write_text_atomically(out / name, texts[name], force)
     files = (*paths, *(out / name for name in TABLES[2:]), *(out / name for name in TABLES[:2]))
-    return Reproduction(out, table, low_gravity, froude, depths, files)
+    return Reproduction(out, table, low_gravity, froude, depths, sand_depths, sand_fit, files)

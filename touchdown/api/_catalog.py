@@ -64,8 +64,9 @@ def reference_table(kind: str):
     ----------
     kind : str
         One of ``touchdown.api._catalog.REFERENCES``: 'evidence' (low-gravity studies), 'touchdowns' (real touchdowns
-        with what they measured), 'restitution', 'table2' (the seed's drops), 'dem_series' and 'dem_traces' (the
-        project's discrete-element gravity series).
+        with what they measured), 'restitution', 'dem_series' and 'dem_series_s850c01h' (the project's
+        discrete-element gravity series, on the glass beads and on the S850C01h sand), 'dem_traces' and
+        'dem_traces_s850c01h' (their probes' traces).
 
     Returns
     -------

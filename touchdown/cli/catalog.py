@@ -45,7 +45,9 @@ def list_command(
         str | None,
         typer.Argument(
             help="regolith, bodies or probes (default: all three); or the reference tables evidence (low-gravity "
-            "studies), touchdowns (real contacts) and restitution (measured rebounds)."
+            "studies), touchdowns (real contacts), restitution (measured rebounds), dem_series and "
+            "dem_series_s850c01h (the project's discrete-element gravity series) and dem_traces and "
+            "dem_traces_s850c01h (their probes' traces)."
         ),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,

@@ -250,13 +250,19 @@ def _case_depths(model, scene, bed, rng, samples):
     return _case_depth(model, scene, bed, **constants)[0]
 
 
-def froude_markdown(fit: FroudeFit, depths) -> str:
-    """The fit and the series' depths under each model case as a markdown table (docs/validation.md)."""
+def froude_markdown(fit: FroudeFit, depths, own_fit: FroudeFit | None = None) -> str:
+    """The fit and the series' depths under each model case as a markdown table (docs/validation.md). For a series
+    the law was not fitted on (``depths`` of another regolith's), ``own_fit`` is the fit that series alone gives."""
     cases = [c.removeprefix("ratio_") for c in depths.columns if c.startswith("ratio_")]
     lines = [
         f"Froude-aware law: a = {fit.d1_rise.value:.3g} +- {fit.d1_rise.sigma:.2g}, beta = "
         f"{fit.k_exponent.value:.3g} +- {fit.k_exponent.sigma:.2g} (one sigma: the larger of the fit's residual error "
         "and a bootstrap over the impact points)",
+        *([] if own_fit is None else [
+            "",
+            f"Fitted on this series alone: a = {own_fit.d1_rise.value:.3g} +- {own_fit.d1_rise.sigma:.2g}, beta = "
+            f"{own_fit.k_exponent.value:.3g} +- {own_fit.k_exponent.sigma:.2g} (the law's cases below use the "
+            "constants above, which this series did not enter)"]),
         "",
         "| g [m/s2] | v0 [m/s] | Fr | series z_max [mm] (points) | "
         + " | ".join(f"{c} / series (5-95 %)" for c in cases)

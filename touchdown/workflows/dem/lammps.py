@@ -5,9 +5,10 @@ writes input files and runs ``lmp`` (under ``mpirun -np N`` for N > 1).
 Two stages, each its own input file, so that a killed run resumes after the costly one: ``bed.in`` pours the bed on
 a lattice, relaxes it under the scene's gravity with a viscous damping until its kinetic energy per grain falls below
 RELAX_ENERGY_SHARE m_grain g d, no grain holds more than RELAX_HOTTEST_SHARE of it and none moves at more than
-RELAX_FALLING_SHARE of its damped terminal speed (none is still falling onto the bed), and writes ``bed.restart``; ``impact.in`` reads it, lowers the probe to just above the first grain it
-would touch under its impact point (started so that it meets the bed at the contact speed) and records the probe's
-height, vertical speed and vertical force (gravity included) in ``trace.txt``.
+RELAX_FALLING_SHARE of its damped terminal speed (none is still falling onto the bed), and writes ``bed.restart``;
+``impact.in`` reads it, lowers the probe to just above the first grain it would touch under its impact point
+(started so that it meets the bed at the contact speed) and records the probe's height, vertical speed and vertical
+force (gravity included) in ``trace.txt``.
 """
 
 from __future__ import annotations

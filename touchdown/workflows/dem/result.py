@@ -15,7 +15,7 @@ from ..invert.telemetry import Record
 from .setup import DemSetup
 
 #: Contact is the first sample whose force from the grains (gravity taken off) exceeds this share of the probe's
-#: weight (of the trace's largest force without gravity): far above the trace's rounding (1e-15 of the weight) and
+#: weight (without gravity, of the trace's largest force): far above the trace's rounding (1e-15 of the weight) and
 #: below any grain's touch, so that a grazing touch of a grain standing above the surface is the contact. A share of
 #: the largest force (1e-3 until 2026-12-23) read a graze of 1e-3 N on 2 mm sand past it as free fall, and the
 #: probe then met the bed 0.25 mm lower and 9 % faster than asked.
