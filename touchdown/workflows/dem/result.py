@@ -15,10 +15,10 @@ from ..invert.telemetry import Record
 from .setup import DemSetup
 
 #: Contact is the first sample whose force from the grains (gravity taken off) exceeds this share of the probe's
-#: weight (without gravity, of the trace's largest force): far above the trace's rounding (1e-15 of the weight) and
-#: below any grain's touch, so that a grazing touch of a grain standing above the surface is the contact. A share of
-#: the largest force (1e-3 until 2026-12-23) read a graze of 1e-3 N on 2 mm sand past it as free fall, and the
-#: probe then met the bed 0.25 mm lower and 9 % faster than asked.
+#: weight (without gravity, of the trace's largest force): far above the free fall's residual (2e-9 of the weight:
+#: impact.in writes the probe's density with 8 digits) and below any grain's touch, so that a grazing touch of a
+#: grain standing above the surface is the contact. A share of the largest force (1e-3 until 2026-12-23) read a
+#: graze of 1.7 mN on the S850C01h sand as free fall.
 CONTACT_FORCE_SHARE = 1e-6
 #: The probe must meet the bed within this share of its contact speed (impact.in starts it so that it does): one that
 #: arrives faster fell through the air to a surface lower than where it was placed, and the run is not the scene.
