@@ -196,7 +196,7 @@ def test_a_bed_with_grains_still_falling_onto_it_is_refused(tmp_path):
 
 
 def test_a_bed_with_small_grains_raining_at_their_terminal_speed_is_refused(tmp_path):
-    """A bed of 2-4 mm sand met the mean and the hottest-grain bounds with 50 of its 2 mm grains still falling at
+    """A bed of 2-4 mm sand met the mean and the hottest-grain bounds with 52 of its small grains still falling at
     their damped terminal speed (0.03 m/s, which goes as a grain's mass) onto it: the probe, lowered to the first
     grain under it, met that grain 0.1 mm lower than placed and the bed 0.25 mm lower, 8 % faster than asked. The pour
     now also bounds each grain's speed by half its own terminal speed."""
@@ -235,10 +235,10 @@ def test_a_probe_that_meets_the_bed_faster_than_asked_is_refused(tiny, tmp_path)
 
 
 def test_a_grazing_first_touch_is_the_contact(tiny, tmp_path):
-    """A grain standing above the surface grazes the probe (2e-4 of the peak force, a millinewton on 2 mm sand at 1 g)
-    and the probe falls on to the bed 9 % faster: the graze, where the probe met the bed at its contact speed, is
-    the contact. A share of the peak force (the rule until 2026-12-23) read the graze as free fall and refused the
-    run of the S850C01h series at 9.81 m/s2 and 0.1 m/s."""
+    """A grain standing above the surface grazes the probe (here 2e-4 of the peak force; 1.7 mN on the S850C01h sand
+    at 9.81 m/s2) and the probe falls on to the bed 9 % faster: the graze, where the probe met the bed at its contact
+    speed, is the contact. A share of the peak force (the rule until 2026-12-23) read the graze as free fall and
+    took the later, faster arrival for the contact."""
     from touchdown.workflows.dem.result import read_trace
 
     s = tiny[-1].setup
