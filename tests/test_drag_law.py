@@ -185,3 +185,19 @@ def test_the_scene_fields_are_declared_once():
     assert set(REQUEST_UNITS) == set(SCENE_QUANTITIES) <= set(REPRESENTABLE)
     assert set(SCENE_OPTIONS) == {f.name for f in fields(SceneRequest)}
     assert set(COLUMNS) == {q.column for q in SCENE_QUANTITIES.values()}
+
+
+def test_the_api_documents_the_declared_ranges():
+    """Issue 21, item 2: the Python API spells its scene keywords out (for completion and the type checker), and
+    predict's docstring states the ranges of five of them; each stated range is the field table's, so that a range
+    changed in the table cannot leave the documentation behind."""
+    import inspect
+    import re
+
+    from touchdown.physics.scene_fields import SCENE_QUANTITIES
+
+    doc = inspect.getdoc(touchdown.predict)
+    stated = {(float(low), float(high)) for low, high in re.findall(r"\b([\d.e+-]+) to ([\d.e+-]+)\b", doc)}
+    for name in ("mass", "diameter", "gravity", "friction", "contact_speed"):
+        quantity = SCENE_QUANTITIES[name]
+        assert (quantity.low, quantity.high) in stated, name
