@@ -182,3 +182,25 @@ def test_an_interrupted_stage_stops_its_engine(tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         engine.run_stage(tmp_path, "run\n", "impact", progress=interrupt)
     assert time.monotonic() - started < 20
+
+
+def test_a_probe_that_creeps_to_rest_stops_when_its_speed_falls_below_the_rest_speed(setup, tmp_path):
+    """Two of the three S850C01h points at 0.001 m/s2 ended still sinking at 2.5e-5 m/s, a quarter of their rest
+    speed, with no zero of the speed: t_stop was NaN ('the run ended before the probe stopped') though the run had
+    stopped on its own criterion. It is now the time the speed fell for good below the rest speed, and the run says
+    so; a trace that ends above the rest speed still has none."""
+    s = setup
+    m, g, v0, dt = s.probe_mass, s.gravity, s.contact_speed, 1e-4
+    time = np.arange(2000) * dt
+    velocity = np.where(time < 0.001, v0, v0 * np.exp(-(time - 0.001) / 0.01))  # downward, never reversing
+    height = 0.05 - np.concatenate([[0.0], np.cumsum(velocity[:-1]) * dt])
+    force = np.where(time < 0.001, 0.0, m * g + m * v0 / 0.01)  # the grains' force (upward), a touch from 1 ms
+    trace = tmp_path / "trace.txt"
+    np.savetxt(trace, np.column_stack([time, height, -velocity, force - m * g]))
+    result = read_trace(trace, s, "test", 0.0, 1)
+    crept = 0.001 + 0.01 * np.log(v0 / s.rest_speed)  # when v0 exp(-t / 10 ms) falls below the rest speed
+    assert result.t_stop == pytest.approx(crept - 0.0009, abs=2 * dt)  # from the contact at 0.9 ms
+    assert result.rebound_speed == 0.0 and any("crept to rest" in note for note in result.notes)
+    np.savetxt(trace, np.column_stack([time, height, -velocity, force - m * g])[: int(crept / dt) - 5])
+    early = read_trace(trace, s, "test", 0.0, 1)
+    assert np.isnan(early.t_stop) and any("ended before the probe stopped" in note for note in early.notes)

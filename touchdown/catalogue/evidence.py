@@ -125,4 +125,5 @@ def read_reference(name: str) -> Table:
             raise CatalogError(f"{path}: missing column '{column}'")
         if unit is not None and (table[column].unit is None or not table[column].unit.is_equivalent(unit)):
             raise CatalogError(f"{path}: column '{column}' needs a unit convertible to {unit:s}")
+    table.meta["reference_file"] = f"catalogs/experiments/{filename}"  # what a value fitted on it names as its source
     return table

@@ -164,8 +164,11 @@ def fit_froude_law(table=None, *, samples: int = BOOTSTRAP_SAMPLES, seed: int = 
         rows.append({"froude": scene["froude"], "phi_d": 1 / inverse if inverse > 0 else math.inf,
                      "phi_k": float(np.exp(log_k)), "phi_d_fit": float(fd), "phi_k_fit": float(fk),
                      "points": int(scene["k"].size)})
-    source = (f"fitted on touchdown's discrete-element gravity series (catalogs/experiments/dem_gravity_series.ecsv, "
-              f"{len(scenes)} scenes, Fr {scenes[0]['froude']:.2g}-{scenes[-1]['froude']:.2g}); sigma: the larger of "
+    regoliths = ", ".join(dict.fromkeys(str(name) for name in table["regolith"])) if "regolith" in table.colnames \
+        else "a regolith not named"
+    where = table.meta.get("reference_file", "a table given to the fit")
+    source = (f"fitted on touchdown's discrete-element gravity series of {regoliths} ({where}, {len(scenes)} scenes,"
+              f" Fr {scenes[0]['froude']:.2g}-{scenes[-1]['froude']:.2g}); sigma: the larger of "
               f"the fit's standard error from the scenes' scatter about the form and a bootstrap over the impact "
               f"points ({samples} resamples)")
     return FroudeFit(Constant(a, max(sigma_a, float(draws[:, 0].std())), source),

@@ -37,7 +37,8 @@ class DemResult(Reported):
     the probe's trace from its release above the bed (``time`` [s] from contact,
     ``depth`` [m] below its height at contact, ``velocity`` [m/s] downward, ``deceleration`` [m/s2] upward:
     the grains' force over the mass), and what it gives: ``z_max`` [m], ``t_stop`` [s] (the speed's first zero after
-    contact; NaN when the run ends first), the peak deceleration [m/s2], the ``rebound_speed`` [m/s] (the largest
+    contact; for a probe that creeps to rest without reversing, the time its speed fell for good below the run's rest
+    speed; NaN when the run ends first), the peak deceleration [m/s2], the ``rebound_speed`` [m/s] (the largest
     upward speed after the stop, 0 without one), the share of the contact's kinetic energy left at the end, the bed's
     grain count, the LAMMPS release, the wall time [s] and the setup."""
 
@@ -47,7 +48,7 @@ class DemResult(Reported):
     velocity: np.ndarray  #: [m/s] downward
     deceleration: np.ndarray  #: [m/s2] upward: the grains' force over the mass
     z_max: float  #: [m] the deepest point
-    t_stop: float  #: [s] the speed's first zero after contact (NaN when the run ends first)
+    t_stop: float  #: [s] the speed's first zero after contact, or its fall below the rest speed (NaN: not stopped)
     peak_deceleration: float  #: [m/s2] the largest deceleration after contact
     rebound_speed: float  #: [m/s] the largest upward speed after the stop (0: none)
     energy_left: float  #: share of the contact's kinetic energy left at the end
@@ -205,10 +206,16 @@ def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: floa
         notes.append(f"the probe came within {clearance / setup.probe_diameter:.2g} probe diameters of the box's floor: "
                      "z_max is set by the bed's depth as much as by the regolith (a lower bound if it went to the "
                      "floor); run a deeper bed (`depth`)")
+    rest_speed = setup.rest_speed * math.sqrt(scale)
+    moving = np.flatnonzero(after & (np.abs(velocity) >= rest_speed))  # the samples not at rest
     if crossing.size:
         i = int(crossing[0])
         t_stop = float(time[i - 1] + (time[i] - time[i - 1]) * velocity[i - 1] / (velocity[i - 1] - velocity[i]))
         rebound = float(max(0.0, -np.min(velocity[i:])))
+    elif moving.size and moving[-1] + 1 < time.size:  # crept to rest without reversing: the rest criterion's time
+        t_stop, rebound = float(time[moving[-1] + 1]), 0.0
+        notes.append(f"the probe crept to rest without its speed reversing: t_stop is when its speed fell for good "
+                     f"below the run's rest speed, {rest_speed:.2g} m/s")
     else:
         t_stop, rebound = math.nan, 0.0
         notes.append("the run ended before the probe stopped: lengthen it (the law's stopping time sets it)")
