@@ -188,7 +188,8 @@ def test_a_probe_that_creeps_to_rest_stops_when_its_speed_falls_below_the_rest_s
     """Two of the three S850C01h points at 0.001 m/s2 ended still sinking at 2.5e-5 m/s, a quarter of their rest
     speed, with no zero of the speed: t_stop was NaN ('the run ended before the probe stopped') though the run had
     stopped on its own criterion. It is now the time the speed fell for good below the rest speed, and the run says
-    so; a trace that ends above the rest speed still has none."""
+    so; a trace that ends above the rest speed, or below it for less than the span between the run's two rest
+    checks, still has none."""
     s = setup
     m, g, v0, dt = s.probe_mass, s.gravity, s.contact_speed, 1e-4
     time = np.arange(2000) * dt
@@ -201,6 +202,8 @@ def test_a_probe_that_creeps_to_rest_stops_when_its_speed_falls_below_the_rest_s
     crept = 0.001 + 0.01 * np.log(v0 / s.rest_speed)  # when v0 exp(-t / 10 ms) falls below the rest speed
     assert result.t_stop == pytest.approx(crept - 0.0009, abs=2 * dt)  # from the contact at 0.9 ms
     assert result.rebound_speed == 0.0 and any("crept to rest" in note for note in result.notes)
-    np.savetxt(trace, np.column_stack([time, height, -velocity, force - m * g])[: int(crept / dt) - 5])
-    early = read_trace(trace, s, "test", 0.0, 1)
-    assert np.isnan(early.t_stop) and any("ended before the probe stopped" in note for note in early.notes)
+    held = s.extension_steps * s.time_step  # the span between two of the run's rest checks
+    for end in (crept - 5 * dt, crept + 0.5 * held):  # still moving; below the rest speed for less than that span
+        np.savetxt(trace, np.column_stack([time, height, -velocity, force - m * g])[: int(end / dt)])
+        early = read_trace(trace, s, "test", 0.0, 1)
+        assert np.isnan(early.t_stop) and any("ended before the probe stopped" in note for note in early.notes)

@@ -208,11 +208,13 @@ def read_trace(path: Path, setup: DemSetup, lammps_version: str, wall_time: floa
                      "floor); run a deeper bed (`depth`)")
     rest_speed = setup.rest_speed * math.sqrt(scale)
     moving = np.flatnonzero(after & (np.abs(velocity) >= rest_speed))  # the samples not at rest
+    rested = time[-1] - time[moving[-1] + 1] if moving.size and moving[-1] + 1 < time.size else -math.inf
     if crossing.size:
         i = int(crossing[0])
         t_stop = float(time[i - 1] + (time[i] - time[i - 1]) * velocity[i - 1] / (velocity[i - 1] - velocity[i]))
         rebound = float(max(0.0, -np.min(velocity[i:])))
-    elif moving.size and moving[-1] + 1 < time.size:  # crept to rest without reversing: the rest criterion's time
+    elif rested >= setup.extension_steps * setup.time_step * math.sqrt(scale):
+        # crept to rest without reversing, and stayed so over the span between two of the run's rest checks
         t_stop, rebound = float(time[moving[-1] + 1]), 0.0
         notes.append(f"the probe crept to rest without its speed reversing: t_stop is when its speed fell for good "
                      f"below the run's rest speed, {rest_speed:.2g} m/s")
