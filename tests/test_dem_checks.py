@@ -3,6 +3,7 @@ of a bed that is not ready (a probe not placed, grains still falling or raining)
 faster than asked, a grazing first touch) and the engine's driver (its progress, an interrupt), each on a synthetic
 bed log, trace or stand-in engine. The end-to-end run on a tiny bed is tests/test_dem.py."""
 
+import re
 import stat
 import sys
 import threading
@@ -10,12 +11,15 @@ import time
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from touchdown.catalogue import load_catalog
 from touchdown.exceptions import TouchdownError
 from touchdown.workflows import build_scene
 from touchdown.workflows.dem import dem_setup
 from touchdown.workflows.dem import lammps as engine
+from touchdown.workflows.dem.lammps import LATTICE_SPACING, lattice_spacing
 from touchdown.workflows.dem.result import read_trace
 from touchdown.workflows.dem.run import _check_relaxed, run_once
 from touchdown.workflows.dem.setup import collision_time
@@ -207,3 +211,28 @@ def test_a_probe_that_creeps_to_rest_stops_when_its_speed_falls_below_the_rest_s
         np.savetxt(trace, np.column_stack([time, height, -velocity, force - m * g])[: int(end / dt)])
         early = read_trace(trace, s, "test", 0.0, 1)
         assert np.isnan(early.t_stop) and any("ended before the probe stopped" in note for note in early.notes)
+
+
+@settings(max_examples=200, deadline=None)
+@given(cells=st.floats(1.0, 60.0), largest=st.floats(1e-4, 0.05))
+def test_the_starting_lattice_fits_the_periodic_box(cells, largest):
+    """The seed's sphere's 50.8 mm box on 2.51 mm cells left the lattice's last column 0.62 mm (centre to centre)
+    from the first across the periodic side, and the stiff contact threw the overlapping grains into a 12 mm mound
+    under the probe. The spacing now divides the width into whole cells, at least LATTICE_SPACING largest grains
+    each, so no two grains start closer across the side than inside the lattice."""
+    width = cells * LATTICE_SPACING * largest
+    spacing = lattice_spacing(width, largest)
+    whole = round(width / spacing)
+    assert whole >= 1 and width / spacing == pytest.approx(whole, rel=1e-12)
+    assert spacing >= LATTICE_SPACING * largest * (1 - 1e-12)
+    assert width / (whole + 1) < LATTICE_SPACING * largest * (1 + 1e-12)  # one cell more would be too small
+
+
+def test_the_laboratory_bed_starts_on_a_lattice_that_fits_its_box():
+    """The generated bed.in of the seed's 0.48 m/s drop (its 50.8 mm box): 20 cells of 2.54 mm, not 20.25 of 2.51."""
+    catalog = load_catalog()
+    scene = build_scene(catalog, probe="okubo2022_sphere", regolith="glass_beads", contact_speed="0.48 m/s")
+    setup = dem_setup(scene, catalog.get("regolith", "glass_beads"), 0.0039, 0.025, width_diameters=4.0,
+                      youngs_modulus="matched", similar=False)
+    spacing = float(re.search(r"^lattice sc (\S+)$", engine.bed_script(setup), re.M).group(1))
+    assert setup.width / spacing == pytest.approx(20, rel=1e-7)

@@ -34,9 +34,21 @@ from .setup import (
 )
 
 INSTALL_HINT = "pip install 'touchdown-regolith[dem]' (LAMMPS with its GRANULAR package, and mpich)"
-#: The grains start on a cubic lattice of this spacing (in largest diameters), each moved by up to JITTER of it.
+#: The grains start on a cubic lattice of at least this spacing (in largest diameters; :func:`lattice_spacing`), each
+#: moved by up to JITTER of it.
 LATTICE_SPACING = 1.15
 JITTER = 0.05
+
+
+def lattice_spacing(width: float, largest: float) -> float:
+    """The starting lattice's spacing [m]: the smallest at least LATTICE_SPACING ``largest`` grain diameters that
+    divides the periodic ``width`` [m] into whole cells. A spacing that does not divide it leaves the last column
+    ``width mod spacing`` from the first across the periodic side: the seed's 12.7 mm sphere's 50.8 mm box on
+    2.51 mm cells put grains of up to 2.2 mm 0.62 mm apart (centre to centre) there, and their overlap, on a contact
+    stiff enough for 0.48 m/s, threw grains off the seam into a mound 12 mm high at the centre, where the probe
+    strikes."""
+    return width / max(1, math.floor(width / (LATTICE_SPACING * largest)))
+
 #: Free fall the probe records before contact, in samples of its trace (the inversion places the contact on them).
 FREE_FALL_SAMPLES = 12
 
@@ -98,7 +110,7 @@ def bed_script(setup: DemSetup) -> str:
     contact speed), ``bed.restart``."""
     s = setup
     smallest, largest = 2 * s.grain_diameter / (1 + s.grain_ratio), 2 * s.grain_diameter * s.grain_ratio / (1 + s.grain_ratio)
-    spacing = LATTICE_SPACING * largest
+    spacing = lattice_spacing(s.width, largest)
     lattice_fraction = math.pi / 6 * s.grain_diameter**3 / spacing**3
     fill = s.depth * DEFAULT_PACKING / lattice_fraction  # the lattice is looser than the bed; it settles to its depth
     box_height = fill + 4 * s.probe_diameter + s.depth
