@@ -236,3 +236,18 @@ def test_the_laboratory_bed_starts_on_a_lattice_that_fits_its_box():
                       youngs_modulus="matched", similar=False)
     spacing = float(re.search(r"^lattice sc (\S+)$", engine.bed_script(setup), re.M).group(1))
     assert setup.width / spacing == pytest.approx(20, rel=1e-7)
+
+
+def test_a_bed_whose_surface_is_not_level_is_refused(tmp_path):
+    """The seed's 0.48 m/s drop's bed (grains started overlapping across the periodic sides) settled into a mound:
+    the tops of its 4 x 4 columns spanned 25.8-35.4 mm, 4.4 of its largest grains, and the probe, struck at the
+    centre, went twice as deep as the laboratory's. Such a bed is now refused by name; the poured beds' 0.5-0.7
+    grains pass."""
+    relaxed = ("TOUCHDOWN relaxed chunks 1 energy_per_grain 1e-12 criterion 2e-10 hottest_grain 1e-11 limit 2e-9\n"
+               "TOUCHDOWN level high {} low {} limit 0.0043636364\n1 atoms in group probe\n")
+    (tmp_path / "bed.restart").write_text("x")
+    _check_relaxed(relaxed.format(0.0586614, 0.0566584), tmp_path)  # a sand bed at 1 m/s2: 2.0 mm
+    assert (tmp_path / "bed.restart").exists()
+    with pytest.raises(TouchdownError, match=r"surface is not level: .* span 9.54 mm \(25.83-35.37 mm\)"):
+        _check_relaxed(relaxed.format(0.0353702095, 0.0258334150), tmp_path)
+    assert not (tmp_path / "bed.restart").exists()

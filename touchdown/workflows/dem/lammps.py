@@ -5,7 +5,8 @@ writes input files and runs ``lmp`` (under ``mpirun -np N`` for N > 1).
 Two stages, each its own input file, so that a killed run resumes after the costly one: ``bed.in`` pours the bed on
 a lattice, relaxes it under the scene's gravity with a viscous damping until its kinetic energy per grain falls below
 RELAX_ENERGY_SHARE m_grain g d, no grain holds more than RELAX_HOTTEST_SHARE of it and none moves at more than
-RELAX_FALLING_SHARE of its damped terminal speed (none is still falling onto the bed), and writes ``bed.restart``;
+RELAX_FALLING_SHARE of its damped terminal speed (none is still falling onto the bed), checks that its surface is
+level (LEVEL_TOLERANCE), and writes ``bed.restart``;
 ``impact.in`` reads it, lowers the probe to just above the first grain it would touch under its impact point
 (started so that it meets the bed at the contact speed) and records the probe's height, vertical speed and vertical
 force (gravity included) in ``trace.txt``.
@@ -24,6 +25,8 @@ from pathlib import Path
 from ...exceptions import InputError, TouchdownError
 from .setup import (
     DEFAULT_PACKING,
+    LEVEL_COLUMNS,
+    LEVEL_TOLERANCE,
     MAX_IMPACT_EXTENSIONS,
     MAX_RELAX_CHUNKS,
     RELAX_ENERGY_SHARE,
@@ -159,6 +162,15 @@ def bed_script(setup: DemSetup) -> str:
         # removed, so that the surface is the bed's and the probe is placed inside the box
         f"region above block INF INF INF INF {fill:.8g} INF units box",
         "delete_atoms region above",
+        # the surface is level: the highest grain of each column of the box within LEVEL_TOLERANCE grains of the others
+        "variable height atom z",
+        f"compute columns bed chunk/atom bin/2d x lower {s.width / LEVEL_COLUMNS:.8g} y lower "
+        f"{s.width / LEVEL_COLUMNS:.8g} units box",
+        "compute tops bed reduce/chunk columns max v_height",
+        "variable surface_high equal max(c_tops)",
+        "variable surface_low equal min(c_tops)",
+        "run 0 post no",
+        f'print "TOUCHDOWN level high $(v_surface_high) low $(v_surface_low) limit {LEVEL_TOLERANCE * largest:.8g}"',
         # the probe, at rest above the highest grain (it is given its speed in impact.in)
         "variable top equal bound(bed,zmax)",
         'print "TOUCHDOWN surface ${top}"',

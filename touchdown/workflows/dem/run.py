@@ -15,7 +15,15 @@ from pathlib import Path
 from ...exceptions import InputError, TouchdownError
 from .lammps import bed_script, impact_points, impact_script, run_stage, version
 from .result import DemResult, read_trace
-from .setup import RELAX_ENERGY_SHARE, RELAX_FALLING_SHARE, RELAX_HOTTEST_SHARE, DemSetup, dem_setup
+from .setup import (
+    LEVEL_COLUMNS,
+    LEVEL_TOLERANCE,
+    RELAX_ENERGY_SHARE,
+    RELAX_FALLING_SHARE,
+    RELAX_HOTTEST_SHARE,
+    DemSetup,
+    dem_setup,
+)
 
 #: Most wall time [s] a run may be estimated to take unless a budget is given (a quarter of an hour).
 DEFAULT_BUDGET = 900.0
@@ -134,8 +142,9 @@ def run_once(lock: Path, product: Path, make: Callable[[], None], refresh: bool 
 
 
 def _check_relaxed(log: str, folder: Path) -> None:
-    """:class:`TouchdownError` unless the bed's relaxation met its criterion and the probe was placed above it (the
-    restart is removed then: a bed without its probe would run an impact of nothing and report a depth of 0)."""
+    """:class:`TouchdownError` unless the bed's relaxation met its criterion, its surface is level and the probe was
+    placed above it (the restart is removed then: a bed without its probe would run an impact of nothing and report a
+    depth of 0, a heaped one a depth that is the heap's)."""
     number = r"([-+]?[0-9.]+(?:[eE][-+]?\d+)?)"  # the printed line, not the echoed command with its ${...}
     found = re.findall(rf"TOUCHDOWN relaxed chunks {number} energy_per_grain {number} criterion {number} "
                        rf"hottest_grain {number} limit {number}(?: fastest_fall {number} limit {number})?$", log, re.M)
@@ -150,6 +159,15 @@ def _check_relaxed(log: str, folder: Path) -> None:
             f"its hottest grain's {hottest} J (at most {RELAX_HOTTEST_SHARE:g} m g d) and its fastest grain moves at "
             f"{fall} of its damped terminal speed (at most {RELAX_FALLING_SHARE:g}: none may still be falling) "
             f"after the most relaxation chunks allowed ({folder / 'bed.log'})"
+        )
+    level = re.findall(rf"^TOUCHDOWN level high {number} low {number} limit {number}$", log, re.M)
+    if level and float(level[-1][0]) - float(level[-1][1]) > float(level[-1][2]):
+        (folder / "bed.restart").unlink(missing_ok=True)
+        high, low, limit = (float(value) for value in level[-1])
+        raise TouchdownError(
+            f"the bed's surface is not level: the tops of its {LEVEL_COLUMNS} x {LEVEL_COLUMNS} columns span "
+            f"{1e3 * (high - low):.3g} mm ({1e3 * low:.4g}-{1e3 * high:.4g} mm), more than {LEVEL_TOLERANCE:g} of its "
+            f"largest grains ({1e3 * limit:.3g} mm; {folder / 'bed.log'}): the probe would strike a heap, not the bed"
         )
     placed = re.findall(r"^(\d+) atoms in group probe", log, re.M)
     if not placed or int(placed[-1]) != 1:

@@ -48,6 +48,12 @@ RELAX_HOTTEST_SHARE = 1e-2
 #: bounds). For a bed whose grains span a ratio up to 1.27 (the glass beads' 1.2) the hottest-grain bound implies
 #: this one, so their beds are the same as before it.
 RELAX_FALLING_SHARE = 0.5
+#: The settled bed must be level: the highest grain of each of LEVEL_COLUMNS x LEVEL_COLUMNS columns of the box within
+#: LEVEL_TOLERANCE largest grain diameters of the others (the poured beds measured: 0.5-0.7 of a 4 mm grain; the bed
+#: thrown by grains that started overlapping across the periodic sides: 4.4 of a 2.2 mm grain, a mound under the
+#: probe that went twice as deep as the laboratory's drop).
+LEVEL_COLUMNS = 4
+LEVEL_TOLERANCE = 2.0
 RELAX_CHUNK_COLLISIONS = 100
 MAX_RELAX_CHUNKS = 200
 #: The impact runs for at least this many of the law's stopping times (and MIN_IMPACT_DURATION_DIAMETERS D_p / v0),
