@@ -7,13 +7,13 @@ def figures(block, block_vars, gallery_conf):
     from matplotlib.figure import Figure
     from sphinx_gallery.scrapers import figure_rst
 
-    # The saved figures are kept, not their id()s: a figure of an earlier example, once collected, can leave its
-    # id to a new figure, which an id set then skipped (the trade example's figure went missing so, now and then).
-    saved = gallery_conf.setdefault("_touchdown_saved", [])
+    # A saved figure is marked on itself. A set of id()s in gallery_conf skipped a new figure that took the id of an
+    # earlier example's collected one (the trade example's figure went missing so, now and then), and the figures
+    # themselves cannot be kept there: Sphinx pickles gallery_conf with its environment.
     paths = []
     for value in list(block_vars["example_globals"].values()):
-        if isinstance(value, Figure) and not any(value is figure for figure in saved):
-            saved.append(value)
+        if isinstance(value, Figure) and not getattr(value, "_touchdown_scraped", False):
+            value._touchdown_scraped = True
             path = next(block_vars["image_path_iterator"])
             value.savefig(path, dpi=90)
             paths.append(path)
