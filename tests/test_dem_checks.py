@@ -217,7 +217,7 @@ def test_a_probe_that_creeps_to_rest_stops_when_its_speed_falls_below_the_rest_s
 @given(cells=st.floats(1.0, 60.0), largest=st.floats(1e-4, 0.05))
 def test_the_starting_lattice_fits_the_periodic_box(cells, largest):
     """The seed's sphere's 50.8 mm box on 2.51 mm cells left the lattice's last column 0.62 mm (centre to centre)
-    from the first across the periodic side, and the stiff contact threw the overlapping grains into a 12 mm mound
+    from the first across the periodic side, and the stiff contact threw the overlapping grains into a mound
     under the probe. The spacing now divides the width into whole cells, at least LATTICE_SPACING largest grains
     each, so no two grains start closer across the side than inside the lattice."""
     width = cells * LATTICE_SPACING * largest

@@ -48,8 +48,8 @@ def lattice_spacing(width: float, largest: float) -> float:
     divides the periodic ``width`` [m] into whole cells. A spacing that does not divide it leaves the last column
     ``width mod spacing`` from the first across the periodic side: the seed's 12.7 mm sphere's 50.8 mm box on
     2.51 mm cells put grains of up to 2.2 mm 0.62 mm apart (centre to centre) there, and their overlap, on a contact
-    stiff enough for 0.48 m/s, threw grains off the seam into a mound 12 mm high at the centre, where the probe
-    strikes."""
+    stiff enough for 0.48 m/s, threw grains off the seam into a mound at the centre, where the probe strikes (the
+    tops of the bed's 4 x 4 columns 9.5 mm apart)."""
     return width / max(1, math.floor(width / (LATTICE_SPACING * largest)))
 
 #: Free fall the probe records before contact, in samples of its trace (the inversion places the contact on them).

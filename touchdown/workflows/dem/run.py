@@ -160,6 +160,7 @@ def _check_relaxed(log: str, folder: Path) -> None:
             f"{fall} of its damped terminal speed (at most {RELAX_FALLING_SHARE:g}: none may still be falling) "
             f"after the most relaxation chunks allowed ({folder / 'bed.log'})"
         )
+    # every bed.in prints it (a log without it is a bed from before the check, whose cache key is not today's)
     level = re.findall(rf"^TOUCHDOWN level high {number} low {number} limit {number}$", log, re.M)
     if level and float(level[-1][0]) - float(level[-1][1]) > float(level[-1][2]):
         (folder / "bed.restart").unlink(missing_ok=True)
